@@ -1,0 +1,134 @@
+cmake_minimum_required(VERSION 3.16)
+project(self_collision_avoidance)
+
+# Builds as a catkin package: with catkin_make over a workspace (scripts/build), or alone with
+#   cmake -S . -B build/plain && cmake --build build/plain
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra)
+
+option(SCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SCA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(SCA_CATKIN_COMPONENTS
+  roscpp nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+  tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater dynamic_reconfigure
+  interactive_markers message_generation)
+find_package(catkin REQUIRED COMPONENTS ${SCA_CATKIN_COMPONENTS})
+find_package(Eigen3 REQUIRED)
+find_package(fcl REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(urdfdom_headers REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# Messages and services: every file in msg/ and srv/.
+add_message_files(DIRECTORY msg)
+add_service_files(DIRECTORY srv)
+generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+
+# Run-time reconfiguration: every config/*.cfg.
+file(GLOB SCA_CFG_FILES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.cfg)
+if(SCA_CFG_FILES)
+  generate_dynamic_reconfigure_options(${SCA_CFG_FILES})
+endif()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES sca_core sca_nodelets
+  CATKIN_DEPENDS roscpp nodelet std_msgs sensor_msgs geometry_msgs visualization_msgs message_runtime
+  DEPENDS EIGEN3)
+
+# ---------------------------------------------------------------------------------------------
+# The ROS-free core: kinematics, capsule model, self distance, avoidance, motion control.
+# Depends on Eigen, FCL, urdfdom and yaml-cpp only.
+file(GLOB SCA_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
+add_library(sca_core ${SCA_CORE_SOURCES})
+target_include_directories(sca_core PUBLIC include)
+target_include_directories(sca_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
+  ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(sca_core PUBLIC fcl ${urdfdom_LIBRARIES} yaml-cpp)
+set_target_properties(sca_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---------------------------------------------------------------------------------------------
+# The nodelets: thin adapters over the core (src/nodelets), plus the shared ROS glue (src/ros).
+file(GLOB SCA_NODELET_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/nodelets/*.cpp ${PROJECT_SOURCE_DIR}/src/ros/*.cpp)
+add_library(sca_nodelets ${SCA_NODELET_SOURCES})
+target_include_directories(sca_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(sca_nodelets PUBLIC sca_core ${catkin_LIBRARIES})
+add_dependencies(sca_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+if(SCA_CFG_FILES)
+  add_dependencies(sca_nodelets ${PROJECT_NAME}_gencfg)
+endif()
+
+# Command-line tools: one executable per src/tools/*.cpp (rosrun self_collision_avoidance NAME).
+file(GLOB SCA_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp)
+foreach(tool_source ${SCA_TOOL_SOURCES})
+  get_filename_component(tool ${tool_source} NAME_WE)
+  add_executable(${tool} ${tool_source})
+  target_link_libraries(${tool} sca_nodelets)
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+install(TARGETS sca_core sca_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_GLOBAL_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config urdf rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+file(GLOB SCA_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
+install(PROGRAMS ${SCA_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+# Benchmarks: one Google Benchmark binary (rosrun self_collision_avoidance sca_benchmarks).
+find_package(benchmark QUIET)
+file(GLOB SCA_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/benchmark/*.cpp)
+if(benchmark_FOUND AND SCA_BENCHMARK_SOURCES)
+  add_executable(sca_benchmarks ${SCA_BENCHMARK_SOURCES})
+  target_link_libraries(sca_benchmarks sca_core benchmark::benchmark)
+  target_compile_definitions(sca_benchmarks PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(sca_benchmarks PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Tests.
+if(CATKIN_ENABLE_TESTING)
+  find_package(orocos_kdl REQUIRED)
+  find_package(kdl_parser REQUIRED)
+  find_package(rostest REQUIRED)
+
+  # Unit tests of the core, no ROS master: one gtest per test/unit/*_test.cpp.
+  file(GLOB SCA_UNIT_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/unit/*_test.cpp)
+  foreach(test_source ${SCA_UNIT_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_source})
+    target_link_libraries(${test_name} sca_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES})
+    target_include_directories(${test_name} SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS}
+      ${orocos_kdl_INCLUDE_DIRS})
+    target_compile_definitions(${test_name} PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+
+  # Integration tests: every test/integration/*.test; where test/integration/NAME.cpp exists it
+  # is the gtest node of NAME.test.
+  file(GLOB SCA_ROSTESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/integration/*.test)
+  foreach(rostest_file ${SCA_ROSTESTS})
+    get_filename_component(test_name ${rostest_file} NAME_WE)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/test/integration/${test_name}.cpp)
+      add_rostest_gtest(${test_name}_node test/integration/${test_name}.test
+        test/integration/${test_name}.cpp)
+      target_link_libraries(${test_name}_node sca_nodelets)
+      target_compile_definitions(${test_name}_node PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      add_dependencies(${test_name}_node sca_nodelets)
+    else()
+      add_rostest(test/integration/${test_name}.test)
+    endif()
+  endforeach()
+endif()

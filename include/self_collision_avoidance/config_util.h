@@ -1,0 +1,45 @@
+// Helpers for reading the robot YAML (config/<robot>.yaml) with errors that name the entry.
+// Every loader in the core reports a bad entry as a ConfigError whose message starts with the
+// entry's path, e.g. "segments[3] (l_forearm).coarse.radius: must be > 0, got -0.01".
+#pragma once
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace self_collision_avoidance
+{
+class ConfigError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// "a.b" from ("a", "b"); "b" from ("", "b").
+std::string joinPath(const std::string& path, const std::string& key);
+
+// The child `key` of `node`, which must be a map; throws "<path>.<key>: missing".
+YAML::Node requireNode(const YAML::Node& node, const std::string& key, const std::string& path);
+
+// A finite number; throws naming the entry if missing or not a number.
+double requireDouble(const YAML::Node& node, const std::string& key, const std::string& path);
+// As requireDouble, the number must be > 0.
+double requirePositive(const YAML::Node& node, const std::string& key, const std::string& path);
+// As requireDouble, the number must be >= 0.
+double requireNonNegative(const YAML::Node& node, const std::string& key, const std::string& path);
+// The number if present, else `fallback`; a present but bad value still throws.
+double optionalDouble(const YAML::Node& node, const std::string& key, const std::string& path,
+                      double fallback);
+std::string requireString(const YAML::Node& node, const std::string& key, const std::string& path);
+bool requireBool(const YAML::Node& node, const std::string& key, const std::string& path);
+// A sequence of three finite numbers.
+Eigen::Vector3d requireVector3(const YAML::Node& node, const std::string& key,
+                               const std::string& path);
+
+// The names of the keys of a map node, in file order.
+std::vector<std::string> mapKeys(const YAML::Node& node, const std::string& path);
+
+}  // namespace self_collision_avoidance

@@ -1,0 +1,31 @@
+// Loading the robot for a nodelet: the URDF from the parameter robot_description and the robot
+// YAML from the parameter namespace sca_config (launch/include/robot.launch sets both), parsed by
+// the core.
+#pragma once
+
+#include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/robot_config.h>
+
+#include <ros/node_handle.h>
+#include <xmlrpcpp/XmlRpcValue.h>
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <string>
+
+namespace self_collision_avoidance
+{
+struct LoadedRobot
+{
+  std::shared_ptr<const KinematicModel> model;
+  RobotConfig config;
+  YAML::Node yaml;  // the whole robot YAML, for the sections of the other modules
+};
+
+// Throws std::runtime_error with a message that names the parameter or the YAML entry at fault.
+LoadedRobot loadRobot(const ros::NodeHandle& nh);
+
+// The parameter server's value as a YAML node (maps, lists, scalars), for the core's parsers.
+YAML::Node toYaml(const XmlRpc::XmlRpcValue& value);
+
+}  // namespace self_collision_avoidance

@@ -1,0 +1,33 @@
+// Every topic, service and parameter name of the pipeline, in one place (relative names: they
+// resolve in the launch namespace). Units of the data are in the message definitions.
+#pragma once
+
+namespace self_collision_avoidance
+{
+namespace names
+{
+// Topics.
+constexpr char kJointStates[] = "joint_states";      // sensor_msgs/JointState: rad, m, rad/s
+constexpr char kJointCommand[] = "joint_command";    // sensor_msgs/JointState: position + velocity
+constexpr char kSelfDistance[] = "self_distance";    // SelfDistance: m, root frame
+constexpr char kJointCenter[] = "joint_center";      // sensor_msgs/JointState: q~ (rad, m)
+constexpr char kTaskIntervals[] = "task_intervals";  // TaskIntervals: m, root frame
+constexpr char kEmergencyStop[] = "emergency_stop";  // std_msgs/Bool, latched
+constexpr char kAvoidanceState[] = "avoidance_state";  // AvoidanceState
+constexpr char kWalkRequest[] = "walk_request";      // geometry_msgs/TwistStamped: m/s, rad/s
+constexpr char kMarkers[] = "sca/markers";           // visualization_msgs/MarkerArray
+// Per effector: "<effector>/target" (geometry_msgs/PointStamped, any tf frame) and
+// "<effector>/clear_target" (std_msgs/Empty: drop the target, back to the rest posture).
+constexpr char kTargetSuffix[] = "target";
+constexpr char kClearTargetSuffix[] = "clear_target";
+
+// Services.
+constexpr char kCheckConfiguration[] = "check_configuration";    // CheckConfiguration
+constexpr char kResetEmergencyStop[] = "reset_emergency_stop";   // ResetEmergencyStop
+
+// Parameters (in the namespace of the nodelets).
+constexpr char kRobotDescriptionParam[] = "robot_description";  // URDF text
+constexpr char kConfigParam[] = "sca_config";  // the robot YAML (config/<robot>.yaml), loaded by rosparam
+
+}  // namespace names
+}  // namespace self_collision_avoidance

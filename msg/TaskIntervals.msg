@@ -1,0 +1,2 @@
+Header header                    # frame: root of the kinematic model
+TaskInterval[] intervals

@@ -1,0 +1,18 @@
+<library path="lib/libsca_nodelets">
+  <class name="self_collision_avoidance/SelfDistanceNodelet"
+         type="self_collision_avoidance::SelfDistanceNodelet" base_class_type="nodelet::Nodelet">
+    <description>Self distance on the two-layer capsule model (paper Section II).</description>
+  </class>
+  <class name="self_collision_avoidance/CollisionAvoidanceNodelet"
+         type="self_collision_avoidance::CollisionAvoidanceNodelet" base_class_type="nodelet::Nodelet">
+    <description>Virtual force, joint center, task intervals and red-zone stop (paper Section III.B-C).</description>
+  </class>
+  <class name="self_collision_avoidance/MotionControlNodelet"
+         type="self_collision_avoidance::MotionControlNodelet" base_class_type="nodelet::Nodelet">
+    <description>Whole-body motion control with nullspace criteria (paper Section III.A, IV).</description>
+  </class>
+  <class name="self_collision_avoidance/KinematicSimNodelet"
+         type="self_collision_avoidance::KinematicSimNodelet" base_class_type="nodelet::Nodelet">
+    <description>Kinematic simulator: integrates joint_command, publishes joint_states.</description>
+  </class>
+</library>

@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""Summarises the JUnit XML files catkin writes for gtest and rostest runs.
+
+Prints one line per test suite, every failing test case with its message, and last the line
+'N passed, N failed' (', N skipped' when some were). Exits 1 when a test failed or none ran.
+"""
+import argparse
+import glob
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("results_dir", help="folder of catkin's test_results")
+    args = parser.parse_args()
+    passed = failed = skipped = 0
+    for path in sorted(glob.glob(os.path.join(args.results_dir, "**", "*.xml"), recursive=True)):
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as error:
+            print(f"  FAIL {os.path.basename(path)}: unreadable result file ({error})")
+            failed += 1
+            continue
+        cases = root.iter("testcase")
+        suite_pass = suite_fail = suite_skip = 0
+        for case in cases:
+            name = f"{case.get('classname', '')}.{case.get('name', '')}"
+            problems = case.findall("failure") + case.findall("error")
+            if problems:
+                suite_fail += 1
+                message = (problems[0].get("message") or problems[0].text or "").strip()
+                print(f"  FAIL {name}: {message.splitlines()[0] if message else ''}")
+            elif case.find("skipped") is not None or case.get("status") == "notrun":
+                suite_skip += 1
+            else:
+                suite_pass += 1
+        if suite_pass + suite_fail + suite_skip == 0:
+            # A suite with no test case: a binary that crashed before writing any, or a
+            # rostest whose launch failed.
+            if root.get("failures", "0") != "0" or root.get("errors", "0") != "0":
+                print(f"  FAIL {os.path.basename(path)}: no test case ran")
+                suite_fail = 1
+        print(f"{os.path.basename(path)}: {suite_pass} passed, {suite_fail} failed"
+              + (f", {suite_skip} skipped" if suite_skip else ""))
+        passed += suite_pass
+        failed += suite_fail
+        skipped += suite_skip
+    line = f"{passed} passed, {failed} failed"
+    if skipped:
+        line += f", {skipped} skipped"
+    print(line)
+    return 0 if failed == 0 and passed > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,78 @@
+#include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/topic_names.h>
+
+#include <sstream>
+#include <stdexcept>
+
+namespace self_collision_avoidance
+{
+YAML::Node toYaml(const XmlRpc::XmlRpcValue& value)
+{
+  // XmlRpcValue's accessors are non-const.
+  XmlRpc::XmlRpcValue& v = const_cast<XmlRpc::XmlRpcValue&>(value);
+  YAML::Node node;
+  switch (v.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      for (auto it = v.begin(); it != v.end(); ++it)
+        node[it->first] = toYaml(it->second);
+      return node;
+    case XmlRpc::XmlRpcValue::TypeArray:
+      node = YAML::Node(YAML::NodeType::Sequence);
+      for (int i = 0; i < v.size(); ++i)
+        node.push_back(toYaml(v[i]));
+      return node;
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return YAML::Node(static_cast<bool>(v));
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return YAML::Node(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble:
+    {
+      // Round-trip exactly: yaml-cpp's default double output keeps only 6 digits.
+      std::ostringstream out;
+      out.precision(17);
+      out << static_cast<double>(v);
+      return YAML::Node(out.str());
+    }
+    case XmlRpc::XmlRpcValue::TypeString:
+      return YAML::Node(static_cast<std::string>(v));
+    default:
+      return YAML::Node();
+  }
+}
+
+LoadedRobot loadRobot(const ros::NodeHandle& nh)
+{
+  std::string urdf_xml;
+  if (!nh.getParam(names::kRobotDescriptionParam, urdf_xml))
+    throw std::runtime_error("parameter '" + nh.resolveName(names::kRobotDescriptionParam) +
+                             "' (the URDF) is not set");
+  XmlRpc::XmlRpcValue config_value;
+  if (!nh.getParam(names::kConfigParam, config_value))
+    throw std::runtime_error("parameter '" + nh.resolveName(names::kConfigParam) +
+                             "' (the robot YAML, config/<robot>.yaml) is not set");
+  if (config_value.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+    throw std::runtime_error("parameter '" + nh.resolveName(names::kConfigParam) +
+                             "' must be a map (load the robot YAML with <rosparam ns=\"sca_config\">)");
+  LoadedRobot robot;
+  try
+  {
+    robot.model = std::make_shared<const KinematicModel>(KinematicModel::fromUrdfString(urdf_xml));
+  }
+  catch (const ModelError& e)
+  {
+    throw std::runtime_error("parameter '" + nh.resolveName(names::kRobotDescriptionParam) + "': " + e.what());
+  }
+  robot.yaml = toYaml(config_value);
+  try
+  {
+    robot.config = parseRobotConfig(robot.yaml, *robot.model);
+  }
+  catch (const ConfigError& e)
+  {
+    throw std::runtime_error("parameter '" + nh.resolveName(names::kConfigParam) + "': " + e.what());
+  }
+  return robot;
+}
+
+}  // namespace self_collision_avoidance
