@@ -1,2 +1,2 @@
 Header header                    # frame: root of the kinematic model
-TaskInterval[] intervals
+EffectorTaskInterval[] intervals

@@ -1,3 +1,4 @@
+# (Named EffectorTaskInterval: the core type self_collision_avoidance::TaskInterval is the same idea in Eigen.)
 # The task interval of one effector (paper Section III.C, Figs. 2-3). Root frame, metres.
 string effector
 bool has_target

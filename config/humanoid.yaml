@@ -1,0 +1,261 @@
+# Robot configuration of the ASIMO-like humanoid (urdf/humanoid.urdf).
+# All lengths in metres, angles in radians, points in the frame of the named URDF link.
+# Sections: zones, segments, exclusions, effectors, rest_posture (the robot model, read by
+# parseRobotConfig, include/self_collision_avoidance/robot_config.h), then one section per
+# component (motion_control, collision_avoidance, simulation), each owned by its component.
+
+# Paper Section V: warning zone (coarse -> fine model), yellow zone (avoidance active), red
+# zone (emergency stop).
+zones: {warning: 0.100, yellow: 0.050, red: 0.003}
+
+# Two-layer capsule model (paper Section II): per segment one coarse primitive that contains
+# all of its fine primitives, and the fine primitives, which mirror the URDF <collision>
+# elements one to one (cylinder of radius r -> capsule of radius r between its end-cap centres;
+# sphere -> sphere).
+segments:
+  - link: base_link    # pelvis: hip-joint housing and waist
+    coarse: {type: capsule, a: [0, -0.06, 0.01], b: [0, 0.06, 0.01], radius: 0.13}
+    fine:
+      - {type: capsule, a: [0, -0.065, -0.03], b: [0, 0.065, -0.03], radius: 0.075}    # hip-joint housing
+      - {type: capsule, a: [-0.01, -0.05, 0.05], b: [-0.01, 0.05, 0.05], radius: 0.085}    # waist
+  - link: torso    # torso: belly, chest, shoulder girdle, backpack
+    coarse: {type: capsule, a: [-0.04, 0, 0.09], b: [-0.04, 0, 0.22], radius: 0.2}
+    fine:
+      - {type: capsule, a: [0, -0.045, 0.04], b: [0, 0.045, 0.04], radius: 0.085}    # belly
+      - {type: capsule, a: [0.01, -0.07, 0.19], b: [0.01, 0.07, 0.19], radius: 0.1}    # chest
+      - {type: capsule, a: [0, -0.09, 0.275], b: [0, 0.09, 0.275], radius: 0.06}    # shoulder girdle
+      - {type: capsule, a: [-0.13, -0.06, 0.22], b: [-0.13, 0.06, 0.22], radius: 0.09}    # backpack, upper
+      - {type: sphere, center: [-0.12, 0, 0.09], radius: 0.08}    # backpack, lower
+  - link: head    # head: helmet sphere
+    coarse: {type: sphere, center: [0.01, 0, 0.13], radius: 0.12}
+    fine:
+      - {type: sphere, center: [0.01, 0, 0.13], radius: 0.12}
+  - link: l_upper_arm    # upper arm: shoulder and elbow parts
+    coarse: {type: capsule, a: [0, 0, 0], b: [0, 0, -0.21], radius: 0.055}
+    fine:
+      - {type: capsule, a: [0, 0, 0], b: [0, 0, -0.1], radius: 0.055}    # shoulder part
+      - {type: capsule, a: [0, 0, -0.1], b: [0, 0, -0.21], radius: 0.05}    # elbow part
+  - link: l_forearm    # forearm: elbow and wrist parts
+    coarse: {type: capsule, a: [0, 0, 0], b: [0, 0, -0.19], radius: 0.045}
+    fine:
+      - {type: capsule, a: [0, 0, 0], b: [0, 0, -0.08], radius: 0.045}    # elbow part
+      - {type: capsule, a: [0, 0, -0.08], b: [0, 0, -0.19], radius: 0.04}    # wrist part
+  - link: l_hand    # hand: one short capsule from the wrist to the finger tips
+    coarse: {type: capsule, a: [0, 0, -0.035], b: [0, 0, -0.085], radius: 0.04}
+    fine:
+      - {type: capsule, a: [0, 0, -0.035], b: [0, 0, -0.085], radius: 0.04}
+  - link: r_upper_arm    # upper arm: shoulder and elbow parts
+    coarse: {type: capsule, a: [0, 0, 0], b: [0, 0, -0.21], radius: 0.055}
+    fine:
+      - {type: capsule, a: [0, 0, 0], b: [0, 0, -0.1], radius: 0.055}    # shoulder part
+      - {type: capsule, a: [0, 0, -0.1], b: [0, 0, -0.21], radius: 0.05}    # elbow part
+  - link: r_forearm    # forearm: elbow and wrist parts
+    coarse: {type: capsule, a: [0, 0, 0], b: [0, 0, -0.19], radius: 0.045}
+    fine:
+      - {type: capsule, a: [0, 0, 0], b: [0, 0, -0.08], radius: 0.045}    # elbow part
+      - {type: capsule, a: [0, 0, -0.08], b: [0, 0, -0.19], radius: 0.04}    # wrist part
+  - link: r_hand    # hand: one short capsule from the wrist to the finger tips
+    coarse: {type: capsule, a: [0, 0, -0.035], b: [0, 0, -0.085], radius: 0.04}
+    fine:
+      - {type: capsule, a: [0, 0, -0.035], b: [0, 0, -0.085], radius: 0.04}
+  - link: l_thigh    # thigh: upper and lower parts
+    coarse: {type: capsule, a: [0, 0, -0.02], b: [0, 0, -0.24], radius: 0.07}
+    fine:
+      - {type: capsule, a: [0, 0, -0.02], b: [0, 0, -0.12], radius: 0.07}    # upper part
+      - {type: capsule, a: [0, 0, -0.12], b: [0, 0, -0.24], radius: 0.06}    # lower part
+  - link: l_shin    # shin
+    coarse: {type: capsule, a: [0, 0, -0.03], b: [0, 0, -0.22], radius: 0.055}
+    fine:
+      - {type: capsule, a: [0, 0, -0.03], b: [0, 0, -0.22], radius: 0.055}
+  - link: l_foot    # foot: its underside touches the sole plane
+    coarse: {type: capsule, a: [-0.05, 0, -0.04], b: [0.11, 0, -0.04], radius: 0.04}
+    fine:
+      - {type: capsule, a: [-0.05, 0, -0.04], b: [0.11, 0, -0.04], radius: 0.04}
+  - link: r_thigh    # thigh: upper and lower parts
+    coarse: {type: capsule, a: [0, 0, -0.02], b: [0, 0, -0.24], radius: 0.07}
+    fine:
+      - {type: capsule, a: [0, 0, -0.02], b: [0, 0, -0.12], radius: 0.07}    # upper part
+      - {type: capsule, a: [0, 0, -0.12], b: [0, 0, -0.24], radius: 0.06}    # lower part
+  - link: r_shin    # shin
+    coarse: {type: capsule, a: [0, 0, -0.03], b: [0, 0, -0.22], radius: 0.055}
+    fine:
+      - {type: capsule, a: [0, 0, -0.03], b: [0, 0, -0.22], radius: 0.055}
+  - link: r_foot    # foot: its underside touches the sole plane
+    coarse: {type: capsule, a: [-0.05, 0, -0.04], b: [0.11, 0, -0.04], radius: 0.04}
+    fine:
+      - {type: capsule, a: [-0.05, 0, -0.04], b: [0.11, 0, -0.04], radius: 0.04}
+
+# Pairs never checked, besides the adjacent segments (tree path through no other segment:
+# torso-head, torso-upper arms, upper arm-forearm, forearm-hand, pelvis-torso, pelvis-thighs,
+# thigh-shin, shin-foot), which are excluded automatically.
+exclusions:
+  # Rigid relative to each other (torso, pelvis and legs hang on fixed joints): the distance is
+  # constant, so no motion could change it (thigh-thigh, torso-thigh are closer than the yellow
+  # zone by construction).
+  - [base_link, l_shin]
+  - [base_link, l_foot]
+  - [base_link, r_shin]
+  - [base_link, r_foot]
+  - [torso, l_thigh]
+  - [torso, l_shin]
+  - [torso, l_foot]
+  - [torso, r_thigh]
+  - [torso, r_shin]
+  - [torso, r_foot]
+  - [l_thigh, l_foot]
+  - [l_thigh, r_thigh]
+  - [l_thigh, r_shin]
+  - [l_thigh, r_foot]
+  - [l_shin, r_thigh]
+  - [l_shin, r_shin]
+  - [l_shin, r_foot]
+  - [l_foot, r_thigh]
+  - [l_foot, r_shin]
+  - [l_foot, r_foot]
+  - [r_thigh, r_foot]
+  # Cannot meet: the smallest coarse distance over the whole joint range (6000 random
+  # arm/head configurations, each of the 8 closest refined by bounded local minimisation) is
+  # more than 0.15 m, i.e. these pairs never reach the warning zone. The body and walking DOFs
+  # move every segment rigidly and do not change any distance.
+  - [base_link, head]
+  - [head, l_thigh]
+  - [head, r_thigh]
+  - [head, l_shin]
+  - [head, r_shin]
+  - [head, l_foot]
+  - [head, r_foot]
+  - [l_upper_arm, r_thigh]
+  - [r_upper_arm, l_thigh]
+  - [l_upper_arm, l_shin]
+  - [l_upper_arm, r_shin]
+  - [r_upper_arm, l_shin]
+  - [r_upper_arm, r_shin]
+  - [l_upper_arm, l_foot]
+  - [l_upper_arm, r_foot]
+  - [r_upper_arm, l_foot]
+  - [r_upper_arm, r_foot]
+  - [l_forearm, l_shin]
+  - [l_forearm, r_shin]
+  - [r_forearm, l_shin]
+  - [r_forearm, r_shin]
+  - [l_forearm, l_foot]
+  - [l_forearm, r_foot]
+  - [r_forearm, l_foot]
+  - [r_forearm, r_foot]
+  - [l_hand, l_foot]
+  - [l_hand, r_foot]
+  - [r_hand, l_foot]
+  - [r_hand, r_foot]
+
+# Position tasks: the wrist joint centres (REP 120 frames).
+effectors:
+  - {name: left_arm, frame: l_wrist}
+  - {name: right_arm, frame: r_wrist}
+
+# Rest posture: the default joint center (paper eq. 4, Fig. 5a): arms slightly abducted,
+# elbows bent forward, hands in front of and beside the hips; away from every joint limit and
+# with every checked pair outside the yellow zone (closest: forearm-torso, 0.084 m).
+rest_posture:
+  walk_x: 0.0
+  walk_y: 0.0
+  walk_yaw: 0.0
+  body_x: 0.0
+  body_y: 0.0
+  body_z: 0.0
+  body_roll: 0.0
+  body_pitch: 0.0
+  body_yaw: 0.0
+  head_yaw: 0.0
+  head_pitch: 0.0
+  l_shoulder_pitch: -0.2
+  l_shoulder_roll: 0.3
+  l_shoulder_yaw: -0.4
+  l_elbow: -0.9
+  l_wrist_yaw: 0.0
+  r_shoulder_pitch: -0.2
+  r_shoulder_roll: -0.3
+  r_shoulder_yaw: 0.4
+  r_elbow: -0.9
+  r_wrist_yaw: 0.0
+
+# Collision avoidance (paper Section III.B-C; include/self_collision_avoidance/collision_avoidance.h,
+# owned by the avoidance). Run-time adjustable through dynamic_reconfigure
+# (config/CollisionAvoidance.cfg); a private parameter of the nodelet with the same name
+# overrides the value here.
+collision_avoidance:
+  # false: no virtual force, no task interval and NO red-zone stop (the "avoidance off" runs of
+  # the comparison experiments only); zone entries are still reported on avoidance_state.
+  enabled: true
+  # smallest: only the smallest closest point vector p pushes (the paper); all: the forces of
+  # every pair inside the yellow zone add up.
+  pairs: smallest
+  # k of eq. 6 (N/m): f = k dx, dx = (d_yz - d) n of eq. 5.
+  spring_constant: 100.0
+  # C of eqs. 8-9, diagonal (N m/rad; N/m for the prismatic DOFs): dq = C^-1 J_p^T f. A joint
+  # listed under `locked` has C^-1 = 0: the joint center never moves it (walking is a decision
+  # of the motion control, paper Section IV).
+  compliance:
+    default: 2.5
+    joints: {}
+    locked: [walk_x, walk_y, walk_yaw]
+  # Multiplies every C (run-time tuning of the joint-center shift: larger is stiffer).
+  compliance_scale: 1.0
+  # alpha of eq. 10 (convergence step width). Eq. 10 maps the gradient of the motion control's
+  # H (motion_control.joint_center_weights) through the motion control's J#
+  # (motion_control.ik_weights, motion_control.damping).
+  step_width: 0.25
+  # Cap on each axis of the displacement x_disp (m).
+  max_displacement: 0.15
+  # Low-pass time constants (s; 0: none) of the joint center and of the task interval
+  # (displacement and box), so that nothing jumps when the pushing pair switches (Fig. 6, t3).
+  joint_center_time_constant: 0.05
+  interval_time_constant: 0.02
+  # After a reset inside the red zone the stop latches again only if the distance falls this far
+  # (m) below its value at the reset; the recovery pushes out meanwhile.
+  recovery_tolerance: 0.002
+
+# Whole-body motion control (paper Section III.A eqs. 1-4, Section IV), read by
+# parseMotionControlConfig (include/self_collision_avoidance/motion_control.h, which documents
+# the control law). Units: m, rad, s.
+motion_control:
+  control_rate: 1000.0         # Hz, control cycle of the MotionControlNodelet (dt = 1/rate)
+  joint_state_timeout: 0.1     # s, joint states older than this: hold the last command
+  tf_timeout: 0.05             # s, how long a target waits for its tf transform
+  marker_rate: 10.0            # Hz, target markers (yellow spheres, namespace targets)
+  trajectory:                  # Section IV: low pass of target - actual position
+    time_constant: 0.25        # s, tau of the trajectory low pass
+    max_effector_speed: 0.5    # m/s, bound on the trajectory and on the task velocity
+    tracking_gain: 20.0        # 1/s, feedback of (trajectory - actual position)
+  damping: 0.05                # lambda of J# = W^-1 J^T (J W^-1 J^T + lambda^2 I)^-1
+  ik_weights:                  # W of J# per DOF: a larger weight moves that DOF less
+    default: 1.0
+    body_x: 10.0               # the upper body shifts relative to the feet only a little
+    body_y: 10.0
+    body_z: 10.0
+    body_roll: 4.0
+    body_pitch: 4.0
+    body_yaw: 4.0
+    walk_x: 4.0                # walking DOFs: in the IK only while walking
+    walk_y: 4.0
+    walk_yaw: 20.0             # turn rather than step sideways only when little else helps
+  nullspace_gain: 4.0          # 1/s, xi = -nullspace_gain W_c (q - q~) (eqs. 3, 4)
+  joint_center_weights:        # W_c of eq. 4 per DOF (walking DOFs have no joint center)
+    default: 1.0
+    walk_x: 0.0
+    walk_y: 0.0
+    walk_yaw: 0.0
+  walking:                     # Section IV: walk when the target cannot be reached
+    enabled: true
+    dofs: {x: walk_x, y: walk_y, yaw: walk_yaw}
+    threshold: 0.05            # m, walk deviation that starts walking (paper: 50 mm)
+    delay: 0.5                 # s, the deviation must stay above the threshold this long
+    gain: 1.0                  # 1/s, base velocity per metre of horizontal deviation
+    max_speed: 0.3             # m/s, per walking x/y DOF
+    max_yaw_rate: 0.3          # rad/s
+    stop_speed: 0.005          # m/s, walking stops below the threshold once the base is slower
+    stop_yaw_rate: 0.02        # rad/s, and turns slower than this
+
+# Kinematic simulator (KinematicSimNodelet, include/self_collision_avoidance/kinematic_sim.h).
+simulation:
+  rate: 1000.0                 # Hz, integration step and joint_states rate
+  command_timeout: 0.1         # s, joint_command older than this: the joints hold

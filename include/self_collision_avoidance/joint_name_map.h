@@ -1,0 +1,43 @@
+// Fills the joint vector q of a KinematicModel from name/position arrays (the layout of
+// sensor_msgs/JointState) given in any order, possibly naming more joints than the model has.
+//
+// ROS-free. The mapping from array positions to DOFs is cached while the name order repeats, so
+// that a steady stream of messages with the same layout costs a few string comparisons and no
+// allocation.
+#pragma once
+
+#include <self_collision_avoidance/kinematics.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace self_collision_avoidance
+{
+class JointNameMap
+{
+public:
+  explicit JointNameMap(const KinematicModel& model);
+
+  // Fills q (resized to dofCount() if needed) from names[i] -> positions[i]. Returns false and
+  // leaves q unchanged, with `error` naming the problem, when a DOF of the model is missing, a
+  // name repeats, names and positions differ in length, or a position of a model DOF is not
+  // finite. Entries for joints the model does not have are ignored.
+  bool read(const std::vector<std::string>& names, const std::vector<double>& positions,
+            Eigen::VectorXd& q, std::string& error);
+
+  int dofCount() const { return static_cast<int>(dof_names_.size()); }
+
+private:
+  bool rebuild(const std::vector<std::string>& names, std::string& error);
+
+  std::vector<std::string> dof_names_;
+  std::unordered_map<std::string, int> dof_of_name_;
+  std::vector<std::string> cached_names_;  // the name order the mapping below was built for
+  std::vector<int> source_of_dof_;         // index into names/positions for each DOF
+  bool cache_valid_ = false;
+};
+
+}  // namespace self_collision_avoidance

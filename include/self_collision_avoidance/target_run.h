@@ -1,0 +1,113 @@
+// One target of an experiment (paper Section V: "over 100 randomly generated arm targets"):
+// samples of the robot's motion while it goes for one effector target, and the class of the
+// outcome once the motion has settled or the time limit has passed.
+//
+// Classes (issue 7):
+//   reached      the effector settled within reach_tolerance of the target, without walking
+//   walked       the same, after the walking DOFs moved the robot
+//   interval     settled away from the target with the avoidance active and a non-zero task
+//                interval (the target lies inside the yellow zone, paper Fig. 5b)
+//   out_of_reach settled away from the target with the avoidance inactive (joint limits, or a
+//                robot without walking DOFs)
+//   failed       anything else: no settling within the time limit, an emergency stop, a
+//                non-finite value
+#pragma once
+
+#include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/zones.h>
+
+#include <Eigen/Geometry>
+#include <yaml-cpp/yaml.h>
+
+#include <deque>
+#include <random>
+#include <vector>
+#include <limits>
+#include <string>
+
+namespace self_collision_avoidance
+{
+enum class TargetOutcome
+{
+  Reached,
+  Walked,
+  Interval,
+  OutOfReach,
+  Failed
+};
+
+const char* targetOutcomeName(TargetOutcome outcome);
+
+struct TargetRunConfig
+{
+  double reach_tolerance;  // m: "reached" below this error (issue 7: 1 mm)
+  double settle_speed;     // m/s: settled when the effector moved slower than this ...
+  double settle_window;    // s: ... over this long, and the base stopped walking
+  double walk_distance;    // m: the base moved more than this: the robot walked
+  double time_limit;       // s: no settling by then: failed
+};
+
+// What the robot did at one instant of a run.
+struct TargetRunSample
+{
+  double time;                  // s, any origin, increasing
+  Eigen::Vector3d effector;     // effector position, root frame (m)
+  Eigen::Vector3d base;         // planar base position and yaw (walking DOFs: m, m, rad)
+  double min_distance;          // m, from the self distance
+  Zone zone;                    // of min_distance
+  bool emergency_stop;
+  bool avoidance_active;        // a virtual force acted this cycle (yellow zone)
+  bool interval_active;         // the effector's task interval is non-zero
+};
+
+class TargetRun
+{
+public:
+  TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target);
+
+  void add(const TargetRunSample& sample);
+  // True once the outcome is known: settled, failed, or past the time limit.
+  bool finished() const { return finished_; }
+  TargetOutcome outcome() const { return outcome_; }
+  const std::string& reason() const { return reason_; }  // for failed: why
+
+  double error() const { return error_; }               // m, final distance to the target
+  double minDistance() const { return min_distance_; }  // m, over the run
+  bool redZoneEntered() const { return red_zone_entered_; }
+  double settleTime() const { return settle_time_; }    // s from the first sample (NaN if not settled)
+  double walkedDistance() const { return walked_distance_; }  // m, planar, start to end
+
+private:
+  void finish(TargetOutcome outcome, const std::string& reason);
+
+  TargetRunConfig config_;
+  Eigen::Vector3d target_;
+  std::deque<TargetRunSample> window_;  // the samples of the last settle_window
+  bool started_ = false;
+  double start_time_ = 0.0;
+  Eigen::Vector3d start_base_ = Eigen::Vector3d::Zero();
+  bool finished_ = false;
+  TargetOutcome outcome_ = TargetOutcome::Failed;
+  std::string reason_;
+  double error_ = std::numeric_limits<double>::quiet_NaN();
+  double min_distance_ = std::numeric_limits<double>::infinity();
+  bool red_zone_entered_ = false;
+  double settle_time_ = std::numeric_limits<double>::quiet_NaN();
+  double walked_distance_ = 0.0;
+};
+
+// YAML (config/experiment.yaml, section `target_run`): reach_tolerance, settle_speed,
+// settle_window, walk_distance, time_limit; errors name the entry.
+TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& path);
+
+// The box random targets are drawn from, for one effector, in the frame of the robot's base
+// (the link the walking DOFs carry; the root when there are none): the bounding box of the
+// effector's positions over `samples` random configurations, uniform within the limits, of the
+// DOFs that move it except `fixed_dofs` (those, and every other DOF, stay at `rest`), grown by
+// `margin` on every side, so that it covers the arm's workspace, the body inside it and space
+// beyond reach.
+Eigen::AlignedBox3d effectorWorkspaceBox(const KinematicModel& model, int effector_link, const Eigen::VectorXd& rest,
+                                         const std::vector<int>& fixed_dofs, int samples, double margin,
+                                         std::mt19937& rng);
+
+}  // namespace self_collision_avoidance

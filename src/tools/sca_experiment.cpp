@@ -1,0 +1,490 @@
+// Drives effector targets through the running pipeline and classifies what the robot did with
+// each (paper Section V; issue 7): the engine of scripts/random_targets and scripts/demo.
+//
+//   sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT]
+//
+// --cases: a YAML list of scripted cases (config/demo_cases.yaml) run first; --n: that many
+// random targets after them, one at a time for a random arm, drawn from the arm's workspace box
+// (target_run.h: effectorWorkspaceBox) which includes the body and space beyond reach. Targets
+// are given in the robot's base frame and published in the root frame on <effector>/target;
+// between targets the target is dropped (<effector>/clear_target) and the arm returns to rest.
+// Parameters: config/experiment.yaml (loaded as ~experiment by the launch files). Ends with the
+// line "targets: N reached: A walked: B interval: C out_of_reach: O failed: F
+// red_zone_entries: R min_distance_mm: D". Exit status 0 when every scripted case behaved as it
+// expects and no random target failed.
+#include <self_collision_avoidance/AvoidanceState.h>
+#include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/motion_control.h>
+#include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/target_run.h>
+
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Empty.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace sca = self_collision_avoidance;
+
+namespace
+{
+struct Case
+{
+  std::string name;
+  std::string description;
+  int effector = 0;                        // index into RobotConfig::effectors
+  std::optional<Eigen::Vector3d> via;      // base frame: reached first, not scored
+  Eigen::Vector3d target;                  // base frame
+  std::vector<sca::TargetOutcome> expect;  // empty: anything but failed
+};
+
+struct Result
+{
+  Case c;
+  sca::TargetOutcome outcome;
+  std::string reason;
+  double error, min_distance, settle_time, walked;
+  bool red_zone;
+  bool as_expected;
+};
+
+sca::TargetOutcome outcomeFromName(const std::string& name, const std::string& path)
+{
+  for (auto o : {sca::TargetOutcome::Reached, sca::TargetOutcome::Walked, sca::TargetOutcome::Interval,
+                 sca::TargetOutcome::OutOfReach, sca::TargetOutcome::Failed})
+    if (name == sca::targetOutcomeName(o))
+      return o;
+  throw sca::ConfigError(path + ": unknown outcome '" + name + "'");
+}
+
+class Experiment
+{
+public:
+  Experiment(ros::NodeHandle& nh, const sca::LoadedRobot& robot, const YAML::Node& experiment)
+    : robot_(robot), model_(*robot.model), names_(model_), state_(model_.makeState())
+  {
+    run_config_ = sca::parseTargetRunConfig(sca::requireNode(experiment, "target_run", "experiment"),
+                                            "experiment.target_run");
+    const YAML::Node sampling = sca::requireNode(experiment, "sampling", "experiment");
+    workspace_samples_ = static_cast<int>(sca::requirePositive(sampling, "workspace_samples", "experiment.sampling"));
+    workspace_margin_ = sca::requireNonNegative(sampling, "workspace_margin", "experiment.sampling");
+    interval_epsilon_ = sca::requirePositive(experiment, "interval_epsilon", "experiment");
+    rest_time_limit_ = sca::requirePositive(experiment, "rest_time_limit", "experiment");
+
+    const sca::MotionControlConfig control =
+        sca::parseMotionControlConfig(robot.yaml["motion_control"], model_, "motion_control");
+    for (int d : {control.walking.x_dof, control.walking.y_dof, control.walking.yaw_dof})
+      if (d >= 0)
+        walking_dofs_.push_back(d);
+    // The base: the link the walking DOFs carry, i.e. the deepest child of their joints (the
+    // root without walking DOFs).
+    base_link_ = model_.rootLink();
+    for (const sca::Joint& j : model_.joints())
+      if (std::find(walking_dofs_.begin(), walking_dofs_.end(), j.dof) != walking_dofs_.end() &&
+          isAncestor(base_link_, j.child_link))
+        base_link_ = j.child_link;
+    model_.forwardKinematics(robot.config.rest_posture, state_);
+    base_at_rest_ = state_.link_poses[base_link_];
+
+    for (const sca::Effector& e : robot.config.effectors)
+    {
+      target_pubs_.push_back(nh.advertise<geometry_msgs::PointStamped>(e.name + "/" + sca::names::kTargetSuffix, 1, true));
+      clear_pubs_.push_back(nh.advertise<std_msgs::Empty>(e.name + "/" + sca::names::kClearTargetSuffix, 1));
+    }
+    joint_sub_ = nh.subscribe<sensor_msgs::JointState>(
+        sca::names::kJointStates, 10,
+        boost::function<void(const sensor_msgs::JointStateConstPtr&)>(
+            [this](const sensor_msgs::JointStateConstPtr& m) { onJointState(*m); }),
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    state_sub_ = nh.subscribe<sca::AvoidanceState>(
+        sca::names::kAvoidanceState, 10,
+        boost::function<void(const sca::AvoidanceStateConstPtr&)>([this](const sca::AvoidanceStateConstPtr& m) {
+          avoidance_ = m;
+        }));
+    interval_sub_ = nh.subscribe<sca::TaskIntervals>(
+        sca::names::kTaskIntervals, 10,
+        boost::function<void(const sca::TaskIntervalsConstPtr&)>([this](const sca::TaskIntervalsConstPtr& m) {
+          intervals_ = m;
+        }));
+    stop_sub_ = nh.subscribe<std_msgs::Bool>(
+        sca::names::kEmergencyStop, 1,
+        boost::function<void(const std_msgs::BoolConstPtr&)>([this](const std_msgs::BoolConstPtr& m) {
+          emergency_stop_ = m->data;
+        }));
+  }
+
+  std::vector<Case> loadCases(const std::string& file) const
+  {
+    const YAML::Node root = sca::loadYamlFile(file);
+    const YAML::Node list = sca::requireNode(root, "cases", file);
+    std::vector<Case> cases;
+    for (std::size_t i = 0; i < list.size(); ++i)
+    {
+      const std::string path = file + ": cases[" + std::to_string(i) + "]";
+      Case c;
+      c.name = sca::requireString(list[i], "name", path);
+      c.description = list[i]["description"] ? list[i]["description"].as<std::string>() : "";
+      c.effector = effectorIndex(sca::requireString(list[i], "effector", path), path);
+      if (list[i]["via"])
+        c.via = sca::requireVector3(list[i], "via", path);
+      c.target = sca::requireVector3(list[i], "target", path);
+      if (list[i]["expect"])
+        for (std::size_t k = 0; k < list[i]["expect"].size(); ++k)
+          c.expect.push_back(outcomeFromName(list[i]["expect"][k].as<std::string>(), path + ".expect"));
+      cases.push_back(c);
+    }
+    return cases;
+  }
+
+  std::vector<Case> randomCases(int n, unsigned seed) const
+  {
+    std::mt19937 rng(seed);
+    std::vector<int> fixed = walking_dofs_;
+    // The body DOFs (everything that moves the base link's children but not an arm alone) stay at
+    // rest too: the box is the arm's reach from the resting body.
+    for (int d = 0; d < model_.dofCount(); ++d)
+      if (model_.dofMovesLink(d, robot_.config.effectors[0].link_index) &&
+          robot_.config.effectors.size() > 1 && model_.dofMovesLink(d, robot_.config.effectors[1].link_index))
+        fixed.push_back(d);
+    std::vector<Eigen::AlignedBox3d> boxes;
+    for (const sca::Effector& e : robot_.config.effectors)
+    {
+      boxes.push_back(sca::effectorWorkspaceBox(model_, e.link_index, robot_.config.rest_posture, fixed,
+                                                workspace_samples_, workspace_margin_, rng));
+      const Eigen::AlignedBox3d& b = boxes.back();
+      std::printf("[experiment] %s targets from the box [%.2f %.2f] x [%.2f %.2f] x [%.2f %.2f] m (base frame)\n",
+                  e.name.c_str(), b.min().x(), b.max().x(), b.min().y(), b.max().y(), b.min().z(), b.max().z());
+    }
+    std::uniform_int_distribution<int> which(0, static_cast<int>(boxes.size()) - 1);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<Case> cases;
+    for (int i = 0; i < n; ++i)
+    {
+      Case c;
+      c.effector = which(rng);
+      const Eigen::AlignedBox3d& b = boxes[c.effector];
+      for (int k = 0; k < 3; ++k)
+        c.target[k] = b.min()[k] + unit(rng) * (b.max()[k] - b.min()[k]);
+      c.name = "random_" + std::to_string(i + 1);
+      cases.push_back(c);
+    }
+    return cases;
+  }
+
+  // Waits for the pipeline: joint states, the avoidance state and a subscriber on every target.
+  bool waitForPipeline(double timeout)
+  {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::ok() && ros::WallTime::now() < end)
+    {
+      bool subscribed = true;
+      for (auto& p : target_pubs_)
+        subscribed = subscribed && p.getNumSubscribers() > 0;
+      if (have_state_ && avoidance_ && subscribed)
+        return true;
+      ros::WallDuration(0.01).sleep();
+    }
+    return false;
+  }
+
+  Result runCase(const Case& c, int index, int count)
+  {
+    if (c.via && !goTo(c.effector, *c.via, nullptr))
+      std::printf("[experiment] %s: the via point was not reached; scoring from where the arm is\n", c.name.c_str());
+    sca::TargetRun run(run_config_, Eigen::Vector3d::Zero());
+    goTo(c.effector, c.target, &run);
+    Result r{c, run.outcome(), run.reason(), run.error(), run.minDistance(), run.settleTime(), run.walkedDistance(),
+             run.redZoneEntered(), false};
+    r.as_expected = c.expect.empty() ? r.outcome != sca::TargetOutcome::Failed
+                                     : std::find(c.expect.begin(), c.expect.end(), r.outcome) != c.expect.end();
+    std::printf("[%3d/%d] %-22s %-9s target (%6.3f %6.3f %6.3f) %-12s error %7.1f mm  min distance %6.1f mm  "
+                "settled %5.2f s%s%s%s\n",
+                index, count, c.name.c_str(), robot_.config.effectors[c.effector].name.c_str(), c.target.x(),
+                c.target.y(), c.target.z(), sca::targetOutcomeName(r.outcome), 1000.0 * r.error,
+                1000.0 * r.min_distance, r.settle_time, r.walked > run_config_.walk_distance ? "  walked" : "",
+                r.red_zone ? "  RED ZONE" : "", r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
+    std::fflush(stdout);
+    // Back to rest for the next target (not scored).
+    clear_pubs_[c.effector].publish(std_msgs::Empty());
+    settle(c.effector, rest_time_limit_);
+    return r;
+  }
+
+private:
+  int effectorIndex(const std::string& name, const std::string& path) const
+  {
+    for (std::size_t i = 0; i < robot_.config.effectors.size(); ++i)
+      if (robot_.config.effectors[i].name == name)
+        return static_cast<int>(i);
+    throw sca::ConfigError(path + ".effector: unknown effector '" + name + "'");
+  }
+
+  bool isAncestor(int ancestor, int link) const
+  {
+    for (int l = link; l >= 0; l = model_.parentLink(l))
+      if (l == ancestor)
+        return true;
+    return false;
+  }
+
+  // The root-frame point of a base-frame target, with the base where it is now.
+  Eigen::Vector3d toRoot(const Eigen::Vector3d& base_target) const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_base_pose_ * (base_at_rest_.inverse() * base_target);
+  }
+
+  // Publishes the target and feeds `run` (or a run of its own) until it finishes.
+  bool goTo(int effector, const Eigen::Vector3d& base_target, sca::TargetRun* scored)
+  {
+    const Eigen::Vector3d target = toRoot(base_target);
+    sca::TargetRun own(run_config_, target);
+    sca::TargetRun& run = scored ? *scored : own;
+    if (scored)
+      *scored = sca::TargetRun(run_config_, target);
+    geometry_msgs::PointStamped msg;
+    msg.header.stamp = ros::Time::now();
+    msg.header.frame_id = model_.linkName(model_.rootLink());
+    msg.point.x = target.x();
+    msg.point.y = target.y();
+    msg.point.z = target.z();
+    target_pubs_[effector].publish(msg);
+    waitFor(run, effector);
+    return run.outcome() == sca::TargetOutcome::Reached || run.outcome() == sca::TargetOutcome::Walked;
+  }
+
+  // Waits until the effector has settled wherever it goes (the rest posture after a drop).
+  void settle(int effector, double time_limit)
+  {
+    sca::TargetRunConfig config = run_config_;
+    config.time_limit = time_limit;
+    sca::TargetRun run(config, Eigen::Vector3d::Zero());
+    waitFor(run, effector);
+  }
+
+  // Feeds `run` from the joint-state callback until it finishes.
+  void waitFor(sca::TargetRun& run, int effector)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active_ = &run;
+      active_effector_ = effector;
+    }
+    for (bool done = false; ros::ok() && !done;)
+    {
+      ros::WallDuration(0.001).sleep();
+      std::lock_guard<std::mutex> lock(mutex_);
+      done = run.finished();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    active_ = nullptr;
+  }
+
+  void onJointState(const sensor_msgs::JointState& msg)
+  {
+    std::string error;
+    if (!names_.read(msg.name, msg.position, q_, error))
+    {
+      ROS_ERROR_THROTTLE(1.0, "sca_experiment: joint_states refused: %s", error.c_str());
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    model_.forwardKinematics(q_, state_);
+    last_base_pose_ = state_.link_poses[base_link_];
+    have_state_ = true;
+    sca::TargetRun* run = active_;
+    if (!run)
+      return;
+    sca::TargetRunSample s;
+    s.time = msg.header.stamp.toSec();
+    s.effector = state_.link_poses[robot_.config.effectors[active_effector_].link_index].translation();
+    s.base.setZero();
+    for (std::size_t k = 0; k < walking_dofs_.size() && k < 3; ++k)
+      s.base[k] = q_[walking_dofs_[k]];
+    const sca::AvoidanceStateConstPtr avoidance = avoidance_;
+    s.min_distance = avoidance ? avoidance->min_distance : std::numeric_limits<double>::infinity();
+    s.zone = avoidance ? static_cast<sca::Zone>(avoidance->zone) : sca::Zone::Free;
+    s.emergency_stop = emergency_stop_ || (avoidance && avoidance->emergency_stop);
+    const double force = avoidance ? std::hypot(avoidance->virtual_force.x, avoidance->virtual_force.y,
+                                                avoidance->virtual_force.z)
+                                   : 0.0;
+    s.avoidance_active = force > 0.0 || (avoidance && avoidance->delta_q_norm > 0.0);
+    s.interval_active = false;
+    const sca::TaskIntervalsConstPtr intervals = intervals_;
+    if (intervals)
+      for (const auto& i : intervals->intervals)
+        if (i.effector == robot_.config.effectors[active_effector_].name)
+          s.interval_active = std::hypot(i.upper.x - i.lower.x, i.upper.y - i.lower.y, i.upper.z - i.lower.z) >
+                              interval_epsilon_;
+    run->add(s);
+  }
+
+  const sca::LoadedRobot& robot_;
+  const sca::KinematicModel& model_;
+  sca::JointNameMap names_;
+  sca::KinematicState state_;
+  Eigen::VectorXd q_;
+  sca::TargetRunConfig run_config_{};
+  int workspace_samples_ = 0;
+  double workspace_margin_ = 0.0;
+  double interval_epsilon_ = 0.0;
+  double rest_time_limit_ = 0.0;
+  std::vector<int> walking_dofs_;
+  int base_link_ = 0;
+  Eigen::Isometry3d base_at_rest_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_base_pose_ = Eigen::Isometry3d::Identity();
+  std::vector<ros::Publisher> target_pubs_, clear_pubs_;
+  ros::Subscriber joint_sub_, state_sub_, interval_sub_, stop_sub_;
+  sca::AvoidanceStateConstPtr avoidance_;
+  sca::TaskIntervalsConstPtr intervals_;
+  bool emergency_stop_ = false;
+  bool have_state_ = false;
+  mutable std::mutex mutex_;  // active_, active_effector_, last_base_pose_: main thread vs callbacks
+  sca::TargetRun* active_ = nullptr;
+  int active_effector_ = 0;
+};
+
+void printSummary(const std::vector<Result>& results, const std::string& csv, const std::string& label)
+{
+  std::map<sca::TargetOutcome, std::vector<const Result*>> by_class;
+  int red = 0;
+  double min_distance = std::numeric_limits<double>::infinity();
+  for (const Result& r : results)
+  {
+    by_class[r.outcome].push_back(&r);
+    red += r.red_zone ? 1 : 0;
+    min_distance = std::min(min_distance, r.min_distance);
+  }
+  std::printf("\n%-13s %6s %14s %14s %16s\n", "class", "count", "settle mean s", "error max mm", "min distance mm");
+  for (auto o : {sca::TargetOutcome::Reached, sca::TargetOutcome::Walked, sca::TargetOutcome::Interval,
+                 sca::TargetOutcome::OutOfReach, sca::TargetOutcome::Failed})
+  {
+    const auto& list = by_class[o];
+    double settle = 0.0, error = 0.0, dmin = std::numeric_limits<double>::infinity();
+    int settled = 0;
+    for (const Result* r : list)
+    {
+      if (std::isfinite(r->settle_time))
+      {
+        settle += r->settle_time;
+        ++settled;
+      }
+      error = std::max(error, r->error);
+      dmin = std::min(dmin, r->min_distance);
+    }
+    if (list.empty())
+      std::printf("%-13s %6d %14s %14s %16s\n", sca::targetOutcomeName(o), 0, "-", "-", "-");
+    else
+      std::printf("%-13s %6zu %14.2f %14.1f %16.1f\n", sca::targetOutcomeName(o), list.size(),
+                  settled ? settle / settled : std::nan(""), 1000.0 * error, 1000.0 * dmin);
+  }
+  if (!csv.empty())
+  {
+    std::ofstream out(csv);
+    out << "label,name,effector_index,target_x,target_y,target_z,outcome,reason,error_m,min_distance_m,settle_time_s,"
+           "walked_m,red_zone,as_expected\n";
+    for (const Result& r : results)
+      out << label << ',' << r.c.name << ',' << r.c.effector << ',' << r.c.target.x() << ',' << r.c.target.y() << ','
+          << r.c.target.z() << ',' << sca::targetOutcomeName(r.outcome) << ",\"" << r.reason << "\"," << r.error << ','
+          << r.min_distance << ',' << r.settle_time << ',' << r.walked << ',' << (r.red_zone ? 1 : 0) << ','
+          << (r.as_expected ? 1 : 0) << '\n';
+    std::printf("[experiment] CSV: %s\n", csv.c_str());
+  }
+  std::printf("targets: %zu reached: %zu walked: %zu interval: %zu out_of_reach: %zu failed: %zu red_zone_entries: %d "
+              "min_distance_mm: %.1f\n",
+              results.size(), by_class[sca::TargetOutcome::Reached].size(), by_class[sca::TargetOutcome::Walked].size(),
+              by_class[sca::TargetOutcome::Interval].size(), by_class[sca::TargetOutcome::OutOfReach].size(),
+              by_class[sca::TargetOutcome::Failed].size(), red, 1000.0 * min_distance);
+}
+
+void usage()
+{
+  std::fprintf(stderr, "usage: sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT]\n");
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "sca_experiment");
+  std::string cases_file, csv, label = "run";
+  int n = 0;
+  unsigned seed = 1;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+      {
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--cases")
+      cases_file = value();
+    else if (a == "--n")
+      n = std::stoi(value());
+    else if (a == "--seed")
+      seed = static_cast<unsigned>(std::stoul(value()));
+    else if (a == "--csv")
+      csv = value();
+    else if (a == "--label")
+      label = value();
+    else
+    {
+      usage();
+      return 2;
+    }
+  }
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  ros::AsyncSpinner spinner(1);  // one thread: the callbacks never run concurrently
+  spinner.start();
+  try
+  {
+    const sca::LoadedRobot robot = sca::loadRobot(nh);
+    XmlRpc::XmlRpcValue experiment_param;
+    if (!pnh.getParam("experiment", experiment_param))
+      throw std::runtime_error("parameter '" + pnh.resolveName("experiment") +
+                               "' (config/experiment.yaml) is not set");
+    Experiment experiment(nh, robot, sca::toYaml(experiment_param));
+    std::vector<Case> cases;
+    if (!cases_file.empty())
+      cases = experiment.loadCases(cases_file);
+    for (const Case& c : experiment.randomCases(n, seed))
+      cases.push_back(c);
+    if (!experiment.waitForPipeline(60.0))
+      throw std::runtime_error("the pipeline did not come up (joint_states, avoidance_state, target subscribers)");
+    std::vector<Result> results;
+    bool ok = true;
+    for (std::size_t i = 0; i < cases.size() && ros::ok(); ++i)
+    {
+      if (!cases[i].description.empty())
+        std::printf("[experiment] %s: %s\n", cases[i].name.c_str(), cases[i].description.c_str());
+      results.push_back(experiment.runCase(cases[i], static_cast<int>(i + 1), static_cast<int>(cases.size())));
+      ok = ok && results.back().as_expected;
+    }
+    printSummary(results, csv, label);
+    return ok && results.size() == cases.size() ? 0 : 1;
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "sca_experiment: %s\n", e.what());
+    return 1;
+  }
+}

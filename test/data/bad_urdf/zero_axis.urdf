@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<!-- A movable joint with a zero axis has no direction. -->
+<robot name="zero_axis">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="pointless_joint" type="revolute">
+    <parent link="a"/><child link="b"/>
+    <axis xyz="0 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>
