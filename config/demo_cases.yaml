@@ -1,0 +1,20 @@
+# The scripted cases of the demo (scripts/demo), after the paper. Targets and via points are
+# effector (wrist) positions in the robot's base frame (`feet`: x forward, y left, z up; m).
+# expect: the outcome classes that count as the case behaving (see target_run.h).
+cases:
+  - name: fig6_crossing
+    description: "paper Fig. 6: start and target outside the yellow zone, the straight path through it"
+    effector: left_arm
+    via: [0.30, 0.30, 0.78]
+    target: [0.30, -0.02, 0.78]
+    expect: [reached]
+  - name: fig5b_inside_yellow
+    description: "paper Fig. 5(b): a hand target inside the yellow zone next to the thigh"
+    effector: left_arm
+    target: [0.14, 0.12, 0.64]
+    expect: [interval]
+  - name: fig7_walk
+    description: "paper Fig. 7: a target beyond the arm's reach in front of the robot"
+    effector: right_arm
+    target: [0.75, -0.20, 0.85]
+    expect: [walked]

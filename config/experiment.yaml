@@ -1,0 +1,13 @@
+# The random-target experiment (paper Section V) and the demo cases: how a target run is judged.
+# Loaded as ~experiment of sca_experiment by scripts/random_targets and scripts/demo.
+target_run:
+  reach_tolerance: 0.001   # m: "reached" when the final effector error is below this (issue 7: 1 mm)
+  settle_speed: 1.0e-4     # m/s: settled when effector and base move slower than this ...
+  settle_window: 0.3       # s: ... over this long
+  walk_distance: 0.02      # m: the base moved more than this: the robot walked
+  time_limit: 40.0         # s (simulated): not settled by then: failed
+rest_time_limit: 15.0      # s: after a target is dropped, how long the arm may take back to rest
+interval_epsilon: 1.0e-4   # m: a task interval wider than this (|upper - lower|) counts as non-zero
+sampling:
+  workspace_samples: 4000  # random arm configurations whose wrist positions span the box
+  workspace_margin: 0.25   # m added on every side: space beyond the arm's reach (walking)
