@@ -11,7 +11,7 @@ cases:
   - name: fig5b_inside_yellow
     description: "paper Fig. 5(b): a hand target inside the yellow zone next to the thigh"
     effector: left_arm
-    target: [0.14, 0.12, 0.64]
+    target: [0.05, 0.10, 0.64]
     expect: [interval]
   - name: fig7_walk
     description: "paper Fig. 7: a target beyond the arm's reach in front of the robot"

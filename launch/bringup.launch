@@ -12,6 +12,7 @@
   <arg name="manager" default="sca_manager" doc="nodelet manager name"/>
   <arg name="start_manager" default="true" doc="false: load into an existing manager named by manager"/>
   <arg name="standalone" default="false" doc="every nodelet in its own process (TCPROS) instead of one manager"/>
+  <arg name="avoidance" default="true" doc="false: collision avoidance disabled (comparison experiments only)"/>
 
   <include file="$(find self_collision_avoidance)/launch/include/robot.launch">
     <arg name="urdf" value="$(arg urdf)"/>
@@ -28,7 +29,9 @@
   <node pkg="nodelet" type="nodelet" name="self_distance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/SelfDistanceNodelet $(arg into)"/>
   <node pkg="nodelet" type="nodelet" name="collision_avoidance" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/CollisionAvoidanceNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/CollisionAvoidanceNodelet $(arg into)">
+    <param name="enabled" value="$(arg avoidance)"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)"/>
   <node if="$(arg sim)" pkg="nodelet" type="nodelet" name="kinematic_sim" output="screen" required="true"

@@ -1,23 +1,20 @@
 <launch>
   <!-- The pipeline for experiments (scripts/random_targets, scripts/demo, tests): bringup.launch
-       with the simulator in lockstep (simulated time on /clock, as fast as the pipeline
-       computes) by default, and the experiment's parameters for sca_experiment. -->
+       and the experiment's parameters for sca_experiment. Runs in real time at the control rate
+       (a lockstep mode of the simulator is future work, issue 7). -->
   <arg name="robot" default="humanoid"/>
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml"/>
   <arg name="avoidance" default="true" doc="false: the comparison run, collision avoidance disabled"/>
-  <arg name="lockstep" default="true" doc="false: real time at the control rate"/>
   <arg name="rviz" default="false"/>
   <arg name="record" default="false"/>
   <arg name="record_dir" default="$(env HOME)/.ros"/>
   <arg name="standalone" default="false"/>
 
-  <param name="use_sim_time" value="$(arg lockstep)"/>
   <include file="$(find self_collision_avoidance)/launch/bringup.launch">
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="avoidance" value="$(arg avoidance)"/>
-    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="record_dir" value="$(arg record_dir)"/>
