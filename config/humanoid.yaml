@@ -190,7 +190,7 @@ collision_avoidance:
   # every pair inside the yellow zone add up.
   pairs: smallest
   # k of eq. 6 (N/m): f = k dx, dx = (d_yz - d) n of eq. 5.
-  spring_constant: 100.0
+  spring_constant: 1000.0
   # C of eqs. 8-9, diagonal (N m/rad; N/m for the prismatic DOFs): dq = C^-1 J_p^T f. A joint
   # listed under `locked` has C^-1 = 0: the joint center never moves it (walking is a decision
   # of the motion control, paper Section IV).
@@ -203,9 +203,9 @@ collision_avoidance:
   # alpha of eq. 10 (convergence step width). Eq. 10 maps the gradient of the motion control's
   # H (motion_control.joint_center_weights) through the motion control's J#
   # (motion_control.ik_weights, motion_control.damping).
-  step_width: 0.25
+  step_width: 0.03
   # Cap on each axis of the displacement x_disp (m).
-  max_displacement: 0.15
+  max_displacement: 0.2
   # Low-pass time constants (s; 0: none) of the joint center and of the task interval
   # (displacement and box), so that nothing jumps when the pushing pair switches (Fig. 6, t3).
   joint_center_time_constant: 0.05
@@ -213,15 +213,22 @@ collision_avoidance:
   # After a reset inside the red zone the stop latches again only if the distance falls this far
   # (m) below its value at the reset; the recovery pushes out meanwhile.
   recovery_tolerance: 0.002
+  # Inside the yellow zone the displacement of eq. 10 is added to a target at most this far (m)
+  # from the effector: a target deep inside the body then pulls the hand in no harder than a
+  # target at this distance would, and the hand settles at a bounded penetration (see below).
+  approach_distance: 0.02
+  # Hz, the rviz markers of the avoidance (task_intervals, virtual_force); 0: none.
+  marker_rate: 10.0
 
 # Whole-body motion control (paper Section III.A eqs. 1-4, Section IV), read by
 # parseMotionControlConfig (include/self_collision_avoidance/motion_control.h, which documents
 # the control law). Units: m, rad, s.
 motion_control:
   control_rate: 1000.0         # Hz, control cycle of the MotionControlNodelet (dt = 1/rate)
-  joint_state_timeout: 0.1     # s, joint states older than this: hold the last command
+  joint_state_timeout: 0.05    # s, joint states older than this: hold the last command
   tf_timeout: 0.05             # s, how long a target waits for its tf transform
   marker_rate: 10.0            # Hz, target markers (yellow spheres, namespace targets)
+  marker_scale: 0.05           # m, diameter of a target marker
   trajectory:                  # Section IV: low pass of target - actual position
     time_constant: 0.25        # s, tau of the trajectory low pass
     max_effector_speed: 0.5    # m/s, bound on the trajectory and on the task velocity
@@ -247,7 +254,7 @@ motion_control:
   walking:                     # Section IV: walk when the target cannot be reached
     enabled: true
     dofs: {x: walk_x, y: walk_y, yaw: walk_yaw}
-    threshold: 0.05            # m, walk deviation that starts walking (paper: 50 mm)
+    threshold: 0.05            # m, horizontal deviation that starts walking (paper: 50 mm)
     delay: 0.5                 # s, the deviation must stay above the threshold this long
     gain: 1.0                  # 1/s, base velocity per metre of horizontal deviation
     max_speed: 0.3             # m/s, per walking x/y DOF
@@ -259,3 +266,11 @@ motion_control:
 simulation:
   rate: 1000.0                 # Hz, integration step and joint_states rate
   command_timeout: 0.1         # s, joint_command older than this: the joints hold
+
+# Self distance (SelfDistanceNodelet, paper Section II): presentation only; the zones above drive
+# the computation. Run-time markers on sca/markers while someone subscribes.
+self_distance:
+  marker_rate: 30.0            # Hz, at most this many MarkerArrays per second (issue: <= 30 Hz)
+  marker_alpha: 0.5            # opacity of the capsule/sphere markers (distances are opaque)
+  arrow_diameter: 0.004        # m, shaft of the closest-point arrows (namespace distances)
+  text_height: 0.025           # m, height of the distance labels in mm

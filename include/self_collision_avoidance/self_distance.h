@@ -57,17 +57,22 @@ struct SelfDistanceResult
   int fine_evaluations = 0;    // narrow-phase calls on the fine models this cycle
 };
 
-class SelfDistance
+// Not named SelfDistance: the message msg/SelfDistance.msg generates the type
+// self_collision_avoidance::SelfDistance, and a class of that name in this namespace would make
+// every translation unit that needs both (the self-distance and collision-avoidance nodelets)
+// ill-formed ("conflicting declaration").
+class SelfDistanceCalculator
 {
 public:
-  SelfDistance(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones);
-  ~SelfDistance();
-  SelfDistance(SelfDistance&&) noexcept;
-  SelfDistance& operator=(SelfDistance&&) noexcept;
+  SelfDistanceCalculator(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones);
+  ~SelfDistanceCalculator();
+  SelfDistanceCalculator(SelfDistanceCalculator&&) noexcept;
+  SelfDistanceCalculator& operator=(SelfDistanceCalculator&&) noexcept;
 
   // A result with the storage for every pair reserved, so compute() does not allocate.
   SelfDistanceResult makeResult() const;
-  // One cycle on a state from KinematicModel::forwardKinematics. No heap allocation.
+  // One cycle on a state from KinematicModel::forwardKinematics. No heap allocation. Uses
+  // internal scratch: do not call concurrently on one instance.
   void compute(const KinematicState& state, SelfDistanceResult& result) const;
   void setZones(const Zones& zones);
   const Zones& zones() const;

@@ -1,0 +1,284 @@
+// SelfDistanceNodelet: the self distance of paper Section II once per joint state. A thin adapter
+// over SelfDistanceCalculator (include/self_collision_avoidance/self_distance.h): joint states in,
+// forward kinematics and the two-layer distance computation in the core, messages out.
+//
+// Subscribes (relative names, in the launch namespace):
+//   joint_states          sensor_msgs/JointState: by name, any order; a message missing a DOF of
+//                         the model (or with a non-finite position) is refused with a throttled
+//                         error naming it
+// Publishes:
+//   self_distance         self_collision_avoidance/SelfDistance, one per joint state, stamped
+//                         with the joint state's stamp, frame = the root link
+//   sca/markers           visualization_msgs/MarkerArray, at most self_distance.marker_rate and
+//                         only while subscribed: namespaces coarse, fine, distances
+//   /diagnostics          cycle time, pairs evaluated coarse and fine, minimum distance, zone
+// Services:
+//   check_configuration   self_collision_avoidance/CheckConfiguration: the same computation on a
+//                         given joint state (the minimum distance, its pair, the zone)
+// Parameters: robot_description, sca_config (robot YAML: zones, segments, exclusions; section
+// self_distance); private ~marker_rate overrides self_distance.marker_rate.
+#include <self_collision_avoidance/CheckConfiguration.h>
+#include <self_collision_avoidance/config_util.h>
+#include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/self_distance_conversions.h>
+#include <self_collision_avoidance/ros/self_distance_markers.h>
+#include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/self_distance.h>
+
+#include <boost/function.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace self_collision_avoidance
+{
+namespace
+{
+struct NodeletParams
+{
+  double marker_rate;  // Hz
+  SelfDistanceMarkerStyle style;
+};
+
+// The self_distance section of the robot YAML, every entry validated (errors name the entry).
+NodeletParams parseParams(const YAML::Node& root, double marker_rate_override)
+{
+  const std::string path = std::string(names::kConfigParam) + ".self_distance";
+  const YAML::Node section = requireNode(root, "self_distance", names::kConfigParam);
+  NodeletParams params;
+  params.marker_rate = marker_rate_override > 0.0 ? marker_rate_override : requirePositive(section, "marker_rate", path);
+  const double alpha = requirePositive(section, "marker_alpha", path);
+  if (alpha > 1.0)
+    throw ConfigError(joinPath(path, "marker_alpha") + ": must be in (0, 1], got " + std::to_string(alpha));
+  params.style.alpha = static_cast<float>(alpha);
+  params.style.arrow_diameter = requirePositive(section, "arrow_diameter", path);
+  params.style.text_height = requirePositive(section, "text_height", path);
+  return params;
+}
+}  // namespace
+
+class SelfDistanceNodelet : public nodelet::Nodelet
+{
+private:
+  void onInit() override;
+  void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
+  bool checkConfiguration(CheckConfiguration::Request& request, CheckConfiguration::Response& response);
+  void timerCallback(const ros::TimerEvent& event);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  std::shared_ptr<const KinematicModel> model_;
+  RobotConfig config_;
+  NodeletParams params_;
+  std::string root_frame_;
+
+  ros::Publisher distance_pub_;
+  ros::Publisher marker_pub_;
+  ros::Subscriber joint_state_sub_;
+  ros::ServiceServer check_service_;
+  ros::Timer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+
+  std::mutex mutex_;  // guards everything below (the calculator has per-cycle scratch)
+  std::unique_ptr<SelfDistanceCalculator> calculator_;
+  std::unique_ptr<JointNameMap> joint_state_map_;
+  std::unique_ptr<JointNameMap> service_map_;
+  Eigen::VectorXd q_;
+  KinematicState state_;
+  SelfDistanceResult result_;  // of the latest joint state
+  KinematicState service_state_;
+  SelfDistanceResult service_result_;
+  std::unique_ptr<SelfDistanceMarkers> markers_;
+  ros::Time last_marker_time_;
+  bool have_result_ = false;
+  ros::Time result_stamp_;
+  // Diagnostics since the last report.
+  long cycles_ = 0;
+  long refused_ = 0;
+  double cycle_time_sum_ = 0.0;  // s
+  double cycle_time_max_ = 0.0;  // s
+  std::string last_refusal_;
+};
+
+void SelfDistanceNodelet::onInit()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  // --- Parameters: the robot and the self_distance section, validated. ----------------------
+  try
+  {
+    LoadedRobot robot = loadRobot(nh);
+    model_ = robot.model;
+    config_ = robot.config;
+    double marker_rate_override = 0.0;
+    if (pnh.getParam("marker_rate", marker_rate_override) && !(marker_rate_override > 0.0))
+      throw ConfigError(pnh.resolveName("marker_rate") + ": must be > 0, got " + std::to_string(marker_rate_override));
+    params_ = parseParams(robot.yaml, marker_rate_override);
+    calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("SelfDistanceNodelet: %s", e.what());
+    throw;
+  }
+  root_frame_ = model_->linkName(model_->rootLink());
+  joint_state_map_ = std::make_unique<JointNameMap>(*model_);
+  service_map_ = std::make_unique<JointNameMap>(*model_);
+  q_ = config_.rest_posture;
+  state_ = model_->makeState();
+  service_state_ = model_->makeState();
+  result_ = calculator_->makeResult();
+  service_result_ = calculator_->makeResult();
+  markers_ = std::make_unique<SelfDistanceMarkers>(model_, config_.capsules, params_.style);
+
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  diagnostics_->setHardwareID(root_frame_);
+  diagnostics_->add("self distance", this, &SelfDistanceNodelet::diagnose);
+
+  // --- Advertise. ------------------------------------------------------------------------------
+  distance_pub_ = nh.advertise<SelfDistance>(names::kSelfDistance, 1);
+  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
+  check_service_ = nh.advertiseService(names::kCheckConfiguration, &SelfDistanceNodelet::checkConfiguration, this);
+
+  // --- Subscribe. ------------------------------------------------------------------------------
+  joint_state_sub_ = nh.subscribe<sensor_msgs::JointState>(
+      names::kJointStates, 1,
+      boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
+          [this](const sensor_msgs::JointState::ConstPtr& m) { jointStateCallback(m); }),
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  // Markers and diagnostics; ros::Timer so that it follows simulated time too.
+  timer_ = nh.createTimer(ros::Duration(1.0 / params_.marker_rate),
+                          [this](const ros::TimerEvent& ev) { timerCallback(ev); });
+  NODELET_INFO("SelfDistanceNodelet: %zu segments, %zu checked pairs, zones warning %.3f yellow %.3f red %.3f m, "
+               "markers <= %.1f Hz",
+               config_.capsules.segments.size(), config_.capsules.pairs.size(), config_.zones.warning_zone,
+               config_.zones.yellow_zone, config_.zones.red_zone, params_.marker_rate);
+}
+
+void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  SelfDistancePtr out(new SelfDistance);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string error;
+    if (!joint_state_map_->read(msg->name, msg->position, q_, error))
+    {
+      ++refused_;
+      last_refusal_ = error;
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: %s", names::kJointStates, error.c_str());
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    model_->forwardKinematics(q_, state_);
+    calculator_->compute(state_, result_);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++cycles_;
+    cycle_time_sum_ += elapsed;
+    cycle_time_max_ = std::max(cycle_time_max_, elapsed);
+    have_result_ = true;
+    result_stamp_ = msg->header.stamp;
+
+    toSelfDistanceMsg(*model_, result_, *out);
+    toJointStateMsg(*model_, q_, out->joint_state);
+  }
+  out->header.stamp = msg->header.stamp;
+  out->header.frame_id = root_frame_;
+  out->joint_state.header = out->header;
+  distance_pub_.publish(SelfDistanceConstPtr(out));
+}
+
+bool SelfDistanceNodelet::checkConfiguration(CheckConfiguration::Request& request,
+                                             CheckConfiguration::Response& response)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  Eigen::VectorXd q = config_.rest_posture;
+  std::string error;
+  if (!service_map_->read(request.joint_state.name, request.joint_state.position, q, error))
+  {
+    response.success = false;
+    response.message = error;
+    response.min_distance = std::numeric_limits<double>::quiet_NaN();
+    return true;  // the call worked; the configuration is what is refused
+  }
+  model_->forwardKinematics(q, service_state_);
+  calculator_->compute(service_state_, service_result_);
+  const PairDistance& minimum = service_result_.minimum;
+  response.success = true;
+  response.min_distance = minimum.distance;
+  response.zone = static_cast<std::uint8_t>(service_result_.zone);
+  response.link_a = minimum.link_a >= 0 ? model_->linkName(minimum.link_a) : std::string();
+  response.link_b = minimum.link_b >= 0 ? model_->linkName(minimum.link_b) : std::string();
+  response.message = std::string(zoneName(service_result_.zone)) +
+                     (minimum.pair >= 0 ? ": " + response.link_a + " - " + response.link_b : std::string(": no pairs"));
+  return true;
+}
+
+void SelfDistanceNodelet::timerCallback(const ros::TimerEvent&)
+{
+  diagnostics_->update();
+  if (marker_pub_.getNumSubscribers() == 0)
+    return;
+  visualization_msgs::MarkerArrayPtr markers(new visualization_msgs::MarkerArray);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Only for a new result, so the rate is also bounded by the joint states.
+    if (!have_result_ || result_stamp_ == last_marker_time_)
+      return;
+    last_marker_time_ = result_stamp_;
+    markers_->build(result_, calculator_->zones(), result_stamp_, *markers);
+  }
+  marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
+}
+
+void SelfDistanceNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!have_result_)
+  {
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "no joint state computed yet (%ld refused)", refused_);
+  }
+  else
+  {
+    const Zone zone = result_.zone;
+    const unsigned char level = zone == Zone::Red      ? diagnostic_msgs::DiagnosticStatus::ERROR
+                                : zone == Zone::Yellow ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                       : diagnostic_msgs::DiagnosticStatus::OK;
+    status.summaryf(level, "zone %s, minimum %.4f m", zoneName(zone), result_.minimum.distance);
+    if (refused_ > 0)
+      status.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%ld joint states refused", refused_);
+  }
+  status.add("cycles since last report", cycles_);
+  status.add("cycle time mean (us)", cycles_ > 0 ? 1e6 * cycle_time_sum_ / static_cast<double>(cycles_) : 0.0);
+  status.add("cycle time max (us)", 1e6 * cycle_time_max_);
+  status.add("pairs checked", config_.capsules.pairs.size());
+  status.add("pairs evaluated coarse", result_.coarse_evaluations);
+  status.add("fine narrow-phase calls", result_.fine_evaluations);
+  status.add("pairs inside the warning zone", result_.pairs.size());
+  status.add("minimum distance (m)", result_.minimum.distance);
+  status.add("zone", zoneName(result_.zone));
+  if (result_.minimum.pair >= 0)
+    status.add("minimum pair", model_->linkName(result_.minimum.link_a) + " - " + model_->linkName(result_.minimum.link_b));
+  status.add("joint states refused", refused_);
+  if (!last_refusal_.empty())
+    status.add("last refusal", last_refusal_);
+  cycles_ = 0;
+  refused_ = 0;
+  cycle_time_sum_ = 0.0;
+  cycle_time_max_ = 0.0;
+}
+
+}  // namespace self_collision_avoidance
+
+PLUGINLIB_EXPORT_CLASS(self_collision_avoidance::SelfDistanceNodelet, nodelet::Nodelet)

@@ -1,0 +1,128 @@
+#include <self_collision_avoidance/ros/self_distance_markers.h>
+
+#include <self_collision_avoidance/ros/conversions.h>
+
+#include <Eigen/Geometry>
+
+#include <cstdio>
+#include <utility>
+
+namespace self_collision_avoidance
+{
+namespace
+{
+constexpr double kMillimetresPerMetre = 1000.0;
+// Arrow head: diameter and length in shaft diameters (rviz's ARROW with two points).
+constexpr double kArrowHeadDiameter = 2.5;
+constexpr double kArrowHeadLength = 4.0;
+
+visualization_msgs::Marker baseMarker(const std::string& ns, int id, const std::string& frame, int type)
+{
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame;
+  m.ns = ns;
+  m.id = id;
+  m.type = type;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  return m;
+}
+}  // namespace
+
+SelfDistanceMarkers::SelfDistanceMarkers(std::shared_ptr<const KinematicModel> model, const CapsuleModel& capsules,
+                                         const SelfDistanceMarkerStyle& style)
+  : model_(std::move(model)), capsules_(capsules), style_(style)
+{
+}
+
+void SelfDistanceMarkers::addPrimitive(const std::string& ns, int& id, const std::string& frame,
+                                       const Primitive& primitive, Zone zone,
+                                       visualization_msgs::MarkerArray& markers) const
+{
+  // In the link frame and frame_locked: rviz moves them with tf (robot_state_publisher).
+  const std_msgs::ColorRGBA color = zoneColor(zone, style_.alpha);
+  const double diameter = 2.0 * primitive.radius;
+  auto sphere = [&](const Eigen::Vector3d& centre) {
+    visualization_msgs::Marker m = baseMarker(ns, id++, frame, visualization_msgs::Marker::SPHERE);
+    m.frame_locked = true;
+    m.pose.position = toPointMsg(centre);
+    m.scale.x = m.scale.y = m.scale.z = diameter;
+    m.color = color;
+    markers.markers.push_back(m);
+  };
+  const Eigen::Vector3d axis = primitive.b - primitive.a;
+  const double length = axis.norm();
+  if (primitive.is_sphere || length == 0.0)
+  {
+    sphere(primitive.a);
+    return;
+  }
+  visualization_msgs::Marker cylinder = baseMarker(ns, id++, frame, visualization_msgs::Marker::CYLINDER);
+  cylinder.frame_locked = true;
+  cylinder.pose.position = toPointMsg(0.5 * (primitive.a + primitive.b));
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis);
+  cylinder.pose.orientation.x = q.x();
+  cylinder.pose.orientation.y = q.y();
+  cylinder.pose.orientation.z = q.z();
+  cylinder.pose.orientation.w = q.w();
+  cylinder.scale.x = cylinder.scale.y = diameter;
+  cylinder.scale.z = length;
+  cylinder.color = color;
+  markers.markers.push_back(cylinder);
+  sphere(primitive.a);
+  sphere(primitive.b);
+}
+
+void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& zones, const ros::Time& stamp,
+                                visualization_msgs::MarkerArray& markers)
+{
+  markers.markers.clear();
+  segmentZones(capsules_, result, zones, segment_zones_);
+
+  int coarse_id = 0;
+  int fine_id = 0;
+  for (std::size_t s = 0; s < capsules_.segments.size(); ++s)
+  {
+    const Segment& segment = capsules_.segments[s];
+    addPrimitive(kCoarseNamespace, coarse_id, segment.link, segment.coarse, segment_zones_.segment[s], markers);
+    for (std::size_t i = 0; i < segment.fine.size(); ++i)
+      addPrimitive(kFineNamespace, fine_id, segment.link, segment.fine[i], segment_zones_.fine[s][i], markers);
+  }
+
+  // Closest-point vectors: arrow from the closest point on A to the one on B, label in mm.
+  const std::string& root = model_->linkName(model_->rootLink());
+  int distance_id = 0;
+  for (const PairDistance& pair : result.pairs)
+  {
+    const std_msgs::ColorRGBA color = zoneColor(zones.classify(pair.distance), 1.0f);
+    visualization_msgs::Marker arrow = baseMarker(kDistancesNamespace, distance_id++, root, visualization_msgs::Marker::ARROW);
+    arrow.header.stamp = stamp;
+    arrow.points.push_back(toPointMsg(pair.point_a));
+    arrow.points.push_back(toPointMsg(pair.point_b));
+    arrow.scale.x = style_.arrow_diameter;
+    arrow.scale.y = kArrowHeadDiameter * style_.arrow_diameter;
+    arrow.scale.z = kArrowHeadLength * style_.arrow_diameter;
+    arrow.color = color;
+    markers.markers.push_back(arrow);
+
+    visualization_msgs::Marker text =
+        baseMarker(kDistancesNamespace, distance_id++, root, visualization_msgs::Marker::TEXT_VIEW_FACING);
+    text.header.stamp = stamp;
+    text.pose.position = toPointMsg(0.5 * (pair.point_a + pair.point_b));
+    text.scale.z = style_.text_height;
+    text.color = color;
+    char label[32];
+    std::snprintf(label, sizeof(label), "%.1f mm", pair.distance * kMillimetresPerMetre);
+    text.text = label;
+    markers.markers.push_back(text);
+  }
+  for (int id = distance_id; id < previous_distance_markers_; ++id)
+  {
+    visualization_msgs::Marker gone = baseMarker(kDistancesNamespace, id, root, visualization_msgs::Marker::ARROW);
+    gone.action = visualization_msgs::Marker::DELETE;
+    markers.markers.push_back(gone);
+  }
+  previous_distance_markers_ = distance_id;
+}
+
+}  // namespace self_collision_avoidance

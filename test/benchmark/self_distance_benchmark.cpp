@@ -1,0 +1,346 @@
+// Self distance (paper Section II) on the shipped humanoid: the full cycle and its parts.
+//
+//   BM_SelfDistance/rest, /near          forward kinematics + SelfDistanceCalculator::compute (the cycle the
+//                                        nodelet runs per joint state)
+//   BM_SelfDistanceCompute/rest, /near   SelfDistanceCalculator::compute alone
+//   BM_SelfDistanceNarrowPhase/rest, /near  only the FCL narrow-phase calls that cycle makes
+//                                        (same pairs, primitives and poses; FCL's capsule/sphere
+//                                        routines as the core calls them), back to back: the floor
+//                                        the cycle is compared with (issue: cycle <= 1.5x this)
+//   BM_SelfDistanceFclDispatch/rest, /near  the same calls through the generic fcl::distance()
+//                                        (why the core calls the routines directly)
+//   BM_FclCapsulePair                    one fcl::distance call, capsule-capsule
+//   BM_FclCapsulePairNarrowPhase         FCL's capsuleCapsuleDistance called directly (no dispatch)
+//   BM_ClosedFormCapsulePair             the core's closed form (segment_distance.h), same pair
+//
+// rest = the YAML rest posture; near = the left forearm against the left thigh (the posture of
+// the rostest, >= 3 pairs inside the warning zone). Counters per cycle: coarse/fine narrow-phase
+// calls and the pairs inside the warning zone.
+#include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/robot_config.h>
+#include <self_collision_avoidance/segment_distance.h>
+#include <self_collision_avoidance/self_distance.h>
+
+#include <benchmark/benchmark.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_capsule.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_sphere.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+using namespace self_collision_avoidance;
+
+struct Humanoid
+{
+  KinematicModel model;
+  RobotConfig config;
+};
+
+const Humanoid& humanoid()
+{
+  static const Humanoid robot = [] {
+    const std::string source = SCA_SOURCE_DIR;
+    KinematicModel model = KinematicModel::fromUrdfFile(source + "/urdf/humanoid.urdf");
+    RobotConfig config = parseRobotConfig(loadYamlFile(source + "/config/humanoid.yaml"), model);
+    return Humanoid{ std::move(model), std::move(config) };
+  }();
+  return robot;
+}
+
+void setDof(const KinematicModel& model, Eigen::VectorXd& q, const char* name, double value)
+{
+  const int dof = model.dofIndex(name);
+  if (dof < 0)
+    throw std::runtime_error(std::string("humanoid has no DOF ") + name);
+  q[dof] = value;
+}
+
+Eigen::VectorXd posture(const std::string& name)
+{
+  const Humanoid& robot = humanoid();
+  Eigen::VectorXd q = robot.config.rest_posture;
+  if (name == "near")
+  {
+    // Left forearm against the left thigh, inside the yellow zone (found by a grid search over
+    // l_shoulder_pitch/roll and l_elbow from the rest posture; checked by
+    // test/unit/self_distance_test.cpp, HumanoidForearmAgainstThigh).
+    setDof(robot.model, q, "l_shoulder_pitch", 0.1);
+    setDof(robot.model, q, "l_shoulder_roll", 0.0);
+    setDof(robot.model, q, "l_shoulder_yaw", 0.0);
+    setDof(robot.model, q, "l_elbow", -0.4);
+  }
+  return q;
+}
+
+void setCounters(benchmark::State& bench, const SelfDistanceResult& result)
+{
+  bench.counters["coarse_calls"] = result.coarse_evaluations;
+  bench.counters["fine_calls"] = result.fine_evaluations;
+  bench.counters["narrow_phase_calls"] = result.coarse_evaluations + result.fine_evaluations;
+  bench.counters["warning_pairs"] = static_cast<double>(result.pairs.size());
+}
+
+bool checkPosture(benchmark::State& bench, const std::string& name, const SelfDistanceResult& result)
+{
+  if (name == "near" && result.pairs.size() < 3)
+  {
+    bench.SkipWithError("the near posture has fewer than 3 pairs inside the warning zone");
+    return false;
+  }
+  return true;
+}
+
+void BM_SelfDistance(benchmark::State& bench, const std::string& name)
+{
+  const Humanoid& robot = humanoid();
+  SelfDistanceCalculator self_distance(robot.model, robot.config.capsules, robot.config.zones);
+  SelfDistanceResult result = self_distance.makeResult();
+  KinematicState state = robot.model.makeState();
+  const Eigen::VectorXd q = posture(name);
+  for (auto _ : bench)
+  {
+    robot.model.forwardKinematics(q, state);
+    self_distance.compute(state, result);
+    benchmark::DoNotOptimize(result.minimum.distance);
+  }
+  if (checkPosture(bench, name, result))
+    setCounters(bench, result);
+}
+BENCHMARK_CAPTURE(BM_SelfDistance, rest, std::string("rest"));
+BENCHMARK_CAPTURE(BM_SelfDistance, near, std::string("near"));
+
+void BM_SelfDistanceCompute(benchmark::State& bench, const std::string& name)
+{
+  const Humanoid& robot = humanoid();
+  SelfDistanceCalculator self_distance(robot.model, robot.config.capsules, robot.config.zones);
+  SelfDistanceResult result = self_distance.makeResult();
+  KinematicState state = robot.model.makeState();
+  robot.model.forwardKinematics(posture(name), state);
+  for (auto _ : bench)
+  {
+    self_distance.compute(state, result);
+    benchmark::DoNotOptimize(result.minimum.distance);
+  }
+  if (checkPosture(bench, name, result))
+    setCounters(bench, result);
+}
+BENCHMARK_CAPTURE(BM_SelfDistanceCompute, rest, std::string("rest"));
+BENCHMARK_CAPTURE(BM_SelfDistanceCompute, near, std::string("near"));
+
+// An FCL object posed like the core poses it (capsule centred on the midpoint along local z).
+std::unique_ptr<fcl::CollisionObjectd> posedObject(const Primitive& p, const Eigen::Isometry3d& link_pose)
+{
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  if (p.is_sphere)
+  {
+    frame.translation() = p.a;
+    geometry = std::make_shared<fcl::Sphered>(p.radius);
+  }
+  else
+  {
+    frame.translation() = 0.5 * (p.a + p.b);
+    if ((p.b - p.a).norm() > 0.0)
+      frame.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p.b - p.a).toRotationMatrix();
+    geometry = std::make_shared<fcl::Capsuled>(p.radius, (p.b - p.a).norm());
+  }
+  return std::make_unique<fcl::CollisionObjectd>(geometry, link_pose * frame);
+}
+
+// The narrow-phase calls of one cycle, replayed outside SelfDistanceCalculator.
+struct CycleCalls
+{
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<std::pair<const fcl::CollisionObjectd*, const fcl::CollisionObjectd*>> calls;
+  SelfDistanceResult result;
+};
+
+bool cycleCalls(benchmark::State& bench, const std::string& name, CycleCalls& out)
+{
+  const Humanoid& robot = humanoid();
+  const CapsuleModel& capsules = robot.config.capsules;
+  SelfDistanceCalculator self_distance(robot.model, capsules, robot.config.zones);
+  out.result = self_distance.makeResult();
+  KinematicState state = robot.model.makeState();
+  robot.model.forwardKinematics(posture(name), state);
+  self_distance.compute(state, out.result);
+
+  // Every pair on the coarse model, the warning-zone pairs fine x fine, in the cycle's order.
+  auto add = [&](const Segment& a, const Primitive& pa, const Segment& b, const Primitive& pb) {
+    out.objects.push_back(posedObject(pa, state.link_poses[a.link_index]));
+    out.objects.push_back(posedObject(pb, state.link_poses[b.link_index]));
+    out.calls.emplace_back(out.objects[out.objects.size() - 2].get(), out.objects.back().get());
+  };
+  std::size_t listed = 0;
+  for (int k = 0; k < static_cast<int>(capsules.pairs.size()); ++k)
+  {
+    const Segment& a = capsules.segments[capsules.pairs[k].a];
+    const Segment& b = capsules.segments[capsules.pairs[k].b];
+    add(a, a.coarse, b, b.coarse);
+    if (listed < out.result.pairs.size() && out.result.pairs[listed].pair == k)
+    {
+      ++listed;
+      for (const Primitive& pa : a.fine)
+        for (const Primitive& pb : b.fine)
+          add(a, pa, b, pb);
+    }
+  }
+  if (static_cast<int>(out.calls.size()) != out.result.coarse_evaluations + out.result.fine_evaluations)
+  {
+    bench.SkipWithError("the replay does not match the cycle's narrow-phase call count");
+    return false;
+  }
+  return checkPosture(bench, name, out.result);
+}
+
+void BM_SelfDistanceNarrowPhase(benchmark::State& bench, const std::string& name)
+{
+  CycleCalls cycle;
+  if (!cycleCalls(bench, name, cycle))
+    return;
+  for (auto _ : bench)
+  {
+    for (const auto& call : cycle.calls)
+    {
+      const fcl::CollisionObjectd& a = *call.first;
+      const fcl::CollisionObjectd& b = *call.second;
+      const bool sphere_a = a.getNodeType() == fcl::GEOM_SPHERE;
+      const bool sphere_b = b.getNodeType() == fcl::GEOM_SPHERE;
+      double distance;
+      Eigen::Vector3d pa, pb;
+      if (!sphere_a && !sphere_b)
+        fcl::detail::capsuleCapsuleDistance(static_cast<const fcl::Capsuled&>(*a.collisionGeometry()),
+                                            a.getTransform(),
+                                            static_cast<const fcl::Capsuled&>(*b.collisionGeometry()),
+                                            b.getTransform(), &distance, &pa, &pb);
+      else if (sphere_a && !sphere_b)
+        fcl::detail::sphereCapsuleDistance(static_cast<const fcl::Sphered&>(*a.collisionGeometry()),
+                                           a.getTransform(),
+                                           static_cast<const fcl::Capsuled&>(*b.collisionGeometry()),
+                                           b.getTransform(), &distance, &pa, &pb);
+      else if (!sphere_a && sphere_b)
+        fcl::detail::sphereCapsuleDistance(static_cast<const fcl::Sphered&>(*b.collisionGeometry()),
+                                           b.getTransform(),
+                                           static_cast<const fcl::Capsuled&>(*a.collisionGeometry()),
+                                           a.getTransform(), &distance, &pb, &pa);
+      else
+        fcl::detail::sphereSphereDistance(static_cast<const fcl::Sphered&>(*a.collisionGeometry()),
+                                          a.getTransform(),
+                                          static_cast<const fcl::Sphered&>(*b.collisionGeometry()),
+                                          b.getTransform(), &distance, &pa, &pb);
+      benchmark::DoNotOptimize(distance);
+      benchmark::DoNotOptimize(pa);
+      benchmark::DoNotOptimize(pb);
+    }
+  }
+  setCounters(bench, cycle.result);
+}
+BENCHMARK_CAPTURE(BM_SelfDistanceNarrowPhase, rest, std::string("rest"));
+BENCHMARK_CAPTURE(BM_SelfDistanceNarrowPhase, near, std::string("near"));
+
+void BM_SelfDistanceFclDispatch(benchmark::State& bench, const std::string& name)
+{
+  CycleCalls cycle;
+  if (!cycleCalls(bench, name, cycle))
+    return;
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  for (auto _ : bench)
+  {
+    for (const auto& call : cycle.calls)
+    {
+      fcl::DistanceResultd fcl_result;
+      fcl::distance(call.first, call.second, request, fcl_result);
+      benchmark::DoNotOptimize(fcl_result.min_distance);
+      benchmark::DoNotOptimize(fcl_result.nearest_points[0]);
+    }
+  }
+  setCounters(bench, cycle.result);
+}
+BENCHMARK_CAPTURE(BM_SelfDistanceFclDispatch, rest, std::string("rest"));
+BENCHMARK_CAPTURE(BM_SelfDistanceFclDispatch, near, std::string("near"));
+
+// One pair for the three single-pair benchmarks: the coarse left forearm against the coarse
+// torso at the rest posture (the nearest pair there).
+struct OnePair
+{
+  Primitive a, b;
+  Eigen::Isometry3d pose_a, pose_b;
+};
+
+OnePair forearmTorso()
+{
+  const Humanoid& robot = humanoid();
+  const CapsuleModel& capsules = robot.config.capsules;
+  KinematicState state = robot.model.makeState();
+  robot.model.forwardKinematics(robot.config.rest_posture, state);
+  const int forearm = capsules.segmentIndex("l_forearm");
+  const int torso = capsules.segmentIndex("torso");
+  if (forearm < 0 || torso < 0)
+    throw std::runtime_error("humanoid has no l_forearm or torso segment");
+  const Segment& a = capsules.segments[forearm];
+  const Segment& b = capsules.segments[torso];
+  return { a.coarse, b.coarse, state.link_poses[a.link_index], state.link_poses[b.link_index] };
+}
+
+void BM_FclCapsulePair(benchmark::State& bench)
+{
+  const OnePair pair = forearmTorso();
+  const auto a = posedObject(pair.a, pair.pose_a);
+  const auto b = posedObject(pair.b, pair.pose_b);
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  for (auto _ : bench)
+  {
+    fcl::DistanceResultd result;
+    fcl::distance(a.get(), b.get(), request, result);
+    benchmark::DoNotOptimize(result.min_distance);
+    benchmark::DoNotOptimize(result.nearest_points[0]);
+  }
+}
+BENCHMARK(BM_FclCapsulePair);
+
+void BM_FclCapsulePairNarrowPhase(benchmark::State& bench)
+{
+  const OnePair pair = forearmTorso();
+  const auto a = posedObject(pair.a, pair.pose_a);
+  const auto b = posedObject(pair.b, pair.pose_b);
+  const auto& ca = static_cast<const fcl::Capsuled&>(*a->collisionGeometry());
+  const auto& cb = static_cast<const fcl::Capsuled&>(*b->collisionGeometry());
+  for (auto _ : bench)
+  {
+    double distance;
+    Eigen::Vector3d pa, pb;
+    fcl::detail::capsuleCapsuleDistance(ca, a->getTransform(), cb, b->getTransform(), &distance, &pa, &pb);
+    benchmark::DoNotOptimize(distance);
+    benchmark::DoNotOptimize(pa);
+    benchmark::DoNotOptimize(pb);
+  }
+}
+BENCHMARK(BM_FclCapsulePairNarrowPhase);
+
+void BM_ClosedFormCapsulePair(benchmark::State& bench)
+{
+  const OnePair pair = forearmTorso();
+  const Eigen::Vector3d a0 = pair.pose_a * pair.a.a, a1 = pair.pose_a * pair.a.b;
+  const Eigen::Vector3d b0 = pair.pose_b * pair.b.a, b1 = pair.pose_b * pair.b.b;
+  for (auto _ : bench)
+  {
+    const SweptLineDistance d = sweptLineDistance(a0, a1, pair.a.radius, b0, b1, pair.b.radius);
+    benchmark::DoNotOptimize(d);
+  }
+}
+BENCHMARK(BM_ClosedFormCapsulePair);
+
+}  // namespace
