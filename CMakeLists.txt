@@ -73,6 +73,10 @@ foreach(tool_source ${SCA_TOOL_SOURCES})
   get_filename_component(tool ${tool_source} NAME_WE)
   add_executable(${tool} ${tool_source})
   target_link_libraries(${tool} sca_nodelets)
+  if(tool STREQUAL "fit_capsules")
+    # Mesh files (STL, COLLADA, OBJ) through assimp; package:// through roslib.
+    target_link_libraries(${tool} assimp roslib)
+  endif()
   install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
 

@@ -1,0 +1,222 @@
+// Collision avoidance (paper Section III.B-C, eqs. 5-10): from the self-distance result, a
+// virtual force on the closest point pair inside the yellow zone shifts the joint center q~ of
+// the motion control's nullspace criterion (eq. 4), and a task interval per effector lets the
+// effector deviate from its target where the joint center wants it (eq. 10). Inside the red zone
+// an emergency stop latches until it is reset.
+//
+// ROS-free. step() does not allocate: all storage is made by the constructor.
+//
+// ---------------------------------------------------------------------------------------------
+// One cycle (step), for the joint vector q the self distance was computed at:
+//
+//   p      the closest point vector of the smallest pair (A -> B, paper's p), d = |p|
+//   dx     = (d_yz / |p| - 1) p = (d_yz - d) n          (eq. 5; n the unit normal A -> B)
+//            written with n it stays finite at contact (|p| -> 0) and under penetration
+//            (d <= 0 counts as d = 0): |dx| <= d_yz always.
+//   f      = k dx                                        (eq. 6)
+//   J_p    = J(point_b on link_b) - J(point_a on link_a), so that J_p qdot = dp/dt
+//   dq     = C^-1 J_p^T f                                (eqs. 7-9)
+//            dq opens the gap to first order: p^T J_p dq = k (d_yz - d) p^T J_p C^-1 J_p^T n
+//            >= 0, the force pushes B along +n and A along -n (unit-tested).
+//   q~     = clamp(q + dq) inside the yellow zone, the rest posture outside; low-pass filtered.
+//   Per effector with a target, J its 3 x n position Jacobian at q:
+//   dH     = dH/dq = W (q - (q + dq)) = -W dq            (eq. 4 around the unfiltered center)
+//   J#     = M J^T (J M J^T + lambda^2 I)^-1             (the motion control's: damped, metric
+//            M = W_ik^-1, columns of locked DOFs zero)
+//   x_disp = -alpha J#^T dH = alpha (J M J^T + lambda^2 I)^-1 J M W dq    (eq. 10)
+//            the sign is the one that lowers H: H(q + J# x_disp) < H(q) (unit-tested). It is
+//            where the joint center wants the effector: the task-space part of dq.
+//   box    lower = min(0, x_disp), upper = max(0, x_disp) per axis (Fig. 3); displacement and
+//            box low-pass filtered; commanded target = target + clip(x_disp, box).
+//
+// H is taken around the unfiltered center q + dq rather than the filtered q~ so that the
+// displacement is zero outside the yellow zone: the rest-posture pull of the joint center is the
+// nullspace's business, and mapping it into task space would keep targets outside the yellow
+// zone from being reached exactly (paper Section III requirement 4).
+//
+// Equilibrium for an effector target inside the yellow zone (paper Fig. 5b). Near the hand the
+// effector's own closest point dominates and J_p ~ J on the arm DOFs, so with C = c I and
+// W = w I on those DOFs the displacement is about
+//     |x_disp| ~ g (d_yz - d),   g = alpha k / c * gamma,
+// gamma <= 1 the share of J M J^T that comes from DOFs J_p sees (the arm) rather than the body.
+// The hand tracks target + x_disp exactly (eq. 3), so if the target would put the pair at
+// distance d_t (< d_yz; negative: inside the body), the hand settles at
+//     d* = (d_t + g d_yz) / (1 + g),   penetration d_yz - d* = (d_yz - d_t) / (1 + g).
+// The defaults of config/humanoid.yaml and the margins they give are documented there and
+// measured by the unit tests.
+//
+// Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control
+// freezes); Recovery (after a reset inside the yellow zone: targets ignored, the virtual force
+// alone pushes the robot out; ends when the yellow zone is left); Disabled (`enabled: false`,
+// for the comparison experiments: no force, no interval, no stop; zones are still reported).
+#pragma once
+
+#include <self_collision_avoidance/config_util.h>
+#include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/robot_config.h>
+#include <self_collision_avoidance/self_distance.h>
+#include <self_collision_avoidance/task_interval.h>
+#include <self_collision_avoidance/zones.h>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace self_collision_avoidance
+{
+// Which pairs push (option `pairs`).
+enum class PairSelection : std::uint8_t
+{
+  Smallest = 0,  // the paper: the smallest closest point vector p only
+  All = 1        // beyond the paper: the forces of every pair inside the yellow zone add up
+};
+
+// Values equal the constants of msg/AvoidanceState.msg.
+enum class AvoidanceMode : std::uint8_t
+{
+  Normal = 0,
+  Stopped = 1,
+  Recovery = 2,
+  Disabled = 3
+};
+
+const char* avoidanceModeName(AvoidanceMode mode);
+
+// The `collision_avoidance:` section of the robot YAML, resolved against the model. Vectors
+// have dofCount() entries in model DOF order.
+struct CollisionAvoidanceParams
+{
+  bool enabled = true;
+  PairSelection pairs = PairSelection::Smallest;
+  Zones zones{0.100, 0.050, 0.003};  // from the robot YAML's `zones:`, m
+  double spring_constant = 0.0;      // k of eq. 6, N/m
+  // C of eqs. 8-9 (diagonal), N m/rad (revolute) or N (prismatic, N/m per m). Locked DOFs
+  // (e.g. walking) have C^-1 = 0: the joint center never moves them.
+  Eigen::VectorXd compliance;
+  std::vector<bool> locked;
+  double compliance_scale = 1.0;  // multiplies every C (run-time tuning)
+  double step_width = 0.0;        // alpha of eq. 10
+  // Eq. 10 maps the gradient of the motion control's own H through the motion control's own
+  // J#, so these three come from the `motion_control:` section (joint_center_weights,
+  // ik_weights, damping): the displacement is what that controller's nullspace criterion wants.
+  Eigen::VectorXd cost_weights;  // W of eq. 4 (diagonal), >= 0
+  Eigen::VectorXd ik_weights;    // the weights of J# (metric W_ik^-1), > 0
+  double damping = 0.0;          // lambda of the damped pseudo-inverse J#, m
+  double max_displacement = 0.0;  // per-axis cap on x_disp, m
+  // Inside the yellow zone the target may pull the effector against eq. 10's displacement by at
+  // most this much (m); see the header.
+  double approach_distance = 0.0;
+  double joint_center_time_constant = 0.0;  // s, 0: no filtering
+  double interval_time_constant = 0.0;      // s, displacement and box; 0: no filtering
+  // After a reset inside the red zone the stop latches again only if the distance falls this
+  // far below the distance at the reset (m), so the recovery can push out of the red zone.
+  double recovery_tolerance = 0.0;
+  double marker_rate = 10.0;  // Hz, the nodelet's rviz markers (0: none)
+  Eigen::VectorXd rest_posture;  // the joint center outside the yellow zone (RobotConfig)
+};
+
+// Parses root["collision_avoidance"] (zones and rest posture from `robot`; W, the J# weights
+// and damping from root["motion_control"]). Throws ConfigError naming the entry, e.g.
+// "collision_avoidance.compliance.joints.l_elbw: no such joint (DOF) in the URDF".
+CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
+                                                       const KinematicModel& model,
+                                                       const RobotConfig& robot);
+// Throws ConfigError naming the parameter unless the values are usable (sizes, signs, zones
+// 0 < red < yellow <= warning). `path` prefixes the names ("collision_avoidance").
+void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
+                                      const KinematicModel& model, const std::string& path);
+
+// The target of one effector this cycle (RobotConfig::effectors order), root frame.
+struct EffectorTarget
+{
+  bool active = false;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+// Everything one cycle produced. Made by CollisionAvoidance::makeOutput().
+struct AvoidanceOutput
+{
+  Eigen::VectorXd joint_center;  // q~ (filtered, inside the limits), dofCount()
+  std::vector<TaskInterval> intervals;  // per effector (filtered); zero when not active
+  std::vector<bool> interval_active;    // the effector has a target the motion control tracks
+  std::vector<Eigen::Vector3d> commanded_targets;  // commandedTarget(target, interval), root
+  bool emergency_stop = false;
+  AvoidanceMode mode = AvoidanceMode::Normal;
+  Zone zone = Zone::Free;  // of min_distance under the avoidance's zones
+  double min_distance = 0.0;
+  int link_a = -1;  // the smallest pair (model link indices), -1 if none
+  int link_b = -1;
+  Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  // its closest point on B (root frame)
+  Eigen::Vector3d min_vector = Eigen::Vector3d::Zero();  // p
+  Eigen::Vector3d delta_x = Eigen::Vector3d::Zero();     // eq. 5 (sum over pairs for `all`)
+  Eigen::Vector3d virtual_force = Eigen::Vector3d::Zero();  // eq. 6, N
+  Eigen::VectorXd delta_q;  // eq. 9, unfiltered, dofCount()
+  double delta_q_norm = 0.0;
+  int pushing_pairs = 0;     // pairs that contributed a force this cycle
+  bool input_valid = true;   // false: q or distances not finite, outputs held
+  std::string reason;        // why motion stopped; empty when it did not
+};
+
+class CollisionAvoidance
+{
+public:
+  // Throws ConfigError (validateCollisionAvoidanceParams) for bad params.
+  CollisionAvoidance(const KinematicModel& model, const RobotConfig& robot,
+                     const CollisionAvoidanceParams& params);
+
+  AvoidanceOutput makeOutput() const;
+
+  // One cycle. `state` is the forward kinematics at the q the distances were computed at;
+  // `targets` has one entry per effector; dt > 0 the time since the last cycle (s; <= 0 or not
+  // finite: the filters do not advance). No heap allocation (the reason string is reserved).
+  void step(const KinematicState& state, const SelfDistanceResult& distances,
+            const std::vector<EffectorTarget>& targets, double dt, AvoidanceOutput& out);
+
+  // Releases a latched stop. Refused (false) while inside the red zone unless `force`. A reset
+  // while inside the yellow zone enters Recovery. `message` says what happened.
+  bool resetEmergencyStop(bool force, const std::string& reason, std::string& message);
+
+  // Run-time parameters (dynamic_reconfigure); validated, throws ConfigError and keeps the old
+  // ones when invalid. Filter states are kept so nothing jumps.
+  void setParams(const CollisionAvoidanceParams& params);
+  const CollisionAvoidanceParams& params() const { return params_; }
+
+  AvoidanceMode mode() const;
+  bool stopped() const { return stopped_; }
+  const std::string& stopReason() const { return stop_reason_; }
+
+private:
+  // Adds the force of one pair inside the yellow zone to dq_, dx_sum_, f_sum_.
+  void addPair(const KinematicState& state, const PairDistance& pair);
+  void computeInverseCompliance();
+  void holdOutputs(AvoidanceOutput& out) const;
+
+  const KinematicModel& model_;
+  std::vector<Effector> effectors_;
+  CollisionAvoidanceParams params_;
+  Eigen::VectorXd inverse_compliance_;  // C^-1 * (1 / compliance_scale), 0 for locked DOFs
+  Eigen::VectorXd metric_;              // M = W_ik^-1, 0 for locked DOFs
+  Eigen::VectorXd lower_, upper_;       // joint limits
+
+  // Per-cycle storage.
+  Eigen::MatrixXd jacobian_a_, jacobian_b_, jacobian_p_, jacobian_e_;
+  Eigen::VectorXd dq_, raw_center_, gradient_, tau_;
+  Eigen::Vector3d dx_sum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_sum_ = Eigen::Vector3d::Zero();
+
+  // Filter and mode state.
+  bool initialized_ = false;
+  Eigen::VectorXd center_;                  // filtered joint center
+  std::vector<TaskInterval> intervals_;     // filtered intervals
+  bool stopped_ = false;
+  bool recovery_ = false;
+  double recovery_reference_ = 0.0;  // distance at the reset that started the recovery
+  double last_min_distance_ = 0.0;
+  Zone last_zone_ = Zone::Free;
+  std::string stop_reason_;
+};
+
+}  // namespace self_collision_avoidance

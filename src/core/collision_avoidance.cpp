@@ -1,0 +1,525 @@
+// Collision avoidance: virtual force, joint center, task interval, red-zone stop (paper Section
+// III.B-C, eqs. 5-10). See the header for the equations and the equilibrium analysis.
+#include <self_collision_avoidance/collision_avoidance.h>
+#include <self_collision_avoidance/motion_control.h>
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace self_collision_avoidance
+{
+namespace
+{
+constexpr std::size_t kReasonCapacity = 512;  // reserved so step() never allocates
+
+std::string formatNumber(double value)
+{
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what)
+{
+  throw ConfigError(path + ": " + what);
+}
+
+// Weight of the new sample in a first-order low-pass filter of time constant tau (exact
+// discretization of  tau y' = u - y  with u held over dt): the per-cycle change of y is at most
+// this fraction of |u - y|.
+double filterGain(double dt, double tau)
+{
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    return 0.0;
+  if (tau <= 0.0)
+    return 1.0;
+  return -std::expm1(-dt / tau);
+}
+
+// Refuses keys the section does not know: a misspelt key would otherwise be ignored silently.
+void requireKnownKeys(const YAML::Node& node, const std::string& path,
+                      const std::vector<std::string>& known)
+{
+  for (const std::string& key : mapKeys(node, path))
+  {
+    if (std::find(known.begin(), known.end(), key) != known.end())
+      continue;
+    std::string list;
+    for (const std::string& name : known)
+      list += (list.empty() ? "" : ", ") + name;
+    fail(joinPath(path, key), "unknown key (expected one of " + list + ")");
+  }
+}
+
+// A per-DOF vector from {default: v, joints: {name: v, ...}}; every value > 0 (or >= 0).
+Eigen::VectorXd perJointVector(const YAML::Node& section, const std::string& key,
+                               const std::string& path, const KinematicModel& model,
+                               bool allow_zero)
+{
+  const std::string here = joinPath(path, key);
+  const YAML::Node node = requireNode(section, key, path);
+  if (key == "compliance")
+    requireKnownKeys(node, here, {"default", "joints", "locked"});
+  else
+    requireKnownKeys(node, here, {"default", "joints"});
+  const double fallback = allow_zero ? requireNonNegative(node, "default", here)
+                                     : requirePositive(node, "default", here);
+  Eigen::VectorXd values = Eigen::VectorXd::Constant(model.dofCount(), fallback);
+  const YAML::Node joints = node["joints"];
+  if (joints.IsDefined() && !joints.IsNull())
+  {
+    const std::string joints_path = joinPath(here, "joints");
+    for (const std::string& name : mapKeys(joints, joints_path))
+    {
+      const int dof = model.dofIndex(name);
+      if (dof < 0)
+        fail(joinPath(joints_path, name), "no such joint (DOF) in the URDF");
+      values[dof] = allow_zero ? requireNonNegative(joints, name, joints_path)
+                               : requirePositive(joints, name, joints_path);
+    }
+  }
+  return values;
+}
+}  // namespace
+
+const char* avoidanceModeName(AvoidanceMode mode)
+{
+  switch (mode)
+  {
+    case AvoidanceMode::Normal:
+      return "normal";
+    case AvoidanceMode::Stopped:
+      return "stopped";
+    case AvoidanceMode::Recovery:
+      return "recovery";
+    case AvoidanceMode::Disabled:
+      return "disabled";
+  }
+  return "unknown";
+}
+
+CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
+                                                       const KinematicModel& model,
+                                                       const RobotConfig& robot)
+{
+  const std::string path = "collision_avoidance";
+  const YAML::Node section = requireNode(root, path, "");
+  requireKnownKeys(section, path,
+                   {"enabled", "pairs", "spring_constant", "compliance", "compliance_scale",
+                    "step_width", "max_displacement",
+                    "joint_center_time_constant", "interval_time_constant",
+                    "recovery_tolerance", "approach_distance", "marker_rate"});
+  CollisionAvoidanceParams params;
+  params.zones = robot.zones;
+  params.rest_posture = robot.rest_posture;
+  params.enabled = requireBool(section, "enabled", path);
+
+  const std::string pairs = requireString(section, "pairs", path);
+  if (pairs == "smallest")
+    params.pairs = PairSelection::Smallest;
+  else if (pairs == "all")
+    params.pairs = PairSelection::All;
+  else
+    fail(joinPath(path, "pairs"), "must be 'smallest' or 'all', got '" + pairs + "'");
+
+  params.spring_constant = requirePositive(section, "spring_constant", path);
+  params.compliance = perJointVector(section, "compliance", path, model, false);
+  params.locked.assign(model.dofCount(), false);
+  const YAML::Node compliance = section["compliance"];
+  const YAML::Node locked = compliance["locked"];
+  const std::string locked_path = joinPath(joinPath(path, "compliance"), "locked");
+  if (locked.IsDefined() && !locked.IsNull())
+  {
+    if (!locked.IsSequence())
+      fail(locked_path, "must be a list of joint names");
+    for (std::size_t i = 0; i < locked.size(); ++i)
+    {
+      const std::string entry = locked_path + "[" + std::to_string(i) + "]";
+      if (!locked[i].IsScalar())
+        fail(entry, "must be a joint name");
+      const int dof = model.dofIndex(locked[i].Scalar());
+      if (dof < 0)
+        fail(entry, "no such joint (DOF) in the URDF: '" + locked[i].Scalar() + "'");
+      params.locked[dof] = true;
+    }
+  }
+  params.compliance_scale = requirePositive(section, "compliance_scale", path);
+  params.step_width = requirePositive(section, "step_width", path);
+  // H and J# of eq. 10 are the motion control's (see the header).
+  const MotionControlConfig motion =
+      parseMotionControlConfig(root["motion_control"], model, "motion_control");
+  params.cost_weights = motion.joint_center_weights;
+  params.ik_weights = motion.ik_weights;
+  params.damping = motion.damping;
+  params.max_displacement = requirePositive(section, "max_displacement", path);
+  params.joint_center_time_constant =
+      requireNonNegative(section, "joint_center_time_constant", path);
+  params.interval_time_constant = requireNonNegative(section, "interval_time_constant", path);
+  params.recovery_tolerance = requireNonNegative(section, "recovery_tolerance", path);
+  params.approach_distance = requireNonNegative(section, "approach_distance", path);
+  params.marker_rate = requireNonNegative(section, "marker_rate", path);
+  validateCollisionAvoidanceParams(params, model, path);
+  return params;
+}
+
+void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
+                                      const KinematicModel& model, const std::string& path)
+{
+  const auto n = static_cast<Eigen::Index>(model.dofCount());
+  validateZones(params.zones, joinPath(path, "zones"));
+  auto positive = [&](double value, const char* name) {
+    if (!(value > 0.0) || !std::isfinite(value))
+      fail(joinPath(path, name), "must be > 0, got " + formatNumber(value));
+  };
+  auto non_negative = [&](double value, const char* name) {
+    if (!(value >= 0.0) || !std::isfinite(value))
+      fail(joinPath(path, name), "must be >= 0, got " + formatNumber(value));
+  };
+  positive(params.spring_constant, "spring_constant");
+  positive(params.compliance_scale, "compliance_scale");
+  positive(params.step_width, "step_width");
+  non_negative(params.damping, "damping");
+  positive(params.max_displacement, "max_displacement");
+  non_negative(params.joint_center_time_constant, "joint_center_time_constant");
+  non_negative(params.interval_time_constant, "interval_time_constant");
+  non_negative(params.recovery_tolerance, "recovery_tolerance");
+  non_negative(params.approach_distance, "approach_distance");
+  non_negative(params.marker_rate, "marker_rate");
+  auto per_dof = [&](const Eigen::VectorXd& v, const std::string& name, bool allow_zero) {
+    if (v.size() != n)
+      fail(name, "must have " + std::to_string(n) + " entries (one per DOF), got " +
+                     std::to_string(v.size()));
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!(allow_zero ? v[i] >= 0.0 : v[i] > 0.0) || !std::isfinite(v[i]))
+        fail(name + "." + model.dofs()[i].name,
+             std::string(allow_zero ? "must be >= 0" : "must be > 0") + ", got " +
+                 formatNumber(v[i]));
+  };
+  per_dof(params.compliance, joinPath(path, "compliance"), false);
+  per_dof(params.cost_weights, "motion_control.joint_center_weights", true);
+  per_dof(params.ik_weights, "motion_control.ik_weights", false);
+  if (static_cast<Eigen::Index>(params.locked.size()) != n)
+    fail(joinPath(path, "compliance.locked"), "must have one flag per DOF");
+  if (params.rest_posture.size() != n)
+    fail("rest_posture", "must have " + std::to_string(n) + " entries");
+}
+
+CollisionAvoidance::CollisionAvoidance(const KinematicModel& model, const RobotConfig& robot,
+                                       const CollisionAvoidanceParams& params)
+  : model_(model), effectors_(robot.effectors)
+{
+  validateCollisionAvoidanceParams(params, model, "collision_avoidance");
+  params_ = params;
+  const Eigen::Index n = model.dofCount();
+  lower_ = model.lowerLimits();
+  upper_ = model.upperLimits();
+  computeInverseCompliance();
+  jacobian_a_ = Eigen::MatrixXd::Zero(3, n);
+  jacobian_b_ = Eigen::MatrixXd::Zero(3, n);
+  jacobian_p_ = Eigen::MatrixXd::Zero(3, n);
+  jacobian_e_ = Eigen::MatrixXd::Zero(3, n);
+  dq_ = Eigen::VectorXd::Zero(n);
+  raw_center_ = Eigen::VectorXd::Zero(n);
+  gradient_ = Eigen::VectorXd::Zero(n);
+  tau_ = Eigen::VectorXd::Zero(n);
+  center_ = params_.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
+  intervals_.assign(effectors_.size(), TaskInterval());
+  stop_reason_.reserve(kReasonCapacity);
+}
+
+void CollisionAvoidance::computeInverseCompliance()
+{
+  const Eigen::Index n = model_.dofCount();
+  inverse_compliance_.resize(n);
+  metric_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const bool locked = params_.locked[i];
+    inverse_compliance_[i] = locked ? 0.0 : 1.0 / (params_.compliance[i] * params_.compliance_scale);
+    metric_[i] = locked ? 0.0 : 1.0 / params_.ik_weights[i];
+  }
+}
+
+void CollisionAvoidance::setParams(const CollisionAvoidanceParams& params)
+{
+  validateCollisionAvoidanceParams(params, model_, "collision_avoidance");
+  params_ = params;
+  computeInverseCompliance();
+}
+
+AvoidanceMode CollisionAvoidance::mode() const
+{
+  if (stopped_)
+    return AvoidanceMode::Stopped;
+  if (!params_.enabled)
+    return AvoidanceMode::Disabled;
+  if (recovery_)
+    return AvoidanceMode::Recovery;
+  return AvoidanceMode::Normal;
+}
+
+AvoidanceOutput CollisionAvoidance::makeOutput() const
+{
+  AvoidanceOutput out;
+  out.joint_center = center_;
+  out.intervals.assign(effectors_.size(), TaskInterval());
+  out.interval_active.assign(effectors_.size(), false);
+  out.commanded_targets.assign(effectors_.size(), Eigen::Vector3d::Zero());
+  out.delta_q = Eigen::VectorXd::Zero(model_.dofCount());
+  out.reason.reserve(kReasonCapacity);
+  return out;
+}
+
+void CollisionAvoidance::addPair(const KinematicState& state, const PairDistance& pair)
+{
+  const double d_yz = params_.zones.yellow_zone;
+  // Eq. 5 as (d_yz - |p|) n: equal to (d_yz / |p| - 1) p for |p| > 0, and finite (|dx| = d_yz)
+  // at contact or penetration, where the red zone has stopped the robot anyway.
+  const double length = std::max(pair.distance, 0.0);
+  const Eigen::Vector3d dx = (d_yz - length) * pair.normal;
+  const Eigen::Vector3d f = params_.spring_constant * dx;  // eq. 6
+  // J_p: d p / d q, p = point_b - point_a, both points fixed on their links.
+  model_.pointJacobian(state, pair.link_b, pair.point_b, jacobian_b_);
+  model_.pointJacobian(state, pair.link_a, pair.point_a, jacobian_a_);
+  jacobian_p_ = jacobian_b_ - jacobian_a_;
+  // Eqs. 7-9: tau = J_p^T f, dq = C^-1 tau. The force acts on B along +n and on A along -n
+  // (J_p^T f = J_b^T f + J_a^T (-f)), which opens the gap.
+  tau_.noalias() = jacobian_p_.transpose() * f;
+  dq_ += inverse_compliance_.cwiseProduct(tau_);
+  dx_sum_ += dx;
+  f_sum_ += f;
+}
+
+void CollisionAvoidance::holdOutputs(AvoidanceOutput& out) const
+{
+  out.joint_center = center_;
+  for (std::size_t e = 0; e < effectors_.size(); ++e)
+    out.intervals[e] = intervals_[e];
+}
+
+void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceResult& distances,
+                              const std::vector<EffectorTarget>& targets, double dt,
+                              AvoidanceOutput& out)
+{
+  const Eigen::VectorXd& q = state.q;
+  const PairDistance& minimum = distances.minimum;
+  const double d = minimum.distance;
+  const Zones& zones = params_.zones;
+
+  out.input_valid = q.allFinite() && !std::isnan(d) && minimum.normal.allFinite() &&
+                    targets.size() == effectors_.size();
+  for (std::size_t e = 0; out.input_valid && e < targets.size(); ++e)
+    out.input_valid = !targets[e].active || targets[e].position.allFinite();
+  if (!out.input_valid)
+  {
+    // Nothing to compute from: hold the last outputs (never propagate a NaN).
+    holdOutputs(out);
+    out.mode = mode();
+    out.emergency_stop = stopped_;
+    return;
+  }
+
+  out.min_distance = d;
+  out.zone = zones.classify(d);
+  out.link_a = minimum.link_a;
+  out.link_b = minimum.link_b;
+  out.point_b = minimum.point_b;
+  out.min_vector = minimum.p();
+  last_min_distance_ = d;
+  last_zone_ = out.zone;
+
+  // Red zone: stop in this very cycle, latched until resetEmergencyStop().
+  if (params_.enabled && !stopped_)
+  {
+    bool red = out.zone == Zone::Red;
+    if (recovery_)  // pushing out after a reset inside the red zone: only a worsening stops
+      red = red && d < std::min(zones.red_zone, recovery_reference_ - params_.recovery_tolerance);
+    if (red)
+    {
+      stopped_ = true;
+      recovery_ = false;
+      char buffer[kReasonCapacity];
+      std::snprintf(buffer, sizeof buffer,
+                    "emergency stop: red zone entered, %s - %s at %.4f m < red zone %.4f m",
+                    minimum.link_a >= 0 ? model_.linkName(minimum.link_a).c_str() : "?",
+                    minimum.link_b >= 0 ? model_.linkName(minimum.link_b).c_str() : "?", d,
+                    zones.red_zone);
+      stop_reason_.assign(buffer);
+    }
+  }
+  out.emergency_stop = stopped_;
+  out.reason.assign(stopped_ ? stop_reason_.c_str() : "");
+  dq_.setZero();
+  dx_sum_.setZero();
+  f_sum_.setZero();
+  out.pushing_pairs = 0;
+
+  if (stopped_)
+  {
+    // Frozen: the motion control holds every arm and upper-body DOF; keep the outputs as they
+    // were so that nothing jumps at the reset.
+    holdOutputs(out);
+    out.mode = AvoidanceMode::Stopped;
+    out.delta_x.setZero();
+    out.virtual_force.setZero();
+    out.delta_q.setZero();
+    out.delta_q_norm = 0.0;
+    for (std::size_t e = 0; e < effectors_.size(); ++e)
+    {
+      out.interval_active[e] = false;
+      out.commanded_targets[e] = targets[e].position;
+    }
+    return;
+  }
+
+  // Virtual force (eqs. 5-9) of the smallest pair, or of every pair inside the yellow zone.
+  if (params_.enabled)
+  {
+    if (params_.pairs == PairSelection::Smallest)
+    {
+      if (d < zones.yellow_zone && minimum.link_a >= 0 && minimum.link_b >= 0)
+      {
+        addPair(state, minimum);
+        ++out.pushing_pairs;
+      }
+    }
+    else
+    {
+      for (const PairDistance& pair : distances.pairs)
+        if (pair.distance < zones.yellow_zone && pair.link_a >= 0 && pair.link_b >= 0 &&
+            pair.normal.allFinite() && !std::isnan(pair.distance))
+        {
+          addPair(state, pair);
+          ++out.pushing_pairs;
+        }
+    }
+  }
+  const bool pushing = out.pushing_pairs > 0;
+  if (recovery_ && d >= zones.yellow_zone)
+    recovery_ = false;  // out of the yellow zone: targets count again
+
+  // Joint center: q + dq inside the yellow zone, the rest posture outside; inside the joint
+  // limits; low-pass filtered so that zone changes and pair switches (Fig. 6, t3) do not jump.
+  if (pushing)
+    raw_center_ = (q + dq_).cwiseMax(lower_).cwiseMin(upper_);
+  else
+    raw_center_ = params_.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
+  if (!initialized_)
+  {
+    center_ = raw_center_;
+    initialized_ = true;
+  }
+  else
+  {
+    center_ += filterGain(dt, params_.joint_center_time_constant) * (raw_center_ - center_);
+  }
+
+  // Task intervals (eq. 10), one per effector with a target.
+  const double interval_gain = filterGain(dt, params_.interval_time_constant);
+  for (std::size_t e = 0; e < effectors_.size(); ++e)
+  {
+    TaskInterval& interval = intervals_[e];
+    // In recovery the target is ignored: the interval holds the effector where it is plus the
+    // displacement (approach distance 0), so the robot follows the joint center alone.
+    out.interval_active[e] = targets[e].active && !recovery_;
+    if (!targets[e].active)
+    {
+      // No task: nothing to deviate from; a new target starts with a zero interval.
+      interval = TaskInterval();
+      out.intervals[e] = interval;
+      out.commanded_targets[e] = targets[e].position;
+      continue;
+    }
+    Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
+    if (pushing)
+    {
+      // grad H of eq. 4 around the center q + dq: W (q - (q + dq)) = -W dq.
+      gradient_ = -params_.cost_weights.cwiseProduct(dq_);
+      model_.pointJacobian(state, effectors_[e].link_index,
+                           state.link_poses[effectors_[e].link_index].translation(), jacobian_e_);
+      // J# = M J^T (J M J^T + lambda^2 I)^-1, so J#^T grad = (J M J^T + lambda^2 I)^-1 J M grad.
+      Eigen::Matrix3d a = Eigen::Matrix3d::Identity() * (params_.damping * params_.damping);
+      for (Eigen::Index i = 0; i < jacobian_e_.cols(); ++i)
+        a.noalias() += metric_[i] * jacobian_e_.col(i) * jacobian_e_.col(i).transpose();
+      tau_ = metric_.cwiseProduct(gradient_);
+      const Eigen::Vector3d jm_gradient = jacobian_e_ * tau_;
+      // Eq. 10 with the sign that lowers H: x_disp = -alpha J#^T grad H.
+      displacement = -params_.step_width * a.ldlt().solve(jm_gradient);
+      displacement = displacement.cwiseMax(-params_.max_displacement)
+                         .cwiseMin(params_.max_displacement);
+      // The target may pull the effector against this displacement by at most
+      // approach_distance: the part of target - effector along -x_disp beyond it is removed
+      // (in recovery all of target - effector: the target is ignored). Without this, a target
+      // deep inside the body would pull the arm through it whatever eq. 10 says; the motion
+      // across (along the body) is not limited.
+      const Eigen::Vector3d offset =
+          targets[e].position - state.link_poses[effectors_[e].link_index].translation();
+      if (recovery_)
+      {
+        displacement -= offset;
+      }
+      else
+      {
+        const double length = displacement.norm();
+        if (length > 0.0)
+        {
+          const Eigen::Vector3d away = displacement / length;
+          const double against = -away.dot(offset);  // how far the target lies against it
+          if (against > params_.approach_distance)
+            displacement += (against - params_.approach_distance) * away;
+        }
+      }
+    }
+    // The box spans from the target to the displacement (Fig. 3); all three filtered.
+    const Eigen::Vector3d lower = displacement.cwiseMin(0.0);
+    const Eigen::Vector3d upper = displacement.cwiseMax(0.0);
+    interval.displacement += interval_gain * (displacement - interval.displacement);
+    interval.lower += interval_gain * (lower - interval.lower);
+    interval.upper += interval_gain * (upper - interval.upper);
+    out.intervals[e] = interval;
+    out.commanded_targets[e] = commandedTarget(targets[e].position, interval);
+  }
+
+  out.joint_center = center_;
+  out.delta_q = dq_;
+  out.delta_q_norm = dq_.norm();
+  out.delta_x = dx_sum_;
+  out.virtual_force = f_sum_;
+  out.mode = mode();
+}
+
+bool CollisionAvoidance::resetEmergencyStop(bool force, const std::string& reason,
+                                            std::string& message)
+{
+  const Zones& zones = params_.zones;
+  const std::string why = reason.empty() ? std::string("(no reason given)") : reason;
+  if (!stopped_)
+  {
+    message = "not stopped; nothing to reset (" + why + ")";
+    return true;
+  }
+  const bool in_red = last_zone_ == Zone::Red;
+  if (in_red && !force)
+  {
+    message = "refused: still inside the red zone (min distance " +
+              formatNumber(last_min_distance_) + " m < " + formatNumber(zones.red_zone) +
+              " m); call with force=true to recover (" + why + ")";
+    return false;
+  }
+  stopped_ = false;
+  recovery_ = last_min_distance_ < zones.yellow_zone;
+  recovery_reference_ = last_min_distance_;
+  const std::string was = stop_reason_;
+  stop_reason_.clear();
+  message = std::string(force ? "forced reset" : "reset") + " of [" + was + "] (" + why + ")" +
+            (recovery_ ? "; recovery: targets ignored until the yellow zone is left" : "");
+  return true;
+}
+
+}  // namespace self_collision_avoidance

@@ -1,0 +1,552 @@
+// CollisionAvoidanceNodelet: virtual force, joint center, task intervals and the red-zone stop
+// (paper Section III.B-C). A thin adapter over CollisionAvoidance
+// (include/self_collision_avoidance/collision_avoidance.h): one core cycle per self_distance
+// message, at the joint positions that message was computed at.
+//
+// Subscribes (relative names, in the launch namespace):
+//   self_distance              SelfDistance (root frame; carries the joint positions)
+//   <effector>/target          geometry_msgs/PointStamped, any tf frame: transformed into the
+//                              root frame on arrival (as the motion control does)
+//   <effector>/clear_target    std_msgs/Empty: the effector has no task any more
+// Publishes:
+//   joint_center               sensor_msgs/JointState: q~ (every DOF, model order)
+//   task_intervals             TaskIntervals (root frame), one entry per effector
+//   emergency_stop             std_msgs/Bool, latched; published at start-up and on every change
+//   avoidance_state            AvoidanceState: min distance, pair, dx, f, |dq|, zone, mode, reason
+//   sca/markers                MarkerArray at collision_avoidance.marker_rate: namespaces
+//                              task_intervals (boxes around the targets, Fig. 2) and
+//                              virtual_force (arrow from the closest point on B along dx)
+// Services:
+//   reset_emergency_stop       ResetEmergencyStop (force, reason): logged; refused while inside
+//                              the red zone unless forced
+// Diagnostics (diagnostic_updater): zone, mode, min distance, the reason of a stop.
+// Parameters: robot_description, sca_config (robot YAML, sections collision_avoidance, zones,
+// motion_control); a private parameter named like a collision_avoidance entry (enabled, pairs,
+// spring_constant, compliance_scale, step_width, max_displacement, joint_center_time_constant,
+// interval_time_constant, recovery_tolerance) overrides it; dynamic_reconfigure
+// (config/CollisionAvoidance.cfg) on the private namespace, validated by the core.
+#include <self_collision_avoidance/AvoidanceState.h>
+#include <self_collision_avoidance/CollisionAvoidanceConfig.h>
+#include <self_collision_avoidance/ResetEmergencyStop.h>
+#include <self_collision_avoidance/SelfDistance.h>
+#include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/collision_avoidance.h>
+#include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/topic_names.h>
+
+#include <boost/function.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PointStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Empty.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace self_collision_avoidance
+{
+class CollisionAvoidanceNodelet : public nodelet::Nodelet
+{
+private:
+  using ReconfigureServer = dynamic_reconfigure::Server<CollisionAvoidanceConfig>;
+
+  void onInit() override;
+  void readPrivateOverrides(const ros::NodeHandle& pnh, CollisionAvoidanceParams& params) const;
+  void selfDistanceCallback(const SelfDistance::ConstPtr& msg);
+  void targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg);
+  void clearTargetCallback(int effector);
+  bool resetCallback(ResetEmergencyStop::Request& request, ResetEmergencyStop::Response& response);
+  void reconfigureCallback(CollisionAvoidanceConfig& config, uint32_t level);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  // Fills result_ from the message; false (with `error`) if a link is unknown.
+  bool toResult(const SelfDistance& msg, std::string& error);
+  void publishOutputs(const ros::Time& stamp);
+  void publishMarkers(const ros::Time& stamp);
+  void publishEmergencyStop(bool stopped);  // with mutex_ held (or before any callback)
+
+  std::shared_ptr<const KinematicModel> model_;
+  RobotConfig robot_;
+  std::string root_frame_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  double tf_timeout_ = 0.05;
+
+  ros::Publisher joint_center_pub_, task_intervals_pub_, emergency_stop_pub_, state_pub_, marker_pub_;
+  std::vector<ros::Subscriber> subscribers_;
+  ros::ServiceServer reset_service_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  std::unique_ptr<ReconfigureServer> reconfigure_server_;
+  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure's own lock
+
+  std::mutex mutex_;  // guards everything below
+  std::unique_ptr<CollisionAvoidance> avoidance_;
+  std::unique_ptr<JointNameMap> joint_map_;
+  KinematicState state_;
+  SelfDistanceResult result_;
+  AvoidanceOutput out_;
+  std::vector<EffectorTarget> targets_;
+  Eigen::VectorXd q_;
+  bool have_cycle_ = false;
+  ros::Time last_stamp_;
+  ros::Time last_marker_time_;
+};
+
+void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
+                                                     CollisionAvoidanceParams& params) const
+{
+  pnh.getParam("enabled", params.enabled);
+  std::string pairs;
+  if (pnh.getParam("pairs", pairs))
+  {
+    if (pairs == "smallest")
+      params.pairs = PairSelection::Smallest;
+    else if (pairs == "all")
+      params.pairs = PairSelection::All;
+    else
+      throw ConfigError(pnh.resolveName("pairs") + ": must be 'smallest' or 'all', got '" + pairs + "'");
+  }
+  pnh.getParam("spring_constant", params.spring_constant);
+  pnh.getParam("compliance_scale", params.compliance_scale);
+  pnh.getParam("step_width", params.step_width);
+  pnh.getParam("max_displacement", params.max_displacement);
+  pnh.getParam("joint_center_time_constant", params.joint_center_time_constant);
+  pnh.getParam("interval_time_constant", params.interval_time_constant);
+  pnh.getParam("recovery_tolerance", params.recovery_tolerance);
+  pnh.getParam("marker_rate", params.marker_rate);
+}
+
+void CollisionAvoidanceNodelet::onInit()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  // --- Parameters: the robot and the collision_avoidance section, validated. -----------------
+  CollisionAvoidanceParams params;
+  try
+  {
+    LoadedRobot robot = loadRobot(nh);
+    model_ = robot.model;
+    robot_ = robot.config;
+    params = parseCollisionAvoidanceParams(robot.yaml, *model_, robot_);
+    readPrivateOverrides(pnh, params);
+    validateCollisionAvoidanceParams(params, *model_, pnh.getNamespace());
+    const YAML::Node motion = robot.yaml["motion_control"];
+    if (motion.IsMap() && motion["tf_timeout"].IsScalar())
+      tf_timeout_ = motion["tf_timeout"].as<double>();  // validated by the motion control's parser
+    avoidance_ = std::make_unique<CollisionAvoidance>(*model_, robot_, params);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("CollisionAvoidanceNodelet: %s", e.what());
+    throw;
+  }
+  root_frame_ = model_->linkName(model_->rootLink());
+  joint_map_ = std::make_unique<JointNameMap>(*model_);
+  state_ = model_->makeState();
+  result_.pairs.reserve(robot_.capsules.pairs.size());
+  out_ = avoidance_->makeOutput();
+  targets_.assign(robot_.effectors.size(), EffectorTarget());
+  q_ = robot_.rest_posture;
+  tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+
+  // --- Advertise. ------------------------------------------------------------------------------
+  joint_center_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCenter, 1);
+  task_intervals_pub_ = nh.advertise<TaskIntervals>(names::kTaskIntervals, 1);
+  emergency_stop_pub_ = nh.advertise<std_msgs::Bool>(names::kEmergencyStop, 1, true);  // latched
+  state_pub_ = nh.advertise<AvoidanceState>(names::kAvoidanceState, 10);
+  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
+  publishEmergencyStop(false);
+  reset_service_ = nh.advertiseService(
+      names::kResetEmergencyStop,
+      boost::function<bool(ResetEmergencyStop::Request&, ResetEmergencyStop::Response&)>(
+          [this](ResetEmergencyStop::Request& req, ResetEmergencyStop::Response& res) {
+            return resetCallback(req, res);
+          }));
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  diagnostics_->setHardwareID(root_frame_);
+  diagnostics_->add("collision avoidance",
+                    boost::function<void(diagnostic_updater::DiagnosticStatusWrapper&)>(
+                        [this](diagnostic_updater::DiagnosticStatusWrapper& status) { diagnose(status); }));
+
+  // Run-time reconfiguration, starting from the validated values.
+  reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
+  CollisionAvoidanceConfig initial;
+  initial.enabled = params.enabled;
+  initial.pairs = params.pairs == PairSelection::All ? "all" : "smallest";
+  initial.warning_zone = params.zones.warning_zone;
+  initial.yellow_zone = params.zones.yellow_zone;
+  initial.red_zone = params.zones.red_zone;
+  initial.spring_constant = params.spring_constant;
+  initial.compliance_scale = params.compliance_scale;
+  initial.step_width = params.step_width;
+  initial.max_displacement = params.max_displacement;
+  initial.joint_center_time_constant = params.joint_center_time_constant;
+  initial.interval_time_constant = params.interval_time_constant;
+  initial.recovery_tolerance = params.recovery_tolerance;
+  reconfigure_server_->updateConfig(initial);
+  reconfigure_server_->setCallback(
+      [this](CollisionAvoidanceConfig& config, uint32_t level) { reconfigureCallback(config, level); });
+
+  // --- Subscribe. ------------------------------------------------------------------------------
+  subscribers_.push_back(nh.subscribe<SelfDistance>(
+      names::kSelfDistance, 1,
+      boost::function<void(const SelfDistance::ConstPtr&)>(
+          [this](const SelfDistance::ConstPtr& m) { selfDistanceCallback(m); }),
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  for (std::size_t e = 0; e < robot_.effectors.size(); ++e)
+  {
+    const std::string& name = robot_.effectors[e].name;
+    const int index = static_cast<int>(e);
+    subscribers_.push_back(nh.subscribe<geometry_msgs::PointStamped>(
+        name + "/" + names::kTargetSuffix, 1,
+        boost::function<void(const geometry_msgs::PointStamped::ConstPtr&)>(
+            [this, index](const geometry_msgs::PointStamped::ConstPtr& m) { targetCallback(index, m); })));
+    subscribers_.push_back(nh.subscribe<std_msgs::Empty>(
+        name + "/" + names::kClearTargetSuffix, 1,
+        boost::function<void(const std_msgs::Empty::ConstPtr&)>(
+            [this, index](const std_msgs::Empty::ConstPtr&) { clearTargetCallback(index); })));
+  }
+  NODELET_INFO("CollisionAvoidanceNodelet: %d DOF, %zu effectors, zones red %.3f yellow %.3f m, "
+               "k %.1f, alpha %.3f, pairs %s, avoidance %s",
+               model_->dofCount(), robot_.effectors.size(), params.zones.red_zone, params.zones.yellow_zone,
+               params.spring_constant, params.step_width,
+               params.pairs == PairSelection::All ? "all" : "smallest",
+               params.enabled ? "enabled" : "DISABLED (no force, no interval, no red-zone stop)");
+}
+
+bool CollisionAvoidanceNodelet::toResult(const SelfDistance& msg, std::string& error)
+{
+  auto convert = [&](const SegmentPairDistance& m, PairDistance& pair) {
+    pair.link_a = model_->linkIndex(m.link_a);
+    pair.link_b = model_->linkIndex(m.link_b);
+    if (pair.link_a < 0 || pair.link_b < 0)
+    {
+      error = "unknown link '" + (pair.link_a < 0 ? m.link_a : m.link_b) + "'";
+      return false;
+    }
+    pair.primitive_a = m.primitive_a;
+    pair.primitive_b = m.primitive_b;
+    pair.point_a = toEigen(m.point_a);
+    pair.point_b = toEigen(m.point_b);
+    pair.point_a_local = toEigen(m.point_a_local);
+    pair.point_b_local = toEigen(m.point_b_local);
+    pair.normal = toEigen(m.normal);
+    pair.distance = m.distance;
+    pair.layer = m.layer == SegmentPairDistance::FINE ? Layer::Fine : Layer::Coarse;
+    return true;
+  };
+  result_.pairs.clear();
+  for (const SegmentPairDistance& m : msg.pairs)
+  {
+    if (result_.pairs.size() == result_.pairs.capacity())
+      break;  // more pairs than the model has: never with a consistent self-distance nodelet
+    result_.pairs.emplace_back();
+    if (!convert(m, result_.pairs.back()))
+      return false;
+  }
+  if (msg.minimum.link_a.empty())
+  {
+    // No checked pair at all: nothing can collide.
+    result_.minimum = PairDistance();
+  }
+  else if (!convert(msg.minimum, result_.minimum))
+  {
+    return false;
+  }
+  result_.minimum.distance = msg.min_distance;
+  result_.zone = static_cast<Zone>(msg.zone);
+  return true;
+}
+
+void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPtr& msg)
+{
+  const sensor_msgs::JointState& js = msg->joint_state;
+  std::string error;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!joint_map_->read(js.name, js.position, q_, error))
+    {
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: joint_state: %s (outputs held)", names::kSelfDistance,
+                             error.c_str());
+      return;
+    }
+    if (!toResult(*msg, error))
+    {
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (outputs held)", names::kSelfDistance, error.c_str());
+      return;
+    }
+    // dt from the stamps of the joint states the distances were computed at; a repeated or
+    // older stamp does not advance the filters.
+    double dt = 0.0;
+    if (have_cycle_)
+      dt = (msg->header.stamp - last_stamp_).toSec();
+    if (!have_cycle_ || dt > 0.0)
+      last_stamp_ = msg->header.stamp;
+    have_cycle_ = true;
+    model_->forwardKinematics(q_, state_);
+    const bool was_stopped = avoidance_->stopped();
+    avoidance_->step(state_, result_, targets_, dt, out_);
+    if (!out_.input_valid)
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: not finite (outputs held)", names::kSelfDistance);
+    const bool stopped = out_.emergency_stop;
+    const bool stop_changed = stopped != was_stopped;
+    if (stopped && !was_stopped)
+      NODELET_ERROR("%s", out_.reason.c_str());
+    if (avoidance_->params().enabled == false && out_.zone == Zone::Red)
+      NODELET_WARN_THROTTLE(1.0, "avoidance disabled: red zone entered (%.4f m), no stop", out_.min_distance);
+    // The stop goes out in the same cycle, before the other outputs.
+    if (stop_changed)
+      publishEmergencyStop(stopped);
+    publishOutputs(msg->header.stamp);
+  }
+  diagnostics_->update();
+}
+
+void CollisionAvoidanceNodelet::publishEmergencyStop(bool stopped)
+{
+  std_msgs::BoolPtr msg(new std_msgs::Bool);
+  msg->data = stopped;
+  emergency_stop_pub_.publish(std_msgs::BoolConstPtr(msg));
+}
+
+// Called with mutex_ held.
+void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
+{
+  sensor_msgs::JointStatePtr center(new sensor_msgs::JointState);
+  center->header.stamp = stamp;
+  toJointStateMsg(*model_, out_.joint_center, *center);
+  joint_center_pub_.publish(sensor_msgs::JointStateConstPtr(center));
+
+  TaskIntervalsPtr intervals(new TaskIntervals);
+  intervals->header.stamp = stamp;
+  intervals->header.frame_id = root_frame_;
+  intervals->intervals.resize(robot_.effectors.size());
+  for (std::size_t e = 0; e < robot_.effectors.size(); ++e)
+  {
+    EffectorTaskInterval& m = intervals->intervals[e];
+    m.effector = robot_.effectors[e].name;
+    m.has_target = out_.interval_active[e];
+    m.target = toPointMsg(targets_[e].position);
+    m.lower = toVector3Msg(out_.intervals[e].lower);
+    m.upper = toVector3Msg(out_.intervals[e].upper);
+    m.displacement = toVector3Msg(out_.intervals[e].displacement);
+  }
+  task_intervals_pub_.publish(TaskIntervalsConstPtr(intervals));
+
+  AvoidanceStatePtr state(new AvoidanceState);
+  state->header.stamp = stamp;
+  state->header.frame_id = root_frame_;
+  state->min_distance = out_.min_distance;
+  state->zone = static_cast<uint8_t>(out_.zone);
+  if (out_.link_a >= 0)
+    state->link_a = model_->linkName(out_.link_a);
+  if (out_.link_b >= 0)
+    state->link_b = model_->linkName(out_.link_b);
+  state->min_vector = toVector3Msg(out_.min_vector);
+  state->delta_x = toVector3Msg(out_.delta_x);
+  state->virtual_force = toVector3Msg(out_.virtual_force);
+  state->delta_q_norm = out_.delta_q_norm;
+  state->emergency_stop = out_.emergency_stop;
+  state->mode = static_cast<uint8_t>(out_.mode);
+  state->reason = out_.reason;
+  state_pub_.publish(AvoidanceStateConstPtr(state));
+
+  const double rate = avoidance_->params().marker_rate;
+  if (rate > 0.0 && marker_pub_.getNumSubscribers() > 0 &&
+      (last_marker_time_.isZero() || (ros::Time::now() - last_marker_time_).toSec() >= 1.0 / rate))
+  {
+    last_marker_time_ = ros::Time::now();
+    publishMarkers(stamp);
+  }
+}
+
+// Called with mutex_ held.
+void CollisionAvoidanceNodelet::publishMarkers(const ros::Time& stamp)
+{
+  visualization_msgs::MarkerArrayPtr markers(new visualization_msgs::MarkerArray);
+  for (std::size_t e = 0; e < robot_.effectors.size(); ++e)
+  {
+    // The task interval (Fig. 2): the box spanned by lower and upper around the target.
+    const TaskInterval& interval = out_.intervals[e];
+    visualization_msgs::Marker box;
+    box.header.frame_id = root_frame_;
+    box.header.stamp = stamp;
+    box.ns = "task_intervals";
+    box.id = static_cast<int>(e);
+    box.type = visualization_msgs::Marker::CUBE;
+    const Eigen::Vector3d size = interval.upper - interval.lower;
+    const bool shown = out_.interval_active[e] && size.maxCoeff() > 0.0;
+    box.action = shown ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+    box.pose.position = toPointMsg(targets_[e].position + 0.5 * (interval.lower + interval.upper));
+    box.pose.orientation.w = 1.0;
+    // A flat box (one axis zero) still shows as a thin plate.
+    box.scale.x = std::max(size.x(), 1e-3);
+    box.scale.y = std::max(size.y(), 1e-3);
+    box.scale.z = std::max(size.z(), 1e-3);
+    box.color.r = 0.2f;
+    box.color.g = 0.4f;
+    box.color.b = 1.0f;
+    box.color.a = 0.35f;
+    markers->markers.push_back(box);
+  }
+  // The virtual force: an arrow from the closest point on B along dx (length |dx|, m).
+  visualization_msgs::Marker arrow;
+  arrow.header.frame_id = root_frame_;
+  arrow.header.stamp = stamp;
+  arrow.ns = "virtual_force";
+  arrow.id = 0;
+  arrow.type = visualization_msgs::Marker::ARROW;
+  const bool pushing = out_.pushing_pairs > 0;
+  arrow.action = pushing ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+  arrow.points.push_back(toPointMsg(out_.point_b));
+  arrow.points.push_back(toPointMsg(out_.point_b + out_.delta_x));
+  arrow.pose.orientation.w = 1.0;
+  arrow.scale.x = 0.005;  // shaft diameter, m
+  arrow.scale.y = 0.01;   // head diameter, m
+  arrow.scale.z = 0.01;   // head length, m
+  arrow.color = zoneColor(out_.zone, 0.9f);
+  markers->markers.push_back(arrow);
+  marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
+}
+
+void CollisionAvoidanceNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
+{
+  const std::string topic = robot_.effectors[static_cast<std::size_t>(effector)].name + "/" + names::kTargetSuffix;
+  if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y) || !std::isfinite(msg->point.z))
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: non-finite point; keeping the last valid target", topic.c_str());
+    return;
+  }
+  Eigen::Vector3d target = toEigen(msg->point);
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != root_frame_)
+  {
+    geometry_msgs::PointStamped transformed;
+    try
+    {
+      tf_buffer_->transform(*msg, transformed, root_frame_, ros::Duration(tf_timeout_));
+    }
+    catch (const tf2::TransformException& e)
+    {
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: no transform from '%s' to '%s' (%s); keeping the last valid target",
+                             topic.c_str(), msg->header.frame_id.c_str(), root_frame_.c_str(), e.what());
+      return;
+    }
+    target = toEigen(transformed.point);
+  }
+  else if (msg->header.frame_id.empty())
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: header.frame_id is empty; keeping the last valid target",
+                           topic.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  targets_[static_cast<std::size_t>(effector)].active = true;
+  targets_[static_cast<std::size_t>(effector)].position = target;
+}
+
+void CollisionAvoidanceNodelet::clearTargetCallback(int effector)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  targets_[static_cast<std::size_t>(effector)].active = false;
+}
+
+bool CollisionAvoidanceNodelet::resetCallback(ResetEmergencyStop::Request& request,
+                                              ResetEmergencyStop::Response& response)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool was_stopped = avoidance_->stopped();
+  response.success = avoidance_->resetEmergencyStop(request.force, request.reason, response.message);
+  if (response.success)
+    NODELET_WARN("%s: %s", names::kResetEmergencyStop, response.message.c_str());
+  else
+    NODELET_ERROR("%s: %s", names::kResetEmergencyStop, response.message.c_str());
+  if (was_stopped && !avoidance_->stopped())
+    publishEmergencyStop(false);
+  return true;
+}
+
+void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& config, uint32_t)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const CollisionAvoidanceParams old = avoidance_->params();
+  CollisionAvoidanceParams params = old;
+  params.enabled = config.enabled;
+  params.pairs = config.pairs == "all" ? PairSelection::All : PairSelection::Smallest;
+  params.zones.warning_zone = config.warning_zone;
+  params.zones.yellow_zone = config.yellow_zone;
+  params.zones.red_zone = config.red_zone;
+  params.spring_constant = config.spring_constant;
+  params.compliance_scale = config.compliance_scale;
+  params.step_width = config.step_width;
+  params.max_displacement = config.max_displacement;
+  params.joint_center_time_constant = config.joint_center_time_constant;
+  params.interval_time_constant = config.interval_time_constant;
+  params.recovery_tolerance = config.recovery_tolerance;
+  try
+  {
+    avoidance_->setParams(params);
+    if (params.enabled != old.enabled)
+      NODELET_WARN("collision avoidance %s", params.enabled ? "enabled" : "DISABLED (no force, no interval, no stop)");
+  }
+  catch (const ConfigError& e)
+  {
+    // Refused: keep (and show) the old values.
+    NODELET_ERROR("dynamic_reconfigure refused: %s; keeping the previous values", e.what());
+    config.enabled = old.enabled;
+    config.pairs = old.pairs == PairSelection::All ? "all" : "smallest";
+    config.warning_zone = old.zones.warning_zone;
+    config.yellow_zone = old.zones.yellow_zone;
+    config.red_zone = old.zones.red_zone;
+    config.spring_constant = old.spring_constant;
+    config.compliance_scale = old.compliance_scale;
+    config.step_width = old.step_width;
+    config.max_displacement = old.max_displacement;
+    config.joint_center_time_constant = old.joint_center_time_constant;
+    config.interval_time_constant = old.interval_time_constant;
+    config.recovery_tolerance = old.recovery_tolerance;
+  }
+}
+
+void CollisionAvoidanceNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const AvoidanceMode mode = avoidance_->mode();
+  if (!have_cycle_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no self_distance received yet");
+  else if (mode == AvoidanceMode::Stopped)
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, avoidance_->stopReason());
+  else if (mode == AvoidanceMode::Disabled)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "avoidance disabled (no force, no interval, no stop)");
+  else if (mode == AvoidanceMode::Recovery)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "recovery: pushing out of the yellow zone, targets ignored");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, std::string("zone ") + zoneName(out_.zone));
+  status.add("mode", avoidanceModeName(mode));
+  status.add("zone", zoneName(out_.zone));
+  status.add("min distance (m)", out_.min_distance);
+  status.add("pair", (out_.link_a >= 0 ? model_->linkName(out_.link_a) : std::string("-")) + " - " +
+                         (out_.link_b >= 0 ? model_->linkName(out_.link_b) : std::string("-")));
+  status.add("|dq|", out_.delta_q_norm);
+  status.add("emergency stop", avoidance_->stopped());
+  status.add("reason", avoidance_->stopReason());
+}
+
+}  // namespace self_collision_avoidance
+
+PLUGINLIB_EXPORT_CLASS(self_collision_avoidance::CollisionAvoidanceNodelet, nodelet::Nodelet)

@@ -1,0 +1,392 @@
+// MotionControlNodelet: the whole-body motion control (paper Section III.A, IV) at the control
+// rate. A thin adapter over MotionController (include/self_collision_avoidance/motion_control.h):
+// messages in, core inputs; core outputs, messages out.
+//
+// Subscribes (relative names, in the launch namespace):
+//   joint_states               sensor_msgs/JointState   the measured joints (any order, by name)
+//   <effector>/target          geometry_msgs/PointStamped, any tf frame: transformed into the
+//                              root frame once, on arrival (the target then stays fixed in the
+//                              world, also while the robot walks)
+//   <effector>/clear_target    std_msgs/Empty: drop the target (the arm returns to the joint
+//                              center, Fig. 5a)
+//   joint_center               sensor_msgs/JointState   q~ of eq. 4 (default: the rest posture)
+//   task_intervals             self_collision_avoidance/TaskIntervals (root frame)
+//   emergency_stop             std_msgs/Bool (latched): true holds every DOF
+// Publishes:
+//   joint_command              sensor_msgs/JointState, position + velocity, every DOF in model
+//                              order, every control cycle
+//   walk_request               geometry_msgs/TwistStamped, root frame: the walking DOF
+//                              velocities (linear.x, linear.y, angular.z); zero when not walking
+//   sca/markers                visualization_msgs/MarkerArray: targets (yellow spheres, namespace
+//                              targets) and commanded targets (namespace commanded_targets)
+// Parameters: robot_description, sca_config (robot YAML, section motion_control); private
+// ~control_rate overrides motion_control.control_rate.
+#include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/motion_control.h>
+#include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/topic_names.h>
+
+#include <boost/function.hpp>
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Empty.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace self_collision_avoidance
+{
+class MotionControlNodelet : public nodelet::Nodelet
+{
+private:
+  void onInit() override;
+
+  void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
+  void targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg);
+  void clearTargetCallback(int effector, const std_msgs::Empty::ConstPtr& msg);
+  void jointCenterCallback(const sensor_msgs::JointState::ConstPtr& msg);
+  void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
+  void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
+  void controlCallback(const ros::TimerEvent& event);
+  void markerCallback(const ros::TimerEvent& event);
+  void reportRefusals(const MotionControlOutput& out);
+
+  std::shared_ptr<const KinematicModel> model_;
+  std::string root_frame_;
+  MotionControlConfig config_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+
+  ros::Publisher joint_command_pub_;
+  ros::Publisher walk_request_pub_;
+  ros::Publisher marker_pub_;
+  std::vector<ros::Subscriber> subscribers_;
+  ros::Timer control_timer_;
+  ros::Timer marker_timer_;
+
+  // Each subscription's callbacks run one at a time, so each map has one user.
+  std::unique_ptr<JointNameMap> joint_state_map_;
+  std::unique_ptr<JointNameMap> joint_center_map_;
+  Eigen::VectorXd joint_state_q_;
+  Eigen::VectorXd joint_center_q_;
+
+  std::mutex mutex_;  // guards everything below
+  std::unique_ptr<MotionController> controller_;
+  MotionControlInput input_;
+  bool have_joint_state_ = false;
+  ros::Time joint_state_time_;
+  bool was_stale_ = false;
+  bool was_stopped_ = false;
+};
+
+void MotionControlNodelet::onInit()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  // --- Parameters: the robot and the motion_control section, validated. ---------------------
+  RobotConfig robot_config;
+  try
+  {
+    LoadedRobot robot = loadRobot(nh);
+    model_ = robot.model;
+    robot_config = robot.config;
+    YAML::Node section = YAML::Clone(robot.yaml["motion_control"]);
+    double rate = 0.0;
+    if (pnh.getParam("control_rate", rate))
+    {
+      if (!section.IsMap())
+        throw ConfigError("motion_control: missing");
+      section["control_rate"] = rate;  // validated with the rest below
+    }
+    config_ = parseMotionControlConfig(section, *model_, names::kConfigParam + std::string(".motion_control"));
+    controller_ = std::make_unique<MotionController>(model_, robot_config, config_);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("MotionControlNodelet: %s", e.what());
+    throw;
+  }
+  root_frame_ = model_->linkName(model_->rootLink());
+  input_ = controller_->makeInput();
+  input_.dt = 1.0 / config_.control_rate;
+  joint_state_map_ = std::make_unique<JointNameMap>(*model_);
+  joint_center_map_ = std::make_unique<JointNameMap>(*model_);
+  joint_state_q_ = input_.q;
+  joint_center_q_ = input_.joint_center;
+  tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+
+  // --- Advertise. ------------------------------------------------------------------------------
+  joint_command_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCommand, 1);
+  walk_request_pub_ = nh.advertise<geometry_msgs::TwistStamped>(names::kWalkRequest, 1);
+  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
+
+  // --- Subscribe. ------------------------------------------------------------------------------
+  subscribers_.push_back(nh.subscribe<sensor_msgs::JointState>(
+      names::kJointStates, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
+                                  [this](const sensor_msgs::JointState::ConstPtr& m) { jointStateCallback(m); }),
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  for (int e = 0; e < controller_->effectorCount(); ++e)
+  {
+    const std::string& name = controller_->effector(e).name;
+    subscribers_.push_back(nh.subscribe<geometry_msgs::PointStamped>(
+        name + "/" + names::kTargetSuffix, 1,
+        boost::function<void(const geometry_msgs::PointStamped::ConstPtr&)>(
+            [this, e](const geometry_msgs::PointStamped::ConstPtr& m) { targetCallback(e, m); })));
+    subscribers_.push_back(nh.subscribe<std_msgs::Empty>(
+        name + "/" + names::kClearTargetSuffix, 1,
+        boost::function<void(const std_msgs::Empty::ConstPtr&)>(
+            [this, e](const std_msgs::Empty::ConstPtr& m) { clearTargetCallback(e, m); })));
+  }
+  subscribers_.push_back(nh.subscribe<sensor_msgs::JointState>(
+      names::kJointCenter, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
+                                  [this](const sensor_msgs::JointState::ConstPtr& m) { jointCenterCallback(m); })));
+  subscribers_.push_back(nh.subscribe<TaskIntervals>(
+      names::kTaskIntervals, 1,
+      boost::function<void(const TaskIntervals::ConstPtr&)>([this](const TaskIntervals::ConstPtr& m) {
+        taskIntervalsCallback(m);
+      })));
+  subscribers_.push_back(nh.subscribe<std_msgs::Bool>(
+      names::kEmergencyStop, 1,
+      boost::function<void(const std_msgs::Bool::ConstPtr&)>([this](const std_msgs::Bool::ConstPtr& m) {
+        emergencyStopCallback(m);
+      })));
+
+  // ros::Timer (not WallTimer): runs on simulated time too.
+  control_timer_ = nh.createTimer(ros::Duration(1.0 / config_.control_rate),
+                                  [this](const ros::TimerEvent& ev) { controlCallback(ev); });
+  marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
+                                 [this](const ros::TimerEvent& ev) { markerCallback(ev); });
+  NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s",
+               model_->dofCount(), controller_->effectorCount(), config_.control_rate, root_frame_.c_str(),
+               config_.walking.enabled ? "enabled" : "disabled");
+}
+
+void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  std::string error;
+  if (!joint_state_map_->read(msg->name, msg->position, joint_state_q_, error))
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (holding)", names::kJointStates, error.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  input_.q = joint_state_q_;
+  have_joint_state_ = true;
+  joint_state_time_ = ros::Time::now();
+}
+
+void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
+{
+  const std::string topic = controller_->effector(effector).name + "/" + names::kTargetSuffix;
+  if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y) || !std::isfinite(msg->point.z))
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: non-finite point (%g, %g, %g); keeping the last valid target",
+                           topic.c_str(), msg->point.x, msg->point.y, msg->point.z);
+    return;
+  }
+  if (msg->header.frame_id.empty())
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: header.frame_id is empty (give the frame of the point, e.g. '%s'); "
+                           "keeping the last valid target",
+                           topic.c_str(), root_frame_.c_str());
+    return;
+  }
+  Eigen::Vector3d target = toEigen(msg->point);
+  if (msg->header.frame_id != root_frame_)
+  {
+    geometry_msgs::PointStamped transformed;
+    try
+    {
+      tf_buffer_->transform(*msg, transformed, root_frame_, ros::Duration(config_.tf_timeout));
+    }
+    catch (const tf2::TransformException& e)
+    {
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: no transform from '%s' to '%s' at %.3f (%s); keeping the last valid "
+                             "target",
+                             topic.c_str(), msg->header.frame_id.c_str(), root_frame_.c_str(),
+                             msg->header.stamp.toSec(), e.what());
+      return;
+    }
+    target = toEigen(transformed.point);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  EffectorInput& in = input_.effectors[static_cast<std::size_t>(effector)];
+  in.has_target = true;
+  in.target = target;
+}
+
+void MotionControlNodelet::clearTargetCallback(int effector, const std_msgs::Empty::ConstPtr&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  input_.effectors[static_cast<std::size_t>(effector)].has_target = false;
+  NODELET_INFO("%s: target dropped", controller_->effector(effector).name.c_str());
+}
+
+void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  std::string error;
+  if (!joint_center_map_->read(msg->name, msg->position, joint_center_q_, error))
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid joint center", names::kJointCenter,
+                           error.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  input_.joint_center = joint_center_q_;
+}
+
+void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& msg)
+{
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != root_frame_)
+  {
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: frame '%s', expected the root frame '%s'", names::kTaskIntervals,
+                           msg->header.frame_id.c_str(), root_frame_.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const EffectorTaskInterval& m : msg->intervals)
+  {
+    const int e = controller_->effectorIndex(m.effector);
+    if (e < 0)
+    {
+      NODELET_ERROR_THROTTLE(1.0, "%s: unknown effector '%s' ignored", names::kTaskIntervals, m.effector.c_str());
+      continue;
+    }
+    TaskInterval interval;
+    interval.lower = toEigen(m.lower);
+    interval.upper = toEigen(m.upper);
+    interval.displacement = toEigen(m.displacement);
+    // The core refuses a bad interval (non-finite, or not lower <= 0 <= upper) and keeps the
+    // last valid one; the refusal is reported by the control cycle.
+    input_.effectors[static_cast<std::size_t>(e)].interval = interval;
+  }
+}
+
+void MotionControlNodelet::emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  input_.emergency_stop = msg->data;
+}
+
+void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
+{
+  if (out.refused == 0)
+    return;
+  std::string what;
+  const std::string effector =
+      out.refused_effector >= 0 ? controller_->effector(out.refused_effector).name : std::string();
+  if (out.refused & kRefusedJointState)
+    what += " joint_states (not finite);";
+  if (out.refused & kRefusedDt)
+    what += " control period;";
+  if (out.refused & kRefusedJointCenter)
+    what += " joint_center (not finite);";
+  if (out.refused & kRefusedTarget)
+    what += " " + effector + "/target (not finite);";
+  if (out.refused & kRefusedInterval)
+    what += " task_intervals of " + effector + " (not finite, or not lower <= 0 <= upper);";
+  NODELET_ERROR_THROTTLE(1.0, "refused:%s keeping the last valid values", what.c_str());
+}
+
+void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
+{
+  const ros::Time now = ros::Time::now();
+  sensor_msgs::JointStatePtr command;
+  geometry_msgs::TwistStampedPtr walk(new geometry_msgs::TwistStamped);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!have_joint_state_)
+      return;  // nothing to command from yet
+    const double age = (now - joint_state_time_).toSec();
+    const bool stale = age > config_.joint_state_timeout;
+    if (stale && !was_stale_)
+      NODELET_ERROR("%s: no joint state for %.3f s (timeout %.3f s): holding the last command", names::kJointStates,
+                    age, config_.joint_state_timeout);
+    else if (!stale && was_stale_)
+      NODELET_INFO("%s: joint states back, resuming from the measured state", names::kJointStates);
+    was_stale_ = stale;
+    if (input_.emergency_stop != was_stopped_)
+    {
+      if (input_.emergency_stop)
+        NODELET_WARN("emergency stop: every DOF holds");
+      else
+        NODELET_INFO("emergency stop released");
+      was_stopped_ = input_.emergency_stop;
+    }
+    const MotionControlOutput& out = stale ? controller_->hold() : controller_->step(input_);
+    reportRefusals(out);
+    if (out.status == MotionControlStatus::NoState)
+      return;
+    command.reset(new sensor_msgs::JointState);
+    toJointStateMsg(*model_, out.q_cmd, out.qdot_cmd, *command);
+    walk->twist.linear.x = out.walk_velocity.x();
+    walk->twist.linear.y = out.walk_velocity.y();
+    walk->twist.angular.z = out.walk_velocity.z();
+  }
+  command->header.stamp = now;
+  walk->header.stamp = now;
+  walk->header.frame_id = root_frame_;
+  joint_command_pub_.publish(sensor_msgs::JointStateConstPtr(command));
+  walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
+}
+
+void MotionControlNodelet::markerCallback(const ros::TimerEvent&)
+{
+  if (marker_pub_.getNumSubscribers() == 0)
+    return;
+  visualization_msgs::MarkerArrayPtr markers(new visualization_msgs::MarkerArray);
+  const ros::Time now = ros::Time::now();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const MotionControlOutput& out = controller_->output();
+    for (int e = 0; e < controller_->effectorCount(); ++e)
+    {
+      const EffectorInput& in = input_.effectors[static_cast<std::size_t>(e)];
+      // The user's target (yellow, as in Fig. 7) and the target actually tracked, moved by the
+      // task interval (orange, smaller; where it differs the avoidance holds the hand off).
+      for (int kind = 0; kind < 2; ++kind)
+      {
+        visualization_msgs::Marker m;
+        m.header.frame_id = root_frame_;
+        m.header.stamp = now;
+        m.ns = kind == 0 ? "targets" : "commanded_targets";
+        m.id = e;
+        m.type = visualization_msgs::Marker::SPHERE;
+        const bool shown = in.has_target && (kind == 0 || out.effectors[static_cast<std::size_t>(e)].has_target);
+        m.action = shown ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+        const Eigen::Vector3d p =
+            kind == 0 ? in.target : out.effectors[static_cast<std::size_t>(e)].commanded_target;
+        m.pose.position = toPointMsg(p);
+        m.pose.orientation.w = 1.0;
+        const double scale = kind == 0 ? config_.marker_scale : 0.6 * config_.marker_scale;
+        m.scale.x = m.scale.y = m.scale.z = scale;
+        m.color.r = 1.0f;
+        m.color.g = kind == 0 ? 0.9f : 0.5f;
+        m.color.b = 0.0f;
+        m.color.a = kind == 0 ? 0.8f : 0.6f;
+        markers->markers.push_back(m);
+      }
+    }
+  }
+  marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
+}
+
+}  // namespace self_collision_avoidance
+
+PLUGINLIB_EXPORT_CLASS(self_collision_avoidance::MotionControlNodelet, nodelet::Nodelet)

@@ -1,0 +1,109 @@
+// rostest, paper Fig. 6: the left wrist from a start to a target, both outside the yellow zone,
+// on a straight path that passes the thigh through the yellow zone. With avoidance the minimum
+// distance stays above the red zone, the target is then reached within 1 mm and nothing stops;
+// the same run with the avoidance disabled (dynamic_reconfigure enabled:=false) comes closer.
+#include "avoidance_harness.h"
+
+#include <cstdio>
+
+namespace self_collision_avoidance
+{
+namespace test
+{
+namespace
+{
+// Root frame (odom, = the feet while the robot stands), m. In front of the left thigh and
+// behind it, both outside the yellow zone: the straight path between them runs 5 mm outside
+// the thigh's surface, so the forearm's end (which covers the wrist) must cut into it.
+const Eigen::Vector3d kStart(0.22, 0.15, 0.55);
+const Eigen::Vector3d kTarget(-0.20, 0.15, 0.55);
+constexpr double kReachTime = 30.0;  // s, generous (real time on a shared machine)
+
+struct Result
+{
+  bool reached = false;
+  double min_distance = 0.0;
+  bool stopped = false;
+  double final_distance = 0.0;
+};
+
+// Every crossing starts alike: back to the rest posture (no target), then to the start, each
+// time until the joints have settled, so both runs begin from the same posture.
+Result crossing(AvoidanceHarness& harness, int left)
+{
+  Result r;
+  auto settled = [&] { return harness.jointSpeed(0.5) < 1e-3; };
+  harness.clearTarget(left);
+  ros::WallDuration(0.5).sleep();
+  EXPECT_TRUE(harness.waitFor(settled, kReachTime)) << "not settled at rest";
+  harness.publishTarget(left, kStart);
+  EXPECT_TRUE(harness.waitFor([&] { return (harness.wrist(left) - kStart).norm() < kReachTolerance; }, kReachTime))
+      << "start not reached: wrist at " << harness.wrist(left).transpose();
+  EXPECT_TRUE(harness.waitFor(settled, kReachTime)) << "not settled at the start";
+  // The start itself is outside the yellow zone (Fig. 6: "the start posture and the target
+  // posture do not violate the yellow zone").
+  EXPECT_GE(harness.lastState().min_distance, harness.config().zones.yellow_zone);
+  {
+    const Eigen::VectorXd q = harness.q();
+    const KinematicModel& m = harness.model();
+    std::printf("[ Fig. 6 ] at the start: base (walk_x %.4f, walk_y %.4f, walk_yaw %.4f)\n", q[m.dofIndex("walk_x")],
+                q[m.dofIndex("walk_y")], q[m.dofIndex("walk_yaw")]);
+  }
+  harness.resetTracking();
+  harness.publishTarget(left, kTarget);
+  r.reached = harness.waitFor([&] { return (harness.wrist(left) - kTarget).norm() < kReachTolerance; }, kReachTime);
+  ros::WallDuration(0.2).sleep();
+  r.min_distance = harness.trackedMinDistance();
+  r.stopped = harness.trackedStop() || harness.emergencyStop();
+  r.final_distance = harness.lastState().min_distance;
+  return r;
+}
+
+TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)
+{
+  // Never destroyed: the spinner threads may still call back into it at exit.
+  AvoidanceHarness& harness = *new AvoidanceHarness();
+  ASSERT_TRUE(harness.waitFor([&] { return harness.haveJointState() && harness.haveState(); }, 60.0))
+      << "no joint_states / avoidance_state: is the pipeline up?";
+  const int left = harness.effector("left_arm");
+  ASSERT_GE(left, 0);
+  const Zones& zones = harness.config().zones;
+
+  ASSERT_TRUE(harness.setEnabled(true));
+  const Result on = crossing(harness, left);
+  EXPECT_TRUE(on.reached) << "target not reached with avoidance: wrist " << harness.wrist(left).transpose();
+  EXPECT_FALSE(on.stopped) << harness.lastState().reason;
+  EXPECT_GT(on.min_distance, zones.red_zone);
+  // The path does enter the yellow zone (else the test would prove nothing).
+  EXPECT_LT(on.min_distance, zones.yellow_zone);
+  EXPECT_GE(on.final_distance, zones.yellow_zone);  // the target posture is outside it
+
+  ASSERT_TRUE(harness.setEnabled(false));
+  ASSERT_TRUE(harness.waitFor([&] { return harness.lastState().mode == AvoidanceState::DISABLED; }, 5.0));
+  const Result off = crossing(harness, left);
+  ASSERT_TRUE(harness.setEnabled(true));
+  EXPECT_FALSE(off.stopped);  // disabled: no stop either
+  EXPECT_LT(off.min_distance, on.min_distance);
+
+  std::printf("[ Fig. 6 ] minimum distance over the crossing: with avoidance %.4f m, without %.4f m "
+              "(yellow zone %.3f m, red zone %.3f m)\n",
+              on.min_distance, off.min_distance, zones.yellow_zone, zones.red_zone);
+  RecordProperty("min_distance_with_avoidance_m", std::to_string(on.min_distance));
+  RecordProperty("min_distance_without_avoidance_m", std::to_string(off.min_distance));
+}
+
+}  // namespace
+}  // namespace test
+}  // namespace self_collision_avoidance
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "avoidance_fig6_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}

@@ -1,0 +1,917 @@
+// Collision avoidance core (paper Section III.B-C, eqs. 5-10) on the shipped humanoid:
+// eq. 5 at the yellow-zone boundary, the sign of eq. 9 against FCL distances, the sign of
+// eq. 10 against the cost function H of eq. 4, the filters, the red-zone stop and its reset,
+// the `enabled` switch, the `all` option, the YAML errors and the absence of allocation.
+#include <self_collision_avoidance/collision_avoidance.h>
+#include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/motion_control.h>
+#include <self_collision_avoidance/robot_config.h>
+#include <self_collision_avoidance/self_distance.h>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+// ---------------------------------------------------------------------------------------------
+// Heap allocation counter: malloc is interposed (Eigen allocates with malloc, operator new ends
+// in malloc too), counting only while g_count_allocations is set.
+namespace
+{
+bool g_count_allocations = false;
+long g_allocations = 0;
+}  // namespace
+
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* pointer, std::size_t size);
+extern "C" void* malloc(std::size_t size)
+{
+  if (g_count_allocations)
+    ++g_allocations;
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size)
+{
+  if (g_count_allocations)
+    ++g_allocations;
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, std::size_t size)
+{
+  if (g_count_allocations)
+    ++g_allocations;
+  return __libc_realloc(pointer, size);
+}
+
+namespace sca = self_collision_avoidance;
+
+namespace
+{
+const std::string kUrdf = std::string(SCA_SOURCE_DIR) + "/urdf/humanoid.urdf";
+const std::string kYaml = std::string(SCA_SOURCE_DIR) + "/config/humanoid.yaml";
+
+class AvoidanceTest : public ::testing::Test
+{
+protected:
+  AvoidanceTest()
+    : model(sca::KinematicModel::fromUrdfFile(kUrdf))
+    , yaml(sca::loadYamlFile(kYaml))
+    , robot(sca::parseRobotConfig(yaml, model))
+    , params(sca::parseCollisionAvoidanceParams(yaml, model, robot))
+    , distance(model, robot.capsules, robot.zones)
+    , state(model.makeState())
+    , result(distance.makeResult())
+    , targets(robot.effectors.size())
+  {
+  }
+
+  int dof(const std::string& name) const
+  {
+    const int i = model.dofIndex(name);
+    EXPECT_GE(i, 0) << name;
+    return i;
+  }
+  int link(const std::string& name) const
+  {
+    const int i = model.linkIndex(name);
+    EXPECT_GE(i, 0) << name;
+    return i;
+  }
+  int effector(const std::string& name) const
+  {
+    for (std::size_t e = 0; e < robot.effectors.size(); ++e)
+      if (robot.effectors[e].name == name)
+        return static_cast<int>(e);
+    ADD_FAILURE() << "no effector " << name;
+    return 0;
+  }
+
+  // FK + self distance at q.
+  void evaluate(const Eigen::VectorXd& q)
+  {
+    model.forwardKinematics(q, state);
+    distance.compute(state, result);
+  }
+
+  // Random postures of the arms, head and upper body (fixed seed), clamped into the limits;
+  // keeps those whose smallest pair is inside the yellow zone but outside the red zone.
+  std::vector<Eigen::VectorXd> yellowPostures(int wanted, int max_tries = 20000)
+  {
+    std::mt19937 rng(20060601);
+    std::vector<Eigen::VectorXd> found;
+    const Eigen::VectorXd lower = model.lowerLimits();
+    const Eigen::VectorXd upper = model.upperLimits();
+    for (int attempt = 0; attempt < max_tries && static_cast<int>(found.size()) < wanted; ++attempt)
+    {
+      Eigen::VectorXd q = robot.rest_posture;
+      for (int i = 0; i < model.dofCount(); ++i)
+      {
+        const std::string& name = model.dofs()[i].name;
+        if (name.rfind("walk_", 0) == 0 || name.rfind("body_", 0) == 0)
+          continue;
+        const double lo = std::isfinite(lower[i]) ? lower[i] : -M_PI;
+        const double hi = std::isfinite(upper[i]) ? upper[i] : M_PI;
+        q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      evaluate(q);
+      const double d = result.minimum.distance;
+      if (d > robot.zones.red_zone + 0.002 && d < robot.zones.yellow_zone - 0.002)
+        found.push_back(q);
+    }
+    return found;
+  }
+
+  // A synthetic smallest pair: l_hand (B) against torso (A) at `d` along `normal`, closest
+  // points at the wrist and d behind it.
+  void syntheticPair(double d, const Eigen::Vector3d& normal)
+  {
+    result.pairs.clear();
+    sca::PairDistance pair;
+    pair.pair = 0;
+    pair.link_a = link("torso");
+    pair.link_b = link("l_hand");
+    pair.normal = normal.normalized();
+    pair.point_b = state.link_poses[link("l_wrist")].translation();
+    pair.point_a = pair.point_b - std::max(d, 0.0) * pair.normal;
+    pair.distance = d;
+    pair.layer = sca::Layer::Fine;
+    result.pairs.push_back(pair);
+    result.minimum = pair;
+    result.zone = robot.zones.classify(d);
+  }
+
+  double costH(const Eigen::VectorXd& q, const Eigen::VectorXd& center) const
+  {
+    const Eigen::VectorXd e = q - center;
+    return 0.5 * e.dot(params.cost_weights.cwiseProduct(e));  // eq. 4
+  }
+
+  sca::KinematicModel model;
+  YAML::Node yaml;
+  sca::RobotConfig robot;
+  sca::CollisionAvoidanceParams params;
+  sca::SelfDistanceCalculator distance;
+  sca::KinematicState state;
+  sca::SelfDistanceResult result;
+  std::vector<sca::EffectorTarget> targets;
+  const double dt = 0.001;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Eq. 5: |dx| = d_yz - |p| along p inside the yellow zone, zero at and beyond d_yz, bounded at
+// contact.
+TEST_F(AvoidanceTest, Eq5AtTheYellowZoneBoundary)
+{
+  evaluate(robot.rest_posture);
+  const double d_yz = params.zones.yellow_zone;
+  const Eigen::Vector3d n = Eigen::Vector3d(0.3, 1.0, -0.2).normalized();
+  struct Case
+  {
+    double d;
+    double expected;  // |dx|
+  };
+  const Case cases[] = {{d_yz, 0.0}, {d_yz / 2.0, d_yz / 2.0}, {d_yz + 1e-6, 0.0},
+                        {d_yz - 1e-6, 1e-6}, {0.0, d_yz}, {-0.01, d_yz}};
+  for (const Case& c : cases)
+  {
+    sca::CollisionAvoidance avoidance(model, robot, params);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    syntheticPair(c.d, n);
+    avoidance.step(state, result, targets, dt, out);
+    SCOPED_TRACE("d = " + std::to_string(c.d));
+    if (c.d < params.zones.red_zone)
+    {
+      // Contact: the stop comes first; the force is what a forced reset recovers with.
+      EXPECT_TRUE(out.emergency_stop);
+      std::string message;
+      ASSERT_TRUE(avoidance.resetEmergencyStop(true, "eq. 5 at contact", message));
+      avoidance.step(state, result, targets, dt, out);
+      EXPECT_EQ(out.mode, sca::AvoidanceMode::Recovery);
+    }
+    EXPECT_NEAR(out.delta_x.norm(), c.expected, 1e-12);
+    if (c.d > 0.0 && c.d < d_yz)
+    {
+      // The printed form (d_yz / |p| - 1) p.
+      const Eigen::Vector3d p = result.minimum.p();
+      EXPECT_LT((out.delta_x - (d_yz / p.norm() - 1.0) * p).norm(), 1e-12);
+    }
+    if (c.expected > 0.0)
+    {
+      EXPECT_GT(out.delta_x.dot(n), 0.0);  // along p: pushes B away from A
+      EXPECT_LT((out.virtual_force - params.spring_constant * out.delta_x).norm(), 1e-12);  // eq. 6
+      EXPECT_EQ(out.pushing_pairs, 1);
+    }
+    else
+    {
+      EXPECT_EQ(out.pushing_pairs, 0);
+      EXPECT_EQ(out.delta_q_norm, 0.0);
+    }
+    EXPECT_TRUE(out.delta_x.allFinite());
+    EXPECT_TRUE(out.joint_center.allFinite());
+  }
+}
+
+// Eq. 9 opens the gap: p^T J_p dq > 0, and the FCL distance of the same posture moved along dq
+// grows by about the first-order prediction.
+TEST_F(AvoidanceTest, Eq9JointShiftOpensTheGap)
+{
+  const std::vector<Eigen::VectorXd> postures = yellowPostures(40);
+  ASSERT_GE(postures.size(), 20u) << "not enough random postures inside the yellow zone";
+  Eigen::MatrixXd ja(3, model.dofCount()), jb(3, model.dofCount());
+  int checked = 0;
+  for (const Eigen::VectorXd& q : postures)
+  {
+    evaluate(q);
+    const sca::PairDistance pair = result.minimum;
+    sca::CollisionAvoidance avoidance(model, robot, params);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    avoidance.step(state, result, targets, dt, out);
+    ASSERT_EQ(out.pushing_pairs, 1);
+    // J_p from the kinematics, independently of the avoidance.
+    model.pointJacobian(state, pair.link_b, pair.point_b, jb);
+    model.pointJacobian(state, pair.link_a, pair.point_a, ja);
+    const double opening_rate = pair.p().dot((jb - ja) * out.delta_q);
+    EXPECT_GT(opening_rate, 0.0) << model.linkName(pair.link_a) << " - " << model.linkName(pair.link_b);
+    // Against FCL: a small step along dq increases the distance.
+    const double step = 1e-4 / out.delta_q.cwiseAbs().maxCoeff();
+    const double predicted = step * pair.normal.dot((jb - ja) * out.delta_q);
+    evaluate(q + step * out.delta_q);
+    const double measured = result.minimum.distance - pair.distance;
+    EXPECT_GT(measured, 0.0) << model.linkName(pair.link_a) << " - " << model.linkName(pair.link_b);
+    if (result.minimum.link_a == pair.link_a && result.minimum.link_b == pair.link_b)
+    {
+      EXPECT_NEAR(measured, predicted, 0.2 * predicted + 1e-9);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
+// Locked DOFs (walking) are never moved by the joint center.
+TEST_F(AvoidanceTest, LockedJointsStayAtRest)
+{
+  const std::vector<Eigen::VectorXd> postures = yellowPostures(10);
+  ASSERT_FALSE(postures.empty());
+  int locked = 0;
+  for (int i = 0; i < model.dofCount(); ++i)
+    locked += params.locked[i] ? 1 : 0;
+  ASSERT_GT(locked, 0) << "the shipped config locks the walking DOFs";
+  for (const Eigen::VectorXd& q : postures)
+  {
+    evaluate(q);
+    sca::CollisionAvoidance avoidance(model, robot, params);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    avoidance.step(state, result, targets, dt, out);
+    for (int i = 0; i < model.dofCount(); ++i)
+      if (params.locked[i])
+      {
+        EXPECT_EQ(out.delta_q[i], 0.0) << model.dofs()[i].name;
+        EXPECT_EQ(out.joint_center[i], q[i]) << model.dofs()[i].name;
+      }
+  }
+}
+
+// Eq. 10: the displacement lowers H (eq. 4, around the center q + dq): H(q + J# dx) < H(q),
+// and the opposite displacement raises it.
+TEST_F(AvoidanceTest, Eq10DisplacementLowersTheCost)
+{
+  const std::vector<Eigen::VectorXd> postures = yellowPostures(30);
+  ASSERT_GE(postures.size(), 10u);
+  const int n = model.dofCount();
+  Eigen::MatrixXd j(3, n);
+  int checked = 0;
+  for (const Eigen::VectorXd& q : postures)
+  {
+    evaluate(q);
+    sca::CollisionAvoidanceParams unfiltered = params;
+    unfiltered.interval_time_constant = 0.0;
+    sca::CollisionAvoidance avoidance(model, robot, unfiltered);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    for (std::size_t e = 0; e < targets.size(); ++e)
+    {
+      targets[e].active = true;
+      targets[e].position = state.link_poses[robot.effectors[e].link_index].translation();
+    }
+    avoidance.step(state, result, targets, dt, out);
+    const Eigen::VectorXd center = q + out.delta_q;  // the unclamped center H is taken around
+    for (std::size_t e = 0; e < targets.size(); ++e)
+    {
+      const Eigen::Vector3d dx = out.intervals[e].displacement;
+      if (dx.norm() < 1e-9 || dx.cwiseAbs().maxCoeff() >= params.max_displacement)
+        continue;  // this effector's chain is not involved, or the cap changed the direction
+      // The motion control's J# (its own class): damped, metric W_ik^-1, the columns of the
+      // locked (walking) DOFs zero as in its IK when not walking.
+      const int l = robot.effectors[e].link_index;
+      model.pointJacobian(state, l, state.link_poses[l].translation(), j);
+      for (int i = 0; i < n; ++i)
+        if (params.locked[i])
+          j.col(i).setZero();
+      sca::WeightedPseudoInverse solver(3, n);
+      solver.compute(j, params.ik_weights.cwiseInverse(), params.damping);
+      const Eigen::MatrixXd pinv = solver.pinv();
+      const double h0 = costH(q, center);
+      const double down = costH(q + pinv * dx, center);
+      const double up = costH(q - pinv * dx, center);
+      EXPECT_LT(down, h0) << robot.effectors[e].name;
+      EXPECT_GT(up, down) << robot.effectors[e].name;
+      // The displacement points where the joint center moves the effector: (J dq) . dx > 0.
+      EXPECT_GT((j * out.delta_q).dot(dx), 0.0) << robot.effectors[e].name;
+      // The box spans from the target to the displacement (Fig. 3).
+      EXPECT_LT((out.intervals[e].lower - dx.cwiseMin(0.0)).norm(), 1e-12);
+      EXPECT_LT((out.intervals[e].upper - dx.cwiseMax(0.0)).norm(), 1e-12);
+      EXPECT_LT((out.commanded_targets[e] - (targets[e].position + dx)).norm(), 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
+// The filters bound the change per cycle by the first-order gain 1 - exp(-dt / tau), also when
+// the pushing pair flips its direction every cycle (the pair switch of Fig. 6, t3); after the
+// yellow zone is left the interval decays (it does not drop to zero at once) and the joint center
+// goes back to the rest posture.
+TEST_F(AvoidanceTest, FiltersBoundThePerCycleChange)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::CollisionAvoidanceParams raw_params = params;
+  raw_params.joint_center_time_constant = 0.0;
+  raw_params.interval_time_constant = 0.0;
+  sca::CollisionAvoidance raw(model, robot, raw_params);
+  sca::AvoidanceOutput out = avoidance.makeOutput(), raw_out = raw.makeOutput();
+  const int e = effector("left_arm");
+  targets[e].active = true;
+  targets[e].position = state.link_poses[robot.effectors[e].link_index].translation();
+  const double center_gain = -std::expm1(-dt / params.joint_center_time_constant);
+  const double interval_gain = -std::expm1(-dt / params.interval_time_constant);
+  ASSERT_GT(center_gain, 0.0);
+  ASSERT_LT(center_gain, 0.5);
+  ASSERT_LT(interval_gain, 0.5);
+
+  // First cycle outside the yellow zone: center at rest.
+  syntheticPair(params.zones.yellow_zone + 0.01, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  Eigen::VectorXd previous_center = out.joint_center;
+  sca::TaskInterval previous = out.intervals[e];
+  double largest_center_step = 0.0;
+  for (int cycle = 0; cycle < 200; ++cycle)
+  {
+    const Eigen::Vector3d normal = (cycle % 2 == 0) ? Eigen::Vector3d(0.2, 1.0, 0.1)
+                                                    : Eigen::Vector3d(0.1, -0.3, 1.0);
+    syntheticPair(0.01, normal);
+    avoidance.step(state, result, targets, dt, out);
+    raw.step(state, result, targets, dt, raw_out);
+    const Eigen::VectorXd raw_center = raw_out.joint_center;
+    EXPECT_LE((out.joint_center - previous_center).cwiseAbs().maxCoeff(),
+              center_gain * (raw_center - previous_center).cwiseAbs().maxCoeff() + 1e-12);
+    largest_center_step = std::max(largest_center_step,
+                                   (out.joint_center - previous_center).cwiseAbs().maxCoeff());
+    const Eigen::Vector3d raw_disp = raw_out.intervals[e].displacement;
+    EXPECT_LE((out.intervals[e].displacement - previous.displacement).cwiseAbs().maxCoeff(),
+              interval_gain * (raw_disp - previous.displacement).cwiseAbs().maxCoeff() + 1e-12);
+    EXPECT_LE((out.intervals[e].upper - previous.upper).cwiseAbs().maxCoeff(),
+              interval_gain * (raw_disp.cwiseMax(0.0) - previous.upper).cwiseAbs().maxCoeff() + 1e-12);
+    previous_center = out.joint_center;
+    previous = out.intervals[e];
+  }
+  EXPECT_GT(largest_center_step, 0.0);
+  ASSERT_GT(out.intervals[e].displacement.norm(), 1e-4) << "the synthetic pair moves the left arm";
+
+  // Leave the yellow zone: the displacement decays as exp(-t / tau), the box with it.
+  const sca::TaskInterval at_exit = out.intervals[e];
+  syntheticPair(params.zones.yellow_zone + 0.01, Eigen::Vector3d::UnitY());
+  const int cycles = 10;
+  for (int cycle = 0; cycle < cycles; ++cycle)
+    avoidance.step(state, result, targets, dt, out);
+  const double decay = std::exp(-cycles * dt / params.interval_time_constant);
+  EXPECT_LT((out.intervals[e].displacement - decay * at_exit.displacement).norm(),
+            1e-9 + 1e-9 * at_exit.displacement.norm());
+  EXPECT_GT(out.intervals[e].displacement.norm(), 0.1 * at_exit.displacement.norm());
+  for (int cycle = 0; cycle < 20000; ++cycle)
+    avoidance.step(state, result, targets, dt, out);
+  EXPECT_LT(out.intervals[e].displacement.norm(), 1e-9);
+  EXPECT_LT((out.intervals[e].upper - out.intervals[e].lower).norm(), 1e-9);
+  EXPECT_LT((out.joint_center - robot.rest_posture).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The joint center is inside the joint limits whatever the force.
+TEST_F(AvoidanceTest, JointCenterInsideLimits)
+{
+  const Eigen::VectorXd lower = model.lowerLimits(), upper = model.upperLimits();
+  sca::CollisionAvoidanceParams strong = params;
+  strong.compliance_scale = 1e-6;  // a huge shift
+  strong.joint_center_time_constant = 0.0;
+  for (const Eigen::VectorXd& q : yellowPostures(10))
+  {
+    evaluate(q);
+    sca::CollisionAvoidance avoidance(model, robot, strong);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    avoidance.step(state, result, targets, dt, out);
+    EXPECT_TRUE((out.joint_center.array() >= lower.array()).all());
+    EXPECT_TRUE((out.joint_center.array() <= upper.array()).all());
+  }
+}
+
+// Red zone: the stop latches in the same cycle and holds the outputs; a plain reset is refused
+// while inside the red zone; a forced one enters recovery (targets ignored) which ends once the
+// yellow zone is left.
+TEST_F(AvoidanceTest, RedZoneStopResetAndRecovery)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  const int e = effector("left_arm");
+  targets[e].active = true;
+  targets[e].position = Eigen::Vector3d(0.3, 0.2, 0.8);
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  for (int i = 0; i < 50; ++i)
+    avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.emergency_stop);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Normal);
+  EXPECT_TRUE(out.reason.empty());
+  const Eigen::VectorXd center_before = out.joint_center;
+
+  syntheticPair(0.5 * params.zones.red_zone, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);  // same cycle
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Stopped);
+  EXPECT_NE(out.reason.find("red zone"), std::string::npos) << out.reason;
+  EXPECT_NE(out.reason.find("l_hand"), std::string::npos) << out.reason;
+  EXPECT_EQ(avoidance.stopReason(), out.reason);
+  EXPECT_EQ(out.joint_center, center_before);  // held
+
+  // Latched: out of the red zone, still stopped.
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+  syntheticPair(0.5 * params.zones.red_zone, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+
+  std::string message;
+  EXPECT_FALSE(avoidance.resetEmergencyStop(false, "test", message));
+  EXPECT_NE(message.find("red zone"), std::string::npos) << message;
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+
+  EXPECT_TRUE(avoidance.resetEmergencyStop(true, "test", message)) << message;
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.emergency_stop);  // still inside the red zone but not worse: no re-latch
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Recovery);
+  EXPECT_FALSE(out.interval_active[e]);  // targets ignored
+  EXPECT_GT(out.delta_q_norm, 0.0);       // the force pushes out
+  EXPECT_TRUE(out.reason.empty());
+
+  // Getting worse during the recovery latches again.
+  syntheticPair(0.5 * params.zones.red_zone - params.recovery_tolerance - 1e-4,
+                Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+  EXPECT_TRUE(avoidance.resetEmergencyStop(true, "test again", message)) << message;
+
+  // Out of the red zone, still in the yellow zone: recovery goes on.
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Recovery);
+  EXPECT_FALSE(out.interval_active[e]);
+  // Out of the yellow zone: normal, targets active again.
+  syntheticPair(params.zones.yellow_zone + 0.001, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Normal);
+  EXPECT_TRUE(out.interval_active[e]);
+  // In normal mode the red zone stops again.
+  syntheticPair(0.5 * params.zones.red_zone, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+}
+
+// A plain reset outside the red zone is accepted; inside the yellow zone it recovers first.
+TEST_F(AvoidanceTest, PlainResetOutsideTheRedZone)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  std::string message;
+  EXPECT_TRUE(avoidance.resetEmergencyStop(false, "", message));  // not stopped: no-op
+  syntheticPair(0.0, Eigen::Vector3d::UnitZ());
+  avoidance.step(state, result, targets, dt, out);
+  ASSERT_TRUE(out.emergency_stop);
+  syntheticPair(0.03, Eigen::Vector3d::UnitZ());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(avoidance.resetEmergencyStop(false, "operator", message)) << message;
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.emergency_stop);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Recovery);
+  syntheticPair(0.001, Eigen::Vector3d::UnitZ());  // red again: this reset was not inside it
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+}
+
+// enabled: false (comparison experiments): no force, no interval, no stop; the zone is reported.
+TEST_F(AvoidanceTest, DisabledReportsButNeitherPushesNorStops)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidanceParams off = params;
+  off.enabled = false;
+  sca::CollisionAvoidance avoidance(model, robot, off);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  const int e = effector("left_arm");
+  targets[e].active = true;
+  targets[e].position = Eigen::Vector3d(0.3, 0.2, 0.8);
+  syntheticPair(0.001, Eigen::Vector3d::UnitY());
+  for (int i = 0; i < 10; ++i)
+    avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.emergency_stop);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Disabled);
+  EXPECT_EQ(out.zone, sca::Zone::Red);
+  EXPECT_EQ(out.delta_q_norm, 0.0);
+  EXPECT_EQ(out.intervals[e].displacement.norm(), 0.0);
+  EXPECT_TRUE(out.interval_active[e]);
+  EXPECT_LT((out.joint_center - robot.rest_posture).norm(), 1e-12);
+  // Switched on at run time: the red zone stops.
+  avoidance.setParams(params);
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+}
+
+// `pairs: all` adds the forces of every pair inside the yellow zone; `smallest` takes one.
+TEST_F(AvoidanceTest, AllPairsAddUp)
+{
+  evaluate(robot.rest_posture);
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  sca::PairDistance second = result.pairs[0];
+  second.link_b = link("r_hand");
+  second.point_b = state.link_poses[link("r_wrist")].translation();
+  second.normal = -Eigen::Vector3d::UnitY();
+  second.point_a = second.point_b - 0.03 * second.normal;
+  second.distance = 0.03;
+  sca::PairDistance far = second;
+  far.distance = params.zones.yellow_zone + 0.01;  // inside the warning zone only
+  result.pairs.push_back(second);
+  result.pairs.push_back(far);
+
+  sca::CollisionAvoidanceParams all = params;
+  all.pairs = sca::PairSelection::All;
+  sca::CollisionAvoidance smallest_avoidance(model, robot, params), all_avoidance(model, robot, all);
+  sca::AvoidanceOutput smallest_out = smallest_avoidance.makeOutput(), all_out = all_avoidance.makeOutput();
+  smallest_avoidance.step(state, result, targets, dt, smallest_out);
+  all_avoidance.step(state, result, targets, dt, all_out);
+  EXPECT_EQ(smallest_out.pushing_pairs, 1);
+  EXPECT_EQ(all_out.pushing_pairs, 2);
+  const Eigen::Vector3d expected_dx = 0.03 * Eigen::Vector3d::UnitY() - 0.02 * Eigen::Vector3d::UnitY();
+  EXPECT_LT((all_out.delta_x - expected_dx).norm(), 1e-12);
+  // The second pair moves the right arm, which the smallest pair does not.
+  const int r_elbow = dof("r_elbow");
+  EXPECT_EQ(smallest_out.delta_q[r_elbow], 0.0);
+  EXPECT_NE(all_out.delta_q[r_elbow], 0.0);
+}
+
+// Bad input (NaN) holds the outputs and is never propagated.
+TEST_F(AvoidanceTest, NonFiniteInputHolds)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  const Eigen::VectorXd center = out.joint_center;
+  result.minimum.distance = std::nan("");
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.input_valid);
+  EXPECT_EQ(out.joint_center, center);
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  targets[0].active = true;
+  targets[0].position = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.input_valid);
+  EXPECT_TRUE(out.joint_center.allFinite());
+}
+
+// One cycle allocates nothing (inside the yellow zone, both effectors with targets, a stop).
+TEST_F(AvoidanceTest, StepDoesNotAllocate)
+{
+  const std::vector<Eigen::VectorXd> postures = yellowPostures(1);
+  ASSERT_FALSE(postures.empty());
+  evaluate(postures[0]);
+  for (auto& target : targets)
+  {
+    target.active = true;
+    target.position = Eigen::Vector3d(0.25, 0.0, 0.8);
+  }
+  // The counter works: a vector allocates.
+  g_allocations = 0;
+  g_count_allocations = true;
+  std::vector<double>* probe = new std::vector<double>(100);
+  Eigen::VectorXd probe_eigen(100);
+  g_count_allocations = false;
+  delete probe;
+  ASSERT_GE(g_allocations, 3);
+  for (const auto selection : {sca::PairSelection::Smallest, sca::PairSelection::All})
+  {
+    sca::CollisionAvoidanceParams p = params;
+    p.pairs = selection;
+    sca::CollisionAvoidance avoidance(model, robot, p);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    avoidance.step(state, result, targets, dt, out);  // warm-up
+    g_allocations = 0;
+    g_count_allocations = true;
+    for (int i = 0; i < 100; ++i)
+      avoidance.step(state, result, targets, dt, out);
+    const double d = result.minimum.distance;
+    result.minimum.distance = 0.0;  // red zone: the stop and its reason string
+    avoidance.step(state, result, targets, dt, out);
+    result.minimum.distance = d;
+    g_count_allocations = false;
+    EXPECT_TRUE(out.emergency_stop);
+    EXPECT_EQ(g_allocations, 0);
+  }
+}
+
+// Inside the yellow zone the target may pull the effector against eq. 10's displacement by at
+// most approach_distance (across it freely); in recovery the target is ignored.
+TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
+{
+  const std::vector<Eigen::VectorXd> postures = yellowPostures(10);
+  ASSERT_FALSE(postures.empty());
+  sca::CollisionAvoidanceParams unfiltered = params;
+  unfiltered.interval_time_constant = 0.0;
+  const double reach = params.approach_distance;
+  ASSERT_GT(reach, 0.0);
+  int limited = 0, free = 0;
+  for (const Eigen::VectorXd& q : postures)
+  {
+    evaluate(q);
+    // Pure eq. 10: the target at the effector.
+    sca::CollisionAvoidance at_effector(model, robot, unfiltered);
+    sca::AvoidanceOutput out0 = at_effector.makeOutput();
+    std::vector<sca::EffectorTarget> near_targets(targets.size());
+    for (std::size_t e = 0; e < targets.size(); ++e)
+      near_targets[e] = {true, state.link_poses[robot.effectors[e].link_index].translation()};
+    at_effector.step(state, result, near_targets, dt, out0);
+    for (std::size_t e = 0; e < targets.size(); ++e)
+    {
+      const Eigen::Vector3d x = near_targets[e].position;
+      const Eigen::Vector3d eq10 = out0.intervals[e].displacement;
+      if (eq10.norm() < 1e-9)
+        continue;
+      const Eigen::Vector3d away = eq10.normalized();
+      const Eigen::Vector3d across = away.unitOrthogonal();
+      // Targets against the displacement (near and far) and across it.
+      for (const Eigen::Vector3d& offset :
+           {Eigen::Vector3d(-0.5 * reach * away), Eigen::Vector3d(-0.4 * away), Eigen::Vector3d(0.3 * across),
+            Eigen::Vector3d(-0.4 * away + 0.3 * across)})
+      {
+        sca::CollisionAvoidance away_avoidance(model, robot, unfiltered);
+        sca::AvoidanceOutput out1 = away_avoidance.makeOutput();
+        std::vector<sca::EffectorTarget> far_targets = near_targets;
+        far_targets[e].position = x + offset;
+        away_avoidance.step(state, result, far_targets, dt, out1);
+        const Eigen::Vector3d commanded = out1.commanded_targets[e] - x - eq10;  // what the target adds
+        // Against the displacement at most `reach`; across it the target's own offset.
+        EXPECT_NEAR(-away.dot(commanded), std::min(-away.dot(offset), reach), 1e-9);
+        EXPECT_NEAR(across.dot(commanded), across.dot(offset), 1e-9);
+        (-away.dot(offset) > reach ? limited : free)++;
+      }
+    }
+    // Recovery: the commanded target is the effector moved by eq. 10 whatever the target.
+    sca::CollisionAvoidance recovering(model, robot, unfiltered);
+    sca::AvoidanceOutput out = recovering.makeOutput();
+    std::vector<sca::EffectorTarget> far_targets(targets.size());
+    for (std::size_t e = 0; e < targets.size(); ++e)
+      far_targets[e] = {true, Eigen::Vector3d(0.4, 0.0, 0.9)};
+    sca::SelfDistanceResult red = result;
+    red.minimum.distance = 0.0;
+    recovering.step(state, red, far_targets, dt, out);
+    ASSERT_TRUE(out.emergency_stop);
+    std::string message;
+    ASSERT_TRUE(recovering.resetEmergencyStop(true, "test", message));
+    recovering.step(state, result, far_targets, dt, out);
+    ASSERT_EQ(out.mode, sca::AvoidanceMode::Recovery);
+    for (std::size_t e = 0; e < targets.size(); ++e)
+    {
+      EXPECT_FALSE(out.interval_active[e]);
+      EXPECT_LT((out.commanded_targets[e] - (near_targets[e].position + out0.intervals[e].displacement)).norm(),
+                1e-9);
+    }
+  }
+  EXPECT_GE(limited, 10);
+  EXPECT_GE(free, 10);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed loop with the motion control core (eqs. 1-4, Section IV) and the self distance, the
+// kinematic simulation being q <- q_cmd at 1 kHz: where the arm settles, and the margins the
+// shipped gains give (the numbers are printed; config/humanoid.yaml documents them).
+class ClosedLoopTest : public AvoidanceTest
+{
+protected:
+  struct Run
+  {
+    double min_distance = 1e9;       // over the run
+    double final_distance = 0.0;
+    double final_error = 0.0;        // |target - wrist| at the end
+    double final_speed = 0.0;        // wrist, mean over the last 0.5 s
+    double commanded_error = 0.0;    // |commanded target - wrist| at the end
+    double reach_time = -1.0;        // s, from the target switch, error < 1 mm from then on
+    bool stopped = false;
+    Eigen::VectorXd q;
+    sca::TaskInterval interval;
+  };
+
+  // Left wrist: to `start` (if given) for 3 s, then to `target` for `seconds`.
+  Run run(const Eigen::Vector3d* start, const Eigen::Vector3d& target, double seconds,
+          const sca::CollisionAvoidanceParams& p)
+  {
+    const auto model_ptr = std::make_shared<const sca::KinematicModel>(model);
+    const sca::MotionControlConfig mc_config =
+        sca::parseMotionControlConfig(yaml["motion_control"], model, "motion_control");
+    sca::MotionController controller(model_ptr, robot, mc_config);
+    sca::CollisionAvoidance avoidance(model, robot, p);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    sca::MotionControlInput input = controller.makeInput();
+    const int e = effector("left_arm");
+    const int link = robot.effectors[e].link_index;
+    Eigen::VectorXd q = robot.rest_posture;
+    Run r;
+    const int before = start ? 3000 : 0;
+    const int cycles = before + static_cast<int>(seconds / dt);
+    std::vector<Eigen::Vector3d> wrist(cycles);
+    for (int i = 0; i < cycles; ++i)
+    {
+      const bool main_phase = i >= before;
+      targets[e].active = true;
+      targets[e].position = main_phase ? target : *start;
+      evaluate(q);
+      avoidance.step(state, result, targets, dt, out);
+      input.q = q;
+      input.joint_center = out.joint_center;
+      input.emergency_stop = out.emergency_stop;
+      for (std::size_t k = 0; k < targets.size(); ++k)
+      {
+        input.effectors[k].has_target = targets[k].active;
+        input.effectors[k].target = targets[k].position;
+        input.effectors[k].interval = out.intervals[k];
+      }
+      q = controller.step(input).q_cmd;
+      wrist[i] = state.link_poses[link].translation();
+      if (main_phase)
+      {
+        r.min_distance = std::min(r.min_distance, result.minimum.distance);
+        if ((target - wrist[i]).norm() >= 1e-3)
+          r.reach_time = -1.0;
+        else if (r.reach_time < 0.0)
+          r.reach_time = (i - before) * dt;
+      }
+      r.stopped = r.stopped || out.emergency_stop;
+    }
+    r.final_distance = result.minimum.distance;
+    r.final_error = (target - wrist.back()).norm();
+    r.final_speed = (wrist.back() - wrist[cycles - 1 - 500]).norm() / 0.5;
+    r.commanded_error = (out.commanded_targets[e] - wrist.back()).norm();
+    r.q = q;
+    r.interval = out.intervals[e];
+    return r;
+  }
+};
+
+// Fig. 5(b): a wrist target inside the thigh/pelvis. The hand settles at the edge of its task
+// interval (where the commanded target is), inside the yellow zone, far from the red zone; with
+// the avoidance off the same target is reached through the body.
+TEST_F(ClosedLoopTest, TargetInsideTheBodySettlesAtTheIntervalEdge)
+{
+  const Eigen::Vector3d target(0.0, 0.12, 0.55);
+  const Run on = run(nullptr, target, 40.0, params);
+  sca::CollisionAvoidanceParams off_params = params;
+  off_params.enabled = false;
+  const Run off = run(nullptr, target, 10.0, off_params);
+  std::printf("[ closed loop ] target inside the body: avoidance on: min %.4f m, final %.4f m, hand %.4f m "
+              "off target, %.2e m/s; off: min %.4f m\n",
+              on.min_distance, on.final_distance, on.final_error, on.final_speed, off.min_distance);
+  EXPECT_FALSE(on.stopped);
+  EXPECT_GT(on.min_distance, 0.5 * params.zones.yellow_zone);  // the documented margin
+  EXPECT_LT(on.final_distance, params.zones.yellow_zone);        // held inside the yellow zone
+  EXPECT_GT(on.final_error, 0.005);                              // the interval is in use
+  EXPECT_LT(on.commanded_error, 1e-3);                           // at the commanded target ...
+  const Eigen::Vector3d d = on.interval.displacement;            // ... which is a box corner
+  for (int axis = 0; axis < 3; ++axis)
+    EXPECT_TRUE(std::abs(d[axis] - on.interval.lower[axis]) < 1e-6 || std::abs(d[axis] - on.interval.upper[axis]) < 1e-6);
+  EXPECT_LT(on.final_speed, 1e-4);
+  EXPECT_LT(off.min_distance, params.zones.red_zone);  // what the avoidance prevents
+}
+
+// The forearm against the body on the way to a target that some posture reaches outside the
+// yellow zone: the joint center moves the arm in the nullspace and the target is reached.
+TEST_F(ClosedLoopTest, ForearmAgainstTheBodyTargetStillReached)
+{
+  const Eigen::Vector3d target(0.08, 0.12, 0.55);
+  const Run on = run(nullptr, target, 15.0, params);
+  sca::CollisionAvoidanceParams off_params = params;
+  off_params.enabled = false;
+  const Run off = run(nullptr, target, 10.0, off_params);
+  std::printf("[ closed loop ] forearm case: on: min %.4f m, reached after %.2f s, error %.5f m; "
+              "off: min %.4f m\n",
+              on.min_distance, on.reach_time, on.final_error, off.min_distance);
+  EXPECT_FALSE(on.stopped);
+  EXPECT_GT(on.min_distance, 0.5 * params.zones.yellow_zone);
+  EXPECT_LT(on.final_error, 1e-3);
+  EXPECT_GE(on.reach_time, 0.0);
+  EXPECT_LT(off.final_distance, params.zones.yellow_zone);  // without avoidance it stays inside
+}
+
+// A target across the body, reached at full speed from the far side (the plough-through case
+// the approach distance exists for): no red zone, and the target is reached.
+TEST_F(ClosedLoopTest, FarTargetAcrossTheBodyDoesNotPloughThrough)
+{
+  const Eigen::Vector3d start(0.1, 0.35, 0.65), target(0.1, -0.3, 0.7);
+  const Run on = run(&start, target, 10.0, params);
+  sca::CollisionAvoidanceParams off_params = params;
+  off_params.enabled = false;
+  const Run off = run(&start, target, 10.0, off_params);
+  std::printf("[ closed loop ] across the body: on: min %.4f m, error %.5f m; off: min %.4f m\n",
+              on.min_distance, on.final_error, off.min_distance);
+  EXPECT_FALSE(on.stopped);
+  EXPECT_GT(on.min_distance, 0.5 * params.zones.yellow_zone);
+  EXPECT_LT(off.min_distance, params.zones.red_zone);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The YAML section: the shipped defaults load; every bad entry is refused naming it.
+TEST_F(AvoidanceTest, ShippedDefaultsAreSane)
+{
+  EXPECT_TRUE(params.enabled);
+  EXPECT_EQ(params.pairs, sca::PairSelection::Smallest);  // the paper
+  EXPECT_LT(params.zones.red_zone, params.zones.yellow_zone);
+  for (const char* walking : {"walk_x", "walk_y", "walk_yaw"})
+    EXPECT_TRUE(params.locked[dof(walking)]) << walking;
+}
+
+void expectRefused(const YAML::Node& root, const sca::KinematicModel& model,
+                   const sca::RobotConfig& robot, const std::string& entry)
+{
+  try
+  {
+    sca::parseCollisionAvoidanceParams(root, model, robot);
+    ADD_FAILURE() << "accepted a bad " << entry;
+  }
+  catch (const sca::ConfigError& error)
+  {
+    EXPECT_EQ(std::string(error.what()).rfind(entry, 0), 0u) << error.what();
+  }
+}
+
+TEST_F(AvoidanceTest, BadEntriesAreNamed)
+{
+  auto edited = [&](const std::function<void(YAML::Node)>& edit) {
+    YAML::Node copy = YAML::Clone(yaml);
+    edit(copy["collision_avoidance"]);
+    return copy;
+  };
+  expectRefused(edited([](YAML::Node s) { s["pairs"] = "some"; }), model, robot,
+                "collision_avoidance.pairs");
+  expectRefused(edited([](YAML::Node s) { s["spring_constant"] = -1.0; }), model, robot,
+                "collision_avoidance.spring_constant");
+  expectRefused(edited([](YAML::Node s) { s.remove("step_width"); }), model, robot,
+                "collision_avoidance.step_width");
+  expectRefused(edited([](YAML::Node s) { s["compliance"]["joints"]["l_elbw"] = 1.0; }), model,
+                robot, "collision_avoidance.compliance.joints.l_elbw");
+  expectRefused(edited([](YAML::Node s) { s["compliance"]["joints"]["l_elbow"] = 0.0; }), model,
+                robot, "collision_avoidance.compliance.joints.l_elbow");
+  expectRefused(edited([](YAML::Node s) { s["compliance"]["locked"].push_back("walk_z"); }), model,
+                robot, "collision_avoidance.compliance.locked[");
+  expectRefused(edited([](YAML::Node s) { s["compliance"]["default"] = "heavy"; }), model, robot,
+                "collision_avoidance.compliance.default");
+  expectRefused(edited([](YAML::Node s) { s["compliance"]["stiff"] = 1.0; }), model, robot,
+                "collision_avoidance.compliance.stiff");
+  expectRefused(edited([](YAML::Node s) { s["interval_time_constant"] = -0.1; }), model, robot,
+                "collision_avoidance.interval_time_constant");
+  expectRefused(edited([](YAML::Node s) { s["enabled"] = "maybe"; }), model, robot,
+                "collision_avoidance.enabled");
+  expectRefused(edited([](YAML::Node s) { s["step_widht"] = 1.0; }), model, robot,
+                "collision_avoidance.step_widht");
+  YAML::Node missing = YAML::Clone(yaml);
+  missing.remove("collision_avoidance");
+  expectRefused(missing, model, robot, "collision_avoidance");
+
+  // Run-time changes are validated too and keep the old values when refused.
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::CollisionAvoidanceParams bad = params;
+  bad.zones.red_zone = bad.zones.yellow_zone + 0.01;
+  EXPECT_THROW(avoidance.setParams(bad), sca::ConfigError);
+  EXPECT_EQ(avoidance.params().zones.red_zone, params.zones.red_zone);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

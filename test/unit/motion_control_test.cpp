@@ -1,0 +1,738 @@
+// Whole-body motion control (paper Section III.A eqs. 1-4, Section IV) on the humanoid:
+// pseudo-inverse and projector against their closed forms, exact nullspace motion, reaching,
+// limits under random and non-finite inputs, emergency stop, task intervals, walking (Fig. 7),
+// and no heap allocation per cycle.
+#include <self_collision_avoidance/motion_control.h>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+
+// ---- Heap allocation counter: every malloc/calloc/realloc of the process while counting. ----
+// operator new and Eigen's aligned_malloc both end in malloc on glibc.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SCA_ASAN 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(SCA_ASAN)
+#define SCA_COUNT_MALLOC 1
+#endif
+
+namespace
+{
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#ifdef SCA_COUNT_MALLOC
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
+extern "C" void* __libc_realloc(void* pointer, std::size_t size);
+extern "C" void* malloc(std::size_t size)
+{
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size)
+{
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* pointer, std::size_t size)
+{
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+#endif
+
+namespace self_collision_avoidance
+{
+namespace
+{
+const std::string kUrdf = std::string(SCA_SOURCE_DIR) + "/urdf/humanoid.urdf";
+const std::string kYaml = std::string(SCA_SOURCE_DIR) + "/config/humanoid.yaml";
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Humanoid
+{
+  std::shared_ptr<const KinematicModel> model;
+  RobotConfig robot;
+  YAML::Node yaml;
+  MotionControlConfig config;
+};
+
+Humanoid loadHumanoid()
+{
+  Humanoid h;
+  h.model = std::make_shared<const KinematicModel>(KinematicModel::fromUrdfFile(kUrdf));
+  h.yaml = loadYamlFile(kYaml);
+  h.robot = parseRobotConfig(h.yaml, *h.model);
+  h.config = parseMotionControlConfig(h.yaml["motion_control"], *h.model, "motion_control");
+  return h;
+}
+
+class MotionControlTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    h_ = loadHumanoid();
+    makeController();
+  }
+
+  void makeController()
+  {
+    controller_ = std::make_unique<MotionController>(h_.model, h_.robot, h_.config);
+    input_ = controller_->makeInput();
+    state_ = h_.model->makeState();
+    left_ = controller_->effectorIndex("left_arm");
+    right_ = controller_->effectorIndex("right_arm");
+    ASSERT_GE(left_, 0);
+    ASSERT_GE(right_, 0);
+  }
+
+  int dof(const std::string& name) const
+  {
+    const int i = h_.model->dofIndex(name);
+    EXPECT_GE(i, 0) << name;
+    return i;
+  }
+
+  Eigen::Vector3d effectorPosition(const Eigen::VectorXd& q, int effector)
+  {
+    h_.model->forwardKinematics(q, state_);
+    return state_.link_poses[static_cast<std::size_t>(controller_->effector(effector).link_index)].translation();
+  }
+
+  // One cycle with a perfect plant: the measured q of the next cycle is the command.
+  const MotionControlOutput& cycle()
+  {
+    const MotionControlOutput& out = controller_->step(input_);
+    if (out.status == MotionControlStatus::Ok || out.status == MotionControlStatus::EmergencyStop)
+      input_.q = out.q_cmd;
+    return out;
+  }
+
+  void run(double seconds)
+  {
+    const int steps = static_cast<int>(std::lround(seconds / input_.dt));
+    for (int k = 0; k < steps; ++k)
+      cycle();
+  }
+
+  void setTarget(int effector, const Eigen::Vector3d& target)
+  {
+    input_.effectors[static_cast<std::size_t>(effector)].has_target = true;
+    input_.effectors[static_cast<std::size_t>(effector)].target = target;
+  }
+
+  // A wrist position reachable without walking: the rest posture with the arms raised forward.
+  Eigen::Vector3d reachablePoint(int effector, double shoulder_pitch, double elbow)
+  {
+    Eigen::VectorXd q = h_.robot.rest_posture;
+    const std::string side = effector == left_ ? "l_" : "r_";
+    q[dof(side + "shoulder_pitch")] = shoulder_pitch;
+    q[dof(side + "elbow")] = elbow;
+    return effectorPosition(q, effector);
+  }
+
+  Humanoid h_;
+  std::unique_ptr<MotionController> controller_;
+  MotionControlInput input_;
+  KinematicState state_;
+  int left_ = -1;
+  int right_ = -1;
+};
+
+// ---------------------------------------------------------------------------------------------
+TEST(WeightedPseudoInverseTest, MatchesClosedFormAndProjectsExactly)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const int m = 6;
+  const int n = 21;
+  WeightedPseudoInverse solver(m, n);
+  for (int trial = 0; trial < 50; ++trial)
+  {
+    Eigen::MatrixXd J(m, n);
+    for (int r = 0; r < m; ++r)
+      for (int c = 0; c < n; ++c)
+        J(r, c) = uniform(rng);
+    Eigen::VectorXd w(n);
+    for (int c = 0; c < n; ++c)
+      w[c] = 0.5 + 10.0 * (uniform(rng) + 1.0);
+    const Eigen::VectorXd w_inv = w.cwiseInverse();
+    const double lambda = 0.05;
+    solver.compute(J, w_inv, lambda);
+
+    const Eigen::MatrixXd Wi = w_inv.asDiagonal();
+    const Eigen::MatrixXd expected =
+        Wi * J.transpose() * (J * Wi * J.transpose() + lambda * lambda * Eigen::MatrixXd::Identity(m, m)).inverse();
+    EXPECT_LT((solver.pinv() - expected).cwiseAbs().maxCoeff(), 1e-10);
+    const Eigen::MatrixXd& N = solver.nullspace();
+    EXPECT_LT((J * N).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LT((N * N - N).cwiseAbs().maxCoeff(), 1e-10);
+    // The undamped weighted inverse: N = I - J#_0 J.
+    const Eigen::MatrixXd pinv0 = Wi * J.transpose() * (J * Wi * J.transpose()).inverse();
+    EXPECT_LT((N - (Eigen::MatrixXd::Identity(n, n) - pinv0 * J)).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_EQ(solver.rank(), m);
+  }
+}
+
+TEST(WeightedPseudoInverseTest, RankDeficientJacobianStillProjectsExactly)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const int m = 6;
+  const int n = 21;
+  WeightedPseudoInverse solver(m, n);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+  for (int r = 0; r < 3; ++r)  // second effector without a task: zero rows
+    for (int c = 0; c < n; ++c)
+      J(r, c) = uniform(rng);
+  J.col(4).setZero();  // a locked DOF
+  J.row(2) = 0.3 * J.row(0) - 2.0 * J.row(1);  // and a singular first task
+  const Eigen::VectorXd w_inv = Eigen::VectorXd::Constant(n, 0.5);
+  for (double lambda : {0.0, 0.05})
+  {
+    solver.compute(J, w_inv, lambda);
+    EXPECT_EQ(solver.rank(), 2);
+    EXPECT_LT((J * solver.nullspace()).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_TRUE(solver.pinv().allFinite());
+    EXPECT_LT(solver.pinv().row(4).cwiseAbs().maxCoeff(), 1e-15);  // a locked DOF never moves
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST_F(MotionControlTest, JacobianIsTheEffectorPositionDerivativeAndJNIsZero)
+{
+  std::mt19937 rng(3);
+  const Eigen::VectorXd lo = h_.model->lowerLimits().cwiseMax(-3.0);
+  const Eigen::VectorXd hi = h_.model->upperLimits().cwiseMin(3.0);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    Eigen::VectorXd q(lo.size());
+    for (int i = 0; i < q.size(); ++i)
+      q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    makeController();
+    input_.q = q;
+    setTarget(left_, effectorPosition(q, left_) + Eigen::Vector3d(0.1, 0.0, 0.0));
+    setTarget(right_, effectorPosition(q, right_) + Eigen::Vector3d(0.0, -0.1, 0.05));
+    controller_->step(input_);
+    const Eigen::MatrixXd& J = controller_->taskJacobian();
+    ASSERT_EQ(J.rows(), 6);
+    // J N = 0 (the criterion), on the Jacobian exactly as the controller used it.
+    EXPECT_LT((J * controller_->pseudoInverse().nullspace()).cwiseAbs().maxCoeff(), 1e-10);
+    // Its non-zero columns are d(wrist position)/dq by central differences.
+    for (int i = 0; i < q.size(); ++i)
+    {
+      if (J.col(i).isZero(0.0))
+        continue;
+      const double h = 1e-6;
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      const Eigen::Vector3d d_left = (effectorPosition(qp, left_) - effectorPosition(qm, left_)) / (2 * h);
+      const Eigen::Vector3d d_right = (effectorPosition(qp, right_) - effectorPosition(qm, right_)) / (2 * h);
+      EXPECT_LT((J.block<3, 1>(0, i) - d_left).norm(), 1e-7) << h_.model->dofs()[i].name;
+      EXPECT_LT((J.block<3, 1>(3, i) - d_right).norm(), 1e-7) << h_.model->dofs()[i].name;
+    }
+    // The walking DOFs are outside the IK when not walking.
+    EXPECT_TRUE(J.col(dof("walk_x")).isZero(0.0));
+    EXPECT_TRUE(J.col(dof("walk_yaw")).isZero(0.0));
+  }
+}
+
+TEST_F(MotionControlTest, ReachesReachableTargetsExactlyWithoutWalking)
+{
+  const Eigen::Vector3d left = reachablePoint(left_, -1.0, -0.7);
+  const Eigen::Vector3d right = reachablePoint(right_, -0.6, -1.2);
+  setTarget(left_, left);
+  setTarget(right_, right);
+  bool walked = false;
+  for (int k = 0; k < 5000; ++k)
+    walked = cycle().walking || walked;
+  EXPECT_FALSE(walked);
+  EXPECT_LT((effectorPosition(input_.q, left_) - left).norm(), 1e-6);
+  EXPECT_LT((effectorPosition(input_.q, right_) - right).norm(), 1e-6);
+  EXPECT_EQ(input_.q[dof("walk_x")], 0.0);
+}
+
+TEST_F(MotionControlTest, EffectorSpeedStaysWithinTheTrajectoryBound)
+{
+  const Eigen::Vector3d start = effectorPosition(input_.q, left_);
+  setTarget(left_, reachablePoint(left_, -1.4, -0.3));
+  ASSERT_GT((input_.effectors[left_].target - start).norm(), 0.2);
+  double max_speed = 0.0;
+  Eigen::Vector3d previous = start;
+  for (int k = 0; k < 6000; ++k)
+  {
+    cycle();
+    const Eigen::Vector3d x = effectorPosition(input_.q, left_);
+    max_speed = std::max(max_speed, (x - previous).norm() / input_.dt);
+    previous = x;
+  }
+  EXPECT_LE(max_speed, h_.config.max_effector_speed * (1.0 + 1e-6));
+  EXPECT_GT(max_speed, 0.5 * h_.config.max_effector_speed);  // the bound is what limits it
+  EXPECT_LT((previous - input_.effectors[left_].target).norm(), 1e-6);
+}
+
+TEST_F(MotionControlTest, ChangingTheJointCenterMovesThePostureButNotTheEffector)
+{
+  setTarget(left_, reachablePoint(left_, -0.9, -1.0));
+  setTarget(right_, reachablePoint(right_, -0.7, -1.1));
+  run(4.0);
+  const Eigen::Vector3d left0 = effectorPosition(input_.q, left_);
+  const Eigen::Vector3d right0 = effectorPosition(input_.q, right_);
+  ASSERT_LT((left0 - input_.effectors[left_].target).norm(), 1e-6);
+  const Eigen::VectorXd q0 = input_.q;
+
+  // Shift the joint center (as the collision avoidance does through eq. 9).
+  input_.joint_center[dof("l_shoulder_roll")] += 0.3;
+  input_.joint_center[dof("l_shoulder_yaw")] -= 0.3;
+  input_.joint_center[dof("r_shoulder_yaw")] += 0.3;
+  input_.joint_center[dof("body_pitch")] += 0.2;
+  input_.joint_center[dof("body_yaw")] += 0.2;
+  double max_move = 0.0;
+  for (int k = 0; k < 2000; ++k)
+  {
+    cycle();
+    max_move = std::max(max_move, (effectorPosition(input_.q, left_) - left0).norm());
+    max_move = std::max(max_move, (effectorPosition(input_.q, right_) - right0).norm());
+  }
+  RecordProperty("max_effector_motion_m", std::to_string(max_move));
+  std::printf("nullspace motion: posture change %.4f rad, max effector motion %.3g m\n", (input_.q - q0).norm(),
+              max_move);
+  EXPECT_GT((input_.q - q0).norm(), 0.1);
+  EXPECT_LT(max_move, 1e-6);
+}
+
+TEST_F(MotionControlTest, WithoutTargetsEveryDofFollowsTheJointCenter)
+{
+  // Fig. 5a: no target, no task: the posture is the joint center alone.
+  std::mt19937 rng(5);
+  Eigen::VectorXd q = h_.robot.rest_posture;
+  for (int i = 0; i < q.size(); ++i)
+  {
+    const Dof& d = h_.model->dofs()[i];
+    if (d.name.rfind("walk_", 0) == 0)
+      continue;
+    q[i] = std::uniform_real_distribution<double>(d.lower, d.upper)(rng);
+  }
+  input_.q = q;
+  Eigen::VectorXd center = h_.robot.rest_posture;
+  center[dof("l_elbow")] = -1.5;
+  center[dof("head_yaw")] = 0.5;
+  input_.joint_center = center;
+  run(6.0);
+  for (int i = 0; i < q.size(); ++i)
+  {
+    if (h_.model->dofs()[i].name.rfind("walk_", 0) == 0)
+      EXPECT_EQ(input_.q[i], q[i]) << "walking DOFs never move without walking";
+    else
+      EXPECT_NEAR(input_.q[i], center[i], 1e-6) << h_.model->dofs()[i].name;
+  }
+}
+
+TEST_F(MotionControlTest, TaskIntervalMovesTheCommandedTarget)
+{
+  const Eigen::Vector3d target = reachablePoint(left_, -0.9, -1.0);
+  setTarget(left_, target);
+  TaskInterval& interval = input_.effectors[left_].interval;
+  interval.lower = Eigen::Vector3d(-0.02, -0.01, 0.0);
+  interval.upper = Eigen::Vector3d(0.02, 0.01, 0.03);
+  interval.displacement = Eigen::Vector3d(0.05, -0.005, 0.01);  // clipped in x to 0.02
+  run(4.0);
+  const MotionControlOutput& out = cycle();
+  const Eigen::Vector3d expected = target + Eigen::Vector3d(0.02, -0.005, 0.01);
+  EXPECT_LT((out.effectors[left_].commanded_target - expected).norm(), 1e-12);
+  EXPECT_LT((effectorPosition(input_.q, left_) - expected).norm(), 1e-6);
+  EXPECT_LT((out.effectors[left_].target - target).norm(), 1e-12);
+}
+
+TEST_F(MotionControlTest, LimitsHoldUnderRandomAndNonFiniteInputs)
+{
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::VectorXd lower = h_.model->lowerLimits();
+  const Eigen::VectorXd upper = h_.model->upperLimits();
+  const Eigen::VectorXd vmax = h_.model->velocityLimits();
+  auto weird = [&](double normal) {
+    const double r = unit(rng);
+    if (r < 0.03)
+      return kNan;
+    if (r < 0.05)
+      return kInf;
+    if (r < 0.06)
+      return -kInf;
+    return normal;
+  };
+  int ok_cycles = 0;
+  for (int k = 0; k < 20000; ++k)
+  {
+    // Every few hundred cycles new random inputs: targets near and far, intervals, joint
+    // centers outside the limits, non-finite values, measurement noise, bad dt, e-stop.
+    if (k % 200 == 0)
+    {
+      for (auto& e : input_.effectors)
+      {
+        e.has_target = unit(rng) < 0.8;
+        const double reach = unit(rng) < 0.3 ? 10.0 : 0.6;
+        e.target = Eigen::Vector3d(weird(reach * (2 * unit(rng) - 1)), weird(reach * (2 * unit(rng) - 1)),
+                                   weird(1.0 + reach * (2 * unit(rng) - 1)));
+        e.interval.lower = -0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        e.interval.upper = 0.05 * Eigen::Vector3d(unit(rng), unit(rng), weird(unit(rng)));
+        e.interval.displacement = 0.1 * Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+        if (unit(rng) < 0.1)
+          e.interval.lower.x() = 0.01;  // invalid box
+      }
+      for (int i = 0; i < input_.joint_center.size(); ++i)
+        input_.joint_center[i] = weird(std::max(-5.0, lower[i]) - 0.5 + (std::min(5.0, upper[i]) - std::max(-5.0, lower[i]) + 1.0) * unit(rng));
+      input_.emergency_stop = unit(rng) < 0.1;
+    }
+    const double r = unit(rng);
+    input_.dt = r < 0.002 ? kNan : r < 0.004 ? 0.0 : r < 0.006 ? -1e-3 : r < 0.01 ? 0.02 : 1e-3;
+    Eigen::VectorXd measured = input_.q;
+    if (unit(rng) < 0.01)
+      measured[static_cast<Eigen::Index>(unit(rng) * measured.size())] = kNan;
+    if (unit(rng) < 0.01)  // a measurement outside the limits
+      measured[dof("l_elbow")] = 0.2;
+    const Eigen::VectorXd q_ref = measured.cwiseMax(lower).cwiseMin(upper);
+    MotionControlInput in = input_;
+    in.q = measured;
+    const MotionControlOutput& out = controller_->step(in);
+    ASSERT_NE(out.status, MotionControlStatus::NoState);
+    ASSERT_TRUE(out.q_cmd.allFinite()) << "cycle " << k;
+    ASSERT_TRUE(out.qdot_cmd.allFinite()) << "cycle " << k;
+    for (int i = 0; i < out.q_cmd.size(); ++i)
+    {
+      ASSERT_GE(out.q_cmd[i], lower[i]) << h_.model->dofs()[i].name << " cycle " << k;
+      ASSERT_LE(out.q_cmd[i], upper[i]) << h_.model->dofs()[i].name << " cycle " << k;
+      ASSERT_LE(std::abs(out.qdot_cmd[i]), vmax[i] * (1 + 1e-12)) << h_.model->dofs()[i].name << " cycle " << k;
+      if (out.status == MotionControlStatus::Ok)
+      {
+        ASSERT_LE(std::abs(out.q_cmd[i] - q_ref[i]), vmax[i] * in.dt * (1 + 1e-9) + 1e-15)
+            << h_.model->dofs()[i].name << " cycle " << k;
+      }
+    }
+    if (out.status == MotionControlStatus::Ok)
+    {
+      ++ok_cycles;
+      input_.q = out.q_cmd;
+    }
+    else if (out.status == MotionControlStatus::EmergencyStop)
+    {
+      ASSERT_TRUE(out.qdot_cmd.isZero(0.0));
+      input_.q = out.q_cmd;
+    }
+    else
+    {
+      ASSERT_EQ(out.status, MotionControlStatus::Holding);
+      ASSERT_TRUE(out.qdot_cmd.isZero(0.0));
+      ASSERT_NE(out.refused & (kRefusedJointState | kRefusedDt), 0u);
+    }
+  }
+  EXPECT_GT(ok_cycles, 10000);
+}
+
+TEST_F(MotionControlTest, NonFiniteInputsAreRefusedAndNeverPropagated)
+{
+  // No valid measurement ever: no command.
+  input_.q[0] = kNan;
+  EXPECT_EQ(controller_->step(input_).status, MotionControlStatus::NoState);
+  input_.q = h_.robot.rest_posture;
+
+  const Eigen::Vector3d target = reachablePoint(left_, -0.9, -1.0);
+  setTarget(left_, target);
+  run(0.5);
+
+  // A NaN target keeps the last valid one; the arm keeps going there.
+  input_.effectors[left_].target = Eigen::Vector3d(kNan, 0.0, 1.0);
+  const MotionControlOutput& out = cycle();
+  EXPECT_NE(out.refused & kRefusedTarget, 0u);
+  EXPECT_EQ(out.refused_effector, left_);
+  EXPECT_EQ(out.effectors[left_].target, target);
+  EXPECT_EQ(out.status, MotionControlStatus::Ok);
+  run(4.0);
+  EXPECT_LT((effectorPosition(input_.q, left_) - target).norm(), 1e-6);
+
+  // A NaN joint center keeps the last valid one.
+  input_.joint_center[dof("head_yaw")] = kInf;
+  EXPECT_NE(cycle().refused & kRefusedJointCenter, 0u);
+  EXPECT_NEAR(input_.q[dof("head_yaw")], h_.robot.rest_posture[dof("head_yaw")], 1e-9);
+  input_.joint_center = h_.robot.rest_posture;
+
+  // A NaN measurement holds the last command at zero velocity.
+  const Eigen::VectorXd last = cycle().q_cmd;
+  MotionControlInput bad = input_;
+  bad.q[dof("l_elbow")] = kNan;
+  const MotionControlOutput& held = controller_->step(bad);
+  EXPECT_EQ(held.status, MotionControlStatus::Holding);
+  EXPECT_NE(held.refused & kRefusedJointState, 0u);
+  EXPECT_EQ(held.q_cmd, last);
+  EXPECT_TRUE(held.qdot_cmd.isZero(0.0));
+  // A bad interval is refused.
+  input_.effectors[left_].interval.upper = Eigen::Vector3d(-0.01, 0.0, 0.0);
+  EXPECT_NE(cycle().refused & kRefusedInterval, 0u);
+}
+
+TEST_F(MotionControlTest, EmergencyStopHoldsEveryDofUntilReleased)
+{
+  setTarget(left_, reachablePoint(left_, -1.4, -0.3));
+  setTarget(right_, reachablePoint(right_, -1.4, -0.3));
+  run(0.3);  // moving now
+  input_.emergency_stop = true;
+  const Eigen::VectorXd at_stop = input_.q;
+  for (int k = 0; k < 500; ++k)
+  {
+    const MotionControlOutput& out = cycle();
+    ASSERT_EQ(out.status, MotionControlStatus::EmergencyStop);
+    ASSERT_EQ(out.q_cmd, at_stop);
+    ASSERT_TRUE(out.qdot_cmd.isZero(0.0));
+    ASSERT_FALSE(out.walking);
+  }
+  input_.emergency_stop = false;
+  // Released: it moves again, starting smoothly from where it stood.
+  const MotionControlOutput& out = cycle();
+  EXPECT_EQ(out.status, MotionControlStatus::Ok);
+  const Eigen::VectorXd vmax = h_.model->velocityLimits();
+  EXPECT_TRUE(((out.q_cmd - at_stop).cwiseAbs().array() <= vmax.array() * input_.dt + 1e-15).all());
+  run(4.0);
+  EXPECT_LT((effectorPosition(input_.q, left_) - input_.effectors[left_].target).norm(), 1e-6);
+}
+
+// Section IV: a target out of reach ends at the nearest reachable point, approached
+// monotonically (no oscillation), and the motion dies out. Straight up (walking enabled: walking
+// cannot help, so it does not start) and far in front with walking disabled.
+TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscillation)
+{
+  struct Case
+  {
+    Eigen::Vector3d offset;  // from the left shoulder
+    bool walking;
+  };
+  for (const Case& c : {Case{Eigen::Vector3d(0.0, 0.0, 2.0), true}, Case{Eigen::Vector3d(1.5, 0.3, 0.3), false}})
+  {
+    h_.config.walking.enabled = c.walking;
+    makeController();
+    const Eigen::Vector3d shoulder =
+        h_.model->makeState().link_poses[static_cast<std::size_t>(h_.model->linkIndex("l_shoulder_pitch_link"))]
+            .translation();
+    const Eigen::Vector3d target = shoulder + c.offset;
+    setTarget(left_, target);
+    double previous = (effectorPosition(input_.q, left_) - target).norm();
+    const double initial = previous;
+    double max_increase = 0.0;
+    Eigen::Vector3d x_prev = effectorPosition(input_.q, left_);
+    double speed = 0.0;
+    bool walked = false;
+    double joint_speed = 0.0;  // over the last second
+    for (int k = 0; k < 20000; ++k)
+    {
+      const MotionControlOutput& out = cycle();
+      walked = out.walking || walked;
+      if (k >= 19000)
+        joint_speed = std::max(joint_speed, out.qdot_cmd.cwiseAbs().maxCoeff());
+      const Eigen::Vector3d x = effectorPosition(input_.q, left_);
+      const double distance = (x - target).norm();
+      max_increase = std::max(max_increase, distance - previous);
+      previous = distance;
+      speed = (x - x_prev).norm() / input_.dt;
+      x_prev = x;
+    }
+    std::printf("out of reach (%.1f %.1f %.1f): distance %.4f m from %.4f, final speed %.3g m/s, joints %.3g, max "
+                "step increase %.3g m\n",
+                c.offset.x(), c.offset.y(), c.offset.z(), previous, initial, speed, joint_speed, max_increase);
+    EXPECT_FALSE(walked);
+    if (c.walking)
+    {
+      EXPECT_LT((target - effectorPosition(input_.q, left_)).head<2>().norm(), h_.config.walking.threshold)
+          << "walking would have brought it closer";
+    }
+    EXPECT_LT(max_increase, 1e-9) << "the distance to the target never grows";
+    EXPECT_LT(speed, 1e-4);
+    // Also in joint space: a period-2 chatter of the joints moves the wrist very little.
+    EXPECT_LT(joint_speed, 1e-3) << "joints still moving (rad/s, m/s)";
+    EXPECT_LT(previous, initial - 0.3);
+    EXPECT_NEAR(input_.q[dof("walk_x")], 0.0, 0.0);
+    // First-order optimality: no DOF that can still move reduces the distance.
+    const Eigen::Vector3d x = effectorPosition(input_.q, left_);
+    const Eigen::Vector3d direction = (target - x).normalized();
+    Eigen::MatrixXd J(3, h_.model->dofCount());
+    h_.model->pointJacobian(state_, controller_->effector(left_).link_index, x, J);
+    for (int i = 0; i < J.cols(); ++i)
+    {
+      const Dof& d = h_.model->dofs()[i];
+      // Walking DOFs only count when the robot walked (a horizontal deviation below the walking
+      // threshold is left to the arm, checked below).
+      if (d.name.rfind("walk_", 0) == 0 && !walked)
+        continue;
+      const double rate = direction.dot(J.col(i));  // distance decrease per unit q_i increase
+      const bool blocked = (rate > 0 && input_.q[i] >= d.upper - 1e-9) || (rate < 0 && input_.q[i] <= d.lower + 1e-9);
+      if (!blocked)
+      {
+        EXPECT_LT(std::abs(rate), 2e-3) << d.name << " could still bring the wrist closer";
+      }
+    }
+  }
+}
+
+TEST_F(MotionControlTest, DoesNotWalkWhenDisabled)
+{
+  h_.config.walking.enabled = false;
+  makeController();
+  setTarget(left_, effectorPosition(input_.q, left_) + Eigen::Vector3d(1.0, 0.0, 0.2));
+  for (int k = 0; k < 5000; ++k)
+    ASSERT_FALSE(cycle().walking);
+  EXPECT_EQ(input_.q[dof("walk_x")], 0.0);
+  EXPECT_EQ(input_.q[dof("walk_y")], 0.0);
+  EXPECT_EQ(input_.q[dof("walk_yaw")], 0.0);
+}
+
+// Fig. 7 / Section IV: a target in front beyond reach makes the robot walk, stop walking and
+// reach it.
+TEST_F(MotionControlTest, WalksToATargetBeyondReachThenReachesIt)
+{
+  const Eigen::Vector3d target = reachablePoint(left_, -1.2, -0.6) + Eigen::Vector3d(0.5, 0.0, 0.0);
+  setTarget(left_, target);
+  const WalkingConfig& w = h_.config.walking;
+  double first_walk = -1.0;
+  double stopped_walking = -1.0;
+  double max_walk_speed = 0.0;
+  double t = 0.0;
+  for (int k = 0; k < 20000; ++k)
+  {
+    const MotionControlOutput& out = cycle();
+    t += input_.dt;
+    if (out.walking && first_walk < 0)
+      first_walk = t;
+    if (!out.walking)
+    {
+      ASSERT_TRUE(out.walk_velocity.isZero(0.0)) << "walking DOFs move only while walking";
+    }
+    if (first_walk > 0 && !out.walking && stopped_walking < 0)
+      stopped_walking = t;
+    if (out.walking)
+      stopped_walking = -1.0;
+    max_walk_speed = std::max(max_walk_speed, out.walk_velocity.head<2>().cwiseAbs().maxCoeff());
+  }
+  const double error = (effectorPosition(input_.q, left_) - target).norm();
+  std::printf("walking: started %.3f s, stopped %.3f s, walk_x %.3f m, walk_y %.3f, yaw %.3f, final error %.3g m, "
+              "l_elbow %.3f\n",
+              first_walk, stopped_walking, input_.q[dof("walk_x")], input_.q[dof("walk_y")],
+              input_.q[dof("walk_yaw")], error, input_.q[dof("l_elbow")]);
+  ASSERT_GT(first_walk, 0.0) << "never walked";
+  EXPECT_GE(first_walk, w.delay);
+  EXPECT_GT(stopped_walking, first_walk) << "never stopped walking";
+  EXPECT_GT(input_.q[dof("walk_x")], 0.2);
+  EXPECT_LE(max_walk_speed, w.max_speed * (1 + 1e-12));
+  EXPECT_LT(error, 1e-4);
+}
+
+TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
+{
+  const Eigen::Vector3d start = effectorPosition(input_.q, left_);
+  const Eigen::Vector3d target = reachablePoint(left_, -1.6, -0.2);
+  ASSERT_GT((target - start).norm(), 0.3);
+  setTarget(left_, target);
+  double max_deviation = 0.0;
+  for (int k = 0; k < 4000; ++k)
+  {
+    const MotionControlOutput& out = cycle();
+    ASSERT_FALSE(out.walking);
+    max_deviation = std::max(max_deviation, out.effectors[left_].walk_deviation);
+  }
+  std::printf("reachable 0.%.0f m move: max walk deviation %.4f m\n", 1000 * (target - start).norm(), max_deviation);
+  EXPECT_LT(max_deviation, h_.config.walking.threshold);
+}
+
+TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
+{
+#ifndef SCA_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting is off under the address sanitizer";
+#else
+  setTarget(left_, reachablePoint(left_, -1.0, -0.7));
+  setTarget(right_, effectorPosition(input_.q, right_) + Eigen::Vector3d(1.0, -0.5, 0.5));  // out of reach: walks
+  run(0.1);
+  MotionControlInput stale = input_;
+  stale.q[0] = kNan;
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 3000; ++k)
+  {
+    const MotionControlOutput& out = controller_->step(input_);
+    input_.q = out.q_cmd;
+    if (k == 1000)
+      controller_->step(stale);
+    if (k == 2000)
+      input_.emergency_stop = true;
+    if (k == 2100)
+      input_.emergency_stop = false;
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(MotionControlConfigTest, ErrorsNameTheEntry)
+{
+  const Humanoid h = loadHumanoid();
+  auto message = [&](const std::function<void(YAML::Node&)>& edit) -> std::string {
+    YAML::Node node = YAML::Clone(h.yaml["motion_control"]);
+    edit(node);
+    try
+    {
+      parseMotionControlConfig(node, *h.model, "motion_control");
+    }
+    catch (const ConfigError& e)
+    {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_NE(message([](YAML::Node& n) { n["trajectory"]["time_constant"] = -1.0; })
+                .find("motion_control.trajectory.time_constant: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n.remove("damping"); }).find("motion_control.damping: missing"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["ik_weights"]["no_such_joint"] = 1.0; })
+                .find("motion_control.ik_weights.no_such_joint: unknown DOF"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["ik_weights"]["l_elbow"] = 0.0; }).find("motion_control.ik_weights.l_elbow"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["walking"]["dofs"]["x"] = "l_elbow"; })
+                .find("motion_control.walking.dofs.x: 'l_elbow' must be a prismatic joint"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["walking"]["enabled"] = "perhaps"; })
+                .find("motion_control.walking.enabled"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["trajectory"]["tracking_gain"] = 2000.0; })
+                .find("motion_control.trajectory.tracking_gain: must be < control_rate"),
+            std::string::npos);
+  EXPECT_THROW(parseMotionControlConfig(YAML::Node(), *h.model, "motion_control"), ConfigError);
+}
+
+}  // namespace
+}  // namespace self_collision_avoidance
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
