@@ -189,10 +189,19 @@ rest_posture:
 #   dropped 'body_x' (not a DOF of biped7): body_x: 10.0               # the upper body shifts relative to the feet only a little
 #   dropped 'body_y' (not a DOF of biped7): body_y: 10.0
 #   dropped 'body_z' (not a DOF of biped7): body_z: 10.0
-# Collision avoidance (paper Section III.B-C; include/self_collision_avoidance/collision_avoidance.h,
-# owned by the avoidance). Run-time adjustable through dynamic_reconfigure
+# Collision avoidance (paper Section III.B-C; include/self_collision_avoidance/collision_avoidance.h
+# documents the equations and the equilibrium). Run-time adjustable through dynamic_reconfigure
 # (config/CollisionAvoidance.cfg); a private parameter of the nodelet with the same name
 # overrides the value here.
+# Where the arm settles: eq. 3 tracks the commanded target exactly, so the hand stops where the
+# displacement |x_disp| = g (d_yz - d) of eq. 10 balances target - hand. With the gains below g is
+# about 4 (hand), 3 (forearm), 2 (upper arm); a target deeper than approach_distance inside
+# pulls with approach_distance only, so the penetration of the yellow zone is at most
+# approach_distance / g (<= 15 mm): the hand settles >= 35 mm from the body, >= 32 mm outside the
+# red zone, however deep the target. Larger k/C: a stronger nullspace push (targets that some
+# posture reaches are reached sooner); larger alpha: a smaller penetration but a slower nullspace
+# (the push is proportional to the penetration); larger approach_distance: faster approach of
+# targets near the body but deeper penetration for deep ones.
 collision_avoidance:
   # false: no virtual force, no task interval and NO red-zone stop (the "avoidance off" runs of
   # the comparison experiments only); zone entries are still reported on avoidance_state.
@@ -224,10 +233,16 @@ collision_avoidance:
   # After a reset inside the red zone the stop latches again only if the distance falls this far
   # (m) below its value at the reset; the recovery pushes out meanwhile.
   recovery_tolerance: 0.002
-  # Inside the yellow zone the displacement of eq. 10 is added to a target at most this far (m)
-  # from the effector: a target deep inside the body then pulls the hand in no harder than a
-  # target at this distance would, and the hand settles at a bounded penetration (see below).
+  # Inside the yellow zone the target may pull the effector by at most this much (m): a target
+  # deep inside the body pulls the hand in no harder than one this far away, so the penetration
+  # stays bounded (see above).
   approach_distance: 0.02
+  # all: the limit holds in every direction (the safe default: 0 red-zone stops in 120 random
+  # targets, see the README); against: only against the displacement of eq. 10, across it the
+  # target pulls freely (faster along the body, so a crossing such as Fig. 6 does not hold the
+  # hand back long enough to trigger walking, but fast sweeps across the body can reach the red
+  # zone: 4 stops in the same 120 targets).
+  approach_limit: all
   # Hz, the rviz markers of the avoidance (task_intervals, virtual_force); 0: none.
   marker_rate: 10.0
 
@@ -240,10 +255,11 @@ motion_control:
   tf_timeout: 0.05             # s, how long a target waits for its tf transform
   marker_rate: 10.0            # Hz, target markers (yellow spheres, namespace targets)
   marker_scale: 0.05           # m, diameter of a target marker
-  trajectory:                  # Section IV: low pass of target - actual position
+  trajectory:                  # Section IV: the trajectory is a low pass toward the target
     time_constant: 0.25        # s, tau of the trajectory low pass
     max_effector_speed: 0.5    # m/s, bound on the trajectory and on the task velocity
     tracking_gain: 20.0        # 1/s, feedback of (trajectory - actual position)
+  joint_limit_gain: 50.0       # 1/s, a DOF nears a position limit at most this times its distance
   damping: 0.05                # lambda of J# = W^-1 J^T (J W^-1 J^T + lambda^2 I)^-1
   ik_weights:                  # W of J# per DOF: a larger weight moves that DOF less
     default: 1.0
@@ -255,7 +271,7 @@ motion_control:
     WaistYaw: 4.0
     WalkX: 4.0                # walking DOFs: in the IK only while walking
     WalkY: 4.0
-    WalkYaw: 20.0             # turn rather than step sideways only when little else helps
+    WalkYaw: 20.0             # turning is expensive: while walking the base mostly steps
   nullspace_gain: 4.0          # 1/s, xi = -nullspace_gain W_c (q - q~) (eqs. 3, 4)
   joint_center_weights:        # W_c of eq. 4 per DOF (walking DOFs have no joint center)
     default: 1.0

@@ -142,7 +142,8 @@ Primitive fitCapsuleAroundPrimitives(const std::vector<Primitive>& primitives,
                                      const CapsuleFitOptions& options = {});
 // The minimum enclosing sphere (Welzl's algorithm, move-to-front variant).
 Primitive fitSphere(const std::vector<Eigen::Vector3d>& points);
-// The coarse primitive of a single shape (see the file comment).
+// The bounding primitive of a single shape: exact for a cylinder or sphere, the unsplit capsule
+// of a box (along its longest axis) or mesh (see the file comment).
 Primitive primitiveFromShape(const Shape& shape, int resolution, bool minimise_volume = false);
 
 // The pieces of a surface between planes across `axis`: for each slab [cuts[i], cuts[i+1]] of
@@ -152,7 +153,8 @@ std::vector<std::vector<Eigen::Vector3d>> slabPoints(const TriangleMesh& surface
                                                      const std::vector<double>& cuts);
 
 // A surface split into `pieces` slabs along `axis`, one capsule (or sphere) per slab; the cut
-// positions start evenly spaced and are moved to lower the total volume.
+// positions start evenly spaced and are moved (coordinate descent) to lower the sum of the slab
+// volumes.
 std::vector<Primitive> fitSplit(const TriangleMesh& surface, const Eigen::Vector3d& axis, int pieces,
                                 std::vector<std::vector<Eigen::Vector3d>>* piece_points = nullptr,
                                 bool minimise_volume = false);

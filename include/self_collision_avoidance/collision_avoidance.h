@@ -26,24 +26,49 @@
 //   x_disp = -alpha J#^T dH = alpha (J M J^T + lambda^2 I)^-1 J M W dq    (eq. 10)
 //            the sign is the one that lowers H: H(q + J# x_disp) < H(q) (unit-tested). It is
 //            where the joint center wants the effector: the task-space part of dq.
+//   reach  inside the yellow zone the target may pull the effector by at most approach_distance:
+//            with o = target - x (x the effector), `approach_limit: all` (default): if
+//            |o| > approach_distance, x_disp -= o (1 - approach_distance / |o|); `against`: only
+//            the part of o against u = x_disp / |x_disp| is limited, if -u.o > approach_distance,
+//            x_disp += (-u.o - approach_distance) u. In recovery x_disp -= o: the target is
+//            ignored, the effector follows the joint center alone.
 //   box    lower = min(0, x_disp), upper = max(0, x_disp) per axis (Fig. 3); displacement and
-//            box low-pass filtered; commanded target = target + clip(x_disp, box).
+//            box low-pass filtered; commanded target = target + clip(x_disp, box)
+//            (commandedTarget(), task_interval.h).
 //
 // H is taken around the unfiltered center q + dq rather than the filtered q~ so that the
 // displacement is zero outside the yellow zone: the rest-posture pull of the joint center is the
 // nullspace's business, and mapping it into task space would keep targets outside the yellow
 // zone from being reached exactly (paper Section III requirement 4).
 //
-// Equilibrium for an effector target inside the yellow zone (paper Fig. 5b). Near the hand the
-// effector's own closest point dominates and J_p ~ J on the arm DOFs, so with C = c I and
-// W = w I on those DOFs the displacement is about
-//     |x_disp| ~ g (d_yz - d),   g = alpha k / c * gamma,
-// gamma <= 1 the share of J M J^T that comes from DOFs J_p sees (the arm) rather than the body.
-// The hand tracks target + x_disp exactly (eq. 3), so if the target would put the pair at
-// distance d_t (< d_yz; negative: inside the body), the hand settles at
-//     d* = (d_t + g d_yz) / (1 + g),   penetration d_yz - d* = (d_yz - d_t) / (1 + g).
-// The defaults of config/humanoid.yaml and the margins they give are documented there and
-// measured by the unit tests.
+// Equilibrium (paper Fig. 5b). Eq. 3 tracks the commanded target exactly, so the hand settles
+// where target + x_disp is, i.e. where the displacement balances target - hand. Eq. 5 is
+// linear in the penetration, |dx| = d_yz - d, and so is eq. 10 for a given posture:
+//     |x_disp| = g (d_yz - d),   g = alpha k |(J M J^T + lambda^2)^-1 J M W C^-1 J_p^T n|,
+// g set by the gains and the geometry. With the shipped gains (k = 1000 N/m, C = 2.5 N m/rad,
+// alpha = 0.03) g measured on 18,870 random left-arm postures inside the yellow zone has the
+// median 4.3 (10-90 %: 2.6-6.2) when the hand is the closest segment, 2.8 (1.9-4.4) for the
+// forearm, 1.9 (1.3-2.3) for the upper arm. A target that would put the pair at d_t < d_yz then
+//   - shallow (target within approach_distance of the hand; with `approach_limit: against`:
+//     within it against x_disp): the hand settles at
+//     d* = (d_t + g d_yz) / (1 + g), penetration (d_yz - d_t) / (1 + g);
+//   - deep (further in; the common case for a target inside the body): the target pulls with at
+//     most approach_distance, so the hand settles where |x_disp| = approach_distance:
+//     penetration approach_distance / g, i.e. <= 0.02 / 1.3 = 15 mm, d* >= 35 mm, at least
+//     32 mm outside the red zone, whatever the depth of the target.
+// Meanwhile the nullspace keeps pushing with dq (the center is q + dq) and slowly finds
+// postures that bring the hand closer to its target (seconds to tens of seconds), which is why
+// a target some posture can reach outside the yellow zone is reached in the end (forearm
+// against the body) and an unreachable one settles at a smaller penetration than the bound.
+// Measured (unit test ClosedLoopTest, 1 kHz, the motion control core): a wrist target inside
+// the thigh/pelvis settles at 47.7 mm (16 mm off target), minimum on the way 47 mm; avoidance
+// off reaches 0.2 mm. Over 120 random wrist targets (both arms, 5 s each, the same loop) the
+// smallest distance on the way was 26 mm and no run stopped (avoidance off: 90 of the 120 runs
+// entered the red zone; `approach_limit: against`: 4 stops). The price of the default: inside
+// the yellow zone the hand moves at most about approach_distance / tau_trajectory, so a long
+// passage along the body (the Fig. 6 crossing of the rostest) holds it back behind the motion
+// control's reference long enough to start walking (Section IV; 0.33 m there, the target is then
+// reached); `against` crosses without walking.
 //
 // Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control
 // freezes); Recovery (after a reset inside the yellow zone: targets ignored, the virtual force
@@ -72,6 +97,14 @@ enum class PairSelection : std::uint8_t
 {
   Smallest = 0,  // the paper: the smallest closest point vector p only
   All = 1        // beyond the paper: the forces of every pair inside the yellow zone add up
+};
+
+// How the target's pull on an effector inside the yellow zone is limited (approach_distance).
+enum class ApproachLimit : std::uint8_t
+{
+  All = 0,     // in every direction: the commanded target is at most approach_distance (plus
+               // the displacement) from the effector
+  Against = 1  // only against the displacement of eq. 10; across it the target pulls freely
 };
 
 // Values equal the constants of msg/AvoidanceState.msg.
@@ -106,9 +139,10 @@ struct CollisionAvoidanceParams
   Eigen::VectorXd ik_weights;    // the weights of J# (metric W_ik^-1), > 0
   double damping = 0.0;          // lambda of the damped pseudo-inverse J#, m
   double max_displacement = 0.0;  // per-axis cap on x_disp, m
-  // Inside the yellow zone the target may pull the effector against eq. 10's displacement by at
-  // most this much (m); see the header.
+  // Inside the yellow zone the target may pull the effector by at most this much (m), in every
+  // direction or only against eq. 10's displacement (approach_limit); see the top of the file.
   double approach_distance = 0.0;
+  ApproachLimit approach_limit = ApproachLimit::All;
   double joint_center_time_constant = 0.0;  // s, 0: no filtering
   double interval_time_constant = 0.0;      // s, displacement and box; 0: no filtering
   // After a reset inside the red zone the stop latches again only if the distance falls this

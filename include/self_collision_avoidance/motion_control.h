@@ -39,7 +39,10 @@
 //     arm settles under the damped task term alone; elsewhere (s_min,e >= damping^2) nothing
 //     changes.
 //  4. Joint limits hold at every step. Each DOF has an admissible velocity interval, the
-//     intersection of |qdot| <= velocity limit and q_ref + qdot dt within [lower, upper]
+//     intersection of |qdot| <= velocity limit and of the approach bound toward its position
+//     limits, qdot <= joint_limit_gain (upper - q_ref) and qdot >= joint_limit_gain
+//     (lower - q_ref) (at most (limit - q_ref) / dt: the limit itself is never passed), so a
+//     DOF slows down smoothly near a limit instead of snapping onto it within one cycle
 //     (walking DOFs: also walking.max_speed / max_yaw_rate). If the solution exceeds a velocity
 //     limit, the whole qdot is scaled down uniformly (keeps the effector's direction of motion);
 //     if it then leaves a position limit, the offending DOFs are locked at the bound of their
@@ -58,10 +61,10 @@
 // same low pass as the trajectory (without the task interval); the horizontal part of its
 // deviation from the actual position is the walk deviation (walking moves the robot over the
 // ground; a target too high stays out of reach wherever the robot stands). When it stays above
-// walking.threshold for walking.delay, the
-// robot walks: the walking DOFs (prismatic x, y and revolute yaw of the base, named in the
-// config) join the IK with their ik_weights and speed bounds, so the whole body including the
-// base tracks the task, and their nullspace criterion moves the base toward the user's target
+// walking.threshold for walking.delay, the robot walks: the walking DOFs (prismatic x, y and
+// revolute yaw of the base, named in the config) join the IK with their ik_weights and speed
+// bounds, so the whole body including the base tracks the task, and their nullspace criterion
+// moves the base toward the user's target
 // (walking.gain times the mean horizontal deviation of the effectors above the threshold), so
 // that the arms can relax toward their joint center while the base carries the effector. The
 // robot stops walking once every deviation is below the threshold and the base has settled
@@ -119,6 +122,7 @@ struct MotionControlConfig
   double trajectory_time_constant = 0.25;  // s, tau of the trajectory low pass
   double max_effector_speed = 0.5;         // m/s, bound on trajectory and task velocity
   double tracking_gain = 20.0;             // 1/s, feedback of trajectory - actual position
+  double joint_limit_gain = 50.0;          // 1/s, approach to a position limit (see step 4)
   double damping = 0.05;                   // lambda of J# (m per unit weighted joint motion)
   Eigen::VectorXd ik_weights;              // per DOF, > 0: W of J# (larger: moves less)
   double nullspace_gain = 4.0;             // 1/s: xi = -nullspace_gain W_c (q - q~)
@@ -306,6 +310,7 @@ private:
   std::vector<bool> continuous_;
   std::vector<bool> walking_dof_;
   Eigen::VectorXd inverse_weights_;
+  std::vector<std::vector<bool>> moves_effector_;  // [effector][dof]: the DOF moves its frame
 
   // State.
   std::vector<EffectorState> state_;

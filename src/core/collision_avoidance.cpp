@@ -114,7 +114,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                    {"enabled", "pairs", "spring_constant", "compliance", "compliance_scale",
                     "step_width", "max_displacement",
                     "joint_center_time_constant", "interval_time_constant",
-                    "recovery_tolerance", "approach_distance", "marker_rate"});
+                    "recovery_tolerance", "approach_distance", "approach_limit", "marker_rate"});
   CollisionAvoidanceParams params;
   params.zones = robot.zones;
   params.rest_posture = robot.rest_posture;
@@ -163,6 +163,13 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
   params.interval_time_constant = requireNonNegative(section, "interval_time_constant", path);
   params.recovery_tolerance = requireNonNegative(section, "recovery_tolerance", path);
   params.approach_distance = requireNonNegative(section, "approach_distance", path);
+  const std::string limit = requireString(section, "approach_limit", path);
+  if (limit == "all")
+    params.approach_limit = ApproachLimit::All;
+  else if (limit == "against")
+    params.approach_limit = ApproachLimit::Against;
+  else
+    fail(joinPath(path, "approach_limit"), "must be 'all' or 'against', got '" + limit + "'");
   params.marker_rate = requireNonNegative(section, "marker_rate", path);
   validateCollisionAvoidanceParams(params, model, path);
   return params;
@@ -453,16 +460,23 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
       displacement = -params_.step_width * a.ldlt().solve(jm_gradient);
       displacement = displacement.cwiseMax(-params_.max_displacement)
                          .cwiseMin(params_.max_displacement);
-      // The target may pull the effector against this displacement by at most
-      // approach_distance: the part of target - effector along -x_disp beyond it is removed
-      // (in recovery all of target - effector: the target is ignored). Without this, a target
-      // deep inside the body would pull the arm through it whatever eq. 10 says; the motion
-      // across (along the body) is not limited.
+      // Inside the yellow zone the target may pull the effector by at most approach_distance
+      // (`approach_limit: all`; `against`: only its pull against this displacement is limited,
+      // across it the target pulls freely); in recovery not at all (the target is ignored).
+      // Without this a target deep inside the body would pull the arm through it whatever
+      // eq. 10 says, since eq. 10's displacement is bounded by g d_yz.
       const Eigen::Vector3d offset =
           targets[e].position - state.link_poses[effectors_[e].link_index].translation();
+      const double reach = params_.approach_distance;
       if (recovery_)
       {
         displacement -= offset;
+      }
+      else if (params_.approach_limit == ApproachLimit::All)
+      {
+        const double length = offset.norm();
+        if (length > reach)
+          displacement -= offset * (1.0 - reach / length);
       }
       else
       {
@@ -471,8 +485,8 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
         {
           const Eigen::Vector3d away = displacement / length;
           const double against = -away.dot(offset);  // how far the target lies against it
-          if (against > params_.approach_distance)
-            displacement += (against - params_.approach_distance) * away;
+          if (against > reach)
+            displacement += (against - reach) * away;
         }
       }
     }

@@ -112,6 +112,7 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
                       formatNumber(config.control_rate) + ") for a stable discrete feedback, got " +
                       formatNumber(config.tracking_gain));
 
+  config.joint_limit_gain = requirePositive(node, "joint_limit_gain", path);
   config.damping = requireNonNegative(node, "damping", path);
   config.ik_weights = parseDofMap(node, "ik_weights", path, model, false);
   config.nullspace_gain = requireNonNegative(node, "nullspace_gain", path);
@@ -269,8 +270,11 @@ void MotionController::slowNullspaceNearSingularities()
     const double gain = r * r * (3.0 - 2.0 * r);
     if (gain >= 1.0)
       continue;
+    // By the tree, not by the numbers: a DOF whose column vanishes only in this configuration
+    // (the shoulder yaw of a straight arm) belongs to the slowed set all the same.
+    const std::vector<bool>& moves = moves_effector_[e];
     for (int i = 0; i < n_; ++i)
-      if (!J_masked_.block<3, 1>(row, i).isZero(0.0))
+      if (moves[static_cast<std::size_t>(i)])
         xi_gain_[i] = std::min(xi_gain_[i], gain);
   }
   xi_masked_.array() *= xi_gain_.array();
@@ -316,6 +320,13 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
   velocity_limit_[w.y_dof] = std::min(velocity_limit_[w.y_dof], w.max_speed);
   velocity_limit_[w.yaw_dof] = std::min(velocity_limit_[w.yaw_dof], w.max_yaw_rate);
   inverse_weights_ = config_.ik_weights.cwiseInverse();
+  for (const Effector& e : effectors_)
+  {
+    std::vector<bool> moves(static_cast<std::size_t>(n_), false);
+    for (int i = 0; i < n_; ++i)
+      moves[static_cast<std::size_t>(i)] = model_->dofMovesLink(i, e.link_index);
+    moves_effector_.push_back(moves);
+  }
 
   state_.assign(effectors_.size(), EffectorState());
   joint_center_ = robot.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
@@ -614,9 +625,12 @@ void MotionController::solve(double dt)
       vel_hi_[i] = 0.0;
       continue;
     }
-    // q_ref is inside the limits, so 0 is always admissible.
-    vel_lo_[i] = std::min(0.0, std::max(-velocity_limit_[i], (lower_[i] - q_ref_[i]) / dt));
-    vel_hi_[i] = std::max(0.0, std::min(velocity_limit_[i], (upper_[i] - q_ref_[i]) / dt));
+    // A DOF approaches a position limit at most at joint_limit_gain times its distance to it:
+    // it slows down smoothly instead of snapping onto the limit within one cycle. q_ref is
+    // inside the limits, so 0 is always admissible.
+    const double approach = std::min(config_.joint_limit_gain, 1.0 / dt);
+    vel_lo_[i] = std::min(0.0, std::max(-velocity_limit_[i], approach * (lower_[i] - q_ref_[i])));
+    vel_hi_[i] = std::max(0.0, std::min(velocity_limit_[i], approach * (upper_[i] - q_ref_[i])));
   }
 
   // --- Solve, scale for the velocity limits, lock DOFs at position bounds, solve again. --------

@@ -22,9 +22,11 @@
 // Diagnostics (diagnostic_updater): zone, mode, min distance, the reason of a stop.
 // Parameters: robot_description, sca_config (robot YAML, sections collision_avoidance, zones,
 // motion_control); a private parameter named like a collision_avoidance entry (enabled, pairs,
-// spring_constant, compliance_scale, step_width, max_displacement, joint_center_time_constant,
-// interval_time_constant, recovery_tolerance) overrides it; dynamic_reconfigure
-// (config/CollisionAvoidance.cfg) on the private namespace, validated by the core.
+// spring_constant, compliance_scale, step_width, max_displacement, approach_distance, approach_limit,
+// joint_center_time_constant, interval_time_constant, recovery_tolerance, marker_rate)
+// overrides it (e.g. ~enabled:=false for the comparison runs); dynamic_reconfigure
+// (config/CollisionAvoidance.cfg) on the private namespace, validated by the core: an invalid
+// set (e.g. red_zone >= yellow_zone) is refused and the previous values stay.
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/CollisionAvoidanceConfig.h>
 #include <self_collision_avoidance/ResetEmergencyStop.h>
@@ -124,6 +126,17 @@ void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
   pnh.getParam("compliance_scale", params.compliance_scale);
   pnh.getParam("step_width", params.step_width);
   pnh.getParam("max_displacement", params.max_displacement);
+  pnh.getParam("approach_distance", params.approach_distance);
+  std::string limit;
+  if (pnh.getParam("approach_limit", limit))
+  {
+    if (limit == "all")
+      params.approach_limit = ApproachLimit::All;
+    else if (limit == "against")
+      params.approach_limit = ApproachLimit::Against;
+    else
+      throw ConfigError(pnh.resolveName("approach_limit") + ": must be 'all' or 'against', got '" + limit + "'");
+  }
   pnh.getParam("joint_center_time_constant", params.joint_center_time_constant);
   pnh.getParam("interval_time_constant", params.interval_time_constant);
   pnh.getParam("recovery_tolerance", params.recovery_tolerance);
@@ -196,6 +209,8 @@ void CollisionAvoidanceNodelet::onInit()
   initial.compliance_scale = params.compliance_scale;
   initial.step_width = params.step_width;
   initial.max_displacement = params.max_displacement;
+  initial.approach_distance = params.approach_distance;
+  initial.approach_limit = params.approach_limit == ApproachLimit::Against ? "against" : "all";
   initial.joint_center_time_constant = params.joint_center_time_constant;
   initial.interval_time_constant = params.interval_time_constant;
   initial.recovery_tolerance = params.recovery_tolerance;
@@ -495,6 +510,8 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
   params.compliance_scale = config.compliance_scale;
   params.step_width = config.step_width;
   params.max_displacement = config.max_displacement;
+  params.approach_distance = config.approach_distance;
+  params.approach_limit = config.approach_limit == "against" ? ApproachLimit::Against : ApproachLimit::All;
   params.joint_center_time_constant = config.joint_center_time_constant;
   params.interval_time_constant = config.interval_time_constant;
   params.recovery_tolerance = config.recovery_tolerance;
@@ -517,6 +534,8 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
     config.compliance_scale = old.compliance_scale;
     config.step_width = old.step_width;
     config.max_displacement = old.max_displacement;
+    config.approach_distance = old.approach_distance;
+    config.approach_limit = old.approach_limit == ApproachLimit::Against ? "against" : "all";
     config.joint_center_time_constant = old.joint_center_time_constant;
     config.interval_time_constant = old.interval_time_constant;
     config.recovery_tolerance = old.recovery_tolerance;

@@ -59,7 +59,8 @@ void KinematicSimNodelet::onInit()
   {
     LoadedRobot robot = loadRobot(nh);
     model_ = robot.model;
-    config = parseKinematicSimConfig(robot.yaml["simulation"], names::kConfigParam + std::string(".simulation"));
+    const YAML::Node& root = robot.yaml;
+    config = parseKinematicSimConfig(root["simulation"], names::kConfigParam + std::string(".simulation"));
     Eigen::VectorXd initial = robot.config.rest_posture;
     XmlRpc::XmlRpcValue posture;
     if (pnh.getParam("initial_posture", posture))

@@ -14,7 +14,8 @@
 //   emergency_stop             std_msgs/Bool (latched): true holds every DOF
 // Publishes:
 //   joint_command              sensor_msgs/JointState, position + velocity, every DOF in model
-//                              order, every control cycle
+//                              order, every control cycle; stamp: that of the joint state it
+//                              was computed from (the current time while holding)
 //   walk_request               geometry_msgs/TwistStamped, root frame: the walking DOF
 //                              velocities (linear.x, linear.y, angular.z); zero when not walking
 //   sca/markers                visualization_msgs/MarkerArray: targets (yellow spheres, namespace
@@ -45,11 +46,17 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
 
 namespace self_collision_avoidance
 {
+namespace
+{
+constexpr double kCommandedMarkerRatio = 0.6;  // commanded-target sphere vs target sphere (looks only)
+}  // namespace
+
 class MotionControlNodelet : public nodelet::Nodelet
 {
 private:
@@ -88,7 +95,8 @@ private:
   std::unique_ptr<MotionController> controller_;
   MotionControlInput input_;
   bool have_joint_state_ = false;
-  ros::Time joint_state_time_;
+  ros::Time joint_state_time_;   // when it arrived
+  ros::Time joint_state_stamp_;  // its header stamp
   bool was_stale_ = false;
   bool was_stopped_ = false;
 };
@@ -105,15 +113,21 @@ void MotionControlNodelet::onInit()
     LoadedRobot robot = loadRobot(nh);
     model_ = robot.model;
     robot_config = robot.config;
-    YAML::Node section = YAML::Clone(robot.yaml["motion_control"]);
+    const std::string path = names::kConfigParam + std::string(".motion_control");
+    const YAML::Node& root = robot.yaml;
+    YAML::Node section = root["motion_control"];
     double rate = 0.0;
     if (pnh.getParam("control_rate", rate))
     {
       if (!section.IsMap())
-        throw ConfigError("motion_control: missing");
-      section["control_rate"] = rate;  // validated with the rest below
+        throw ConfigError(path + ": missing");
+      section = YAML::Clone(section);
+      std::ostringstream value;  // all digits: yaml-cpp would keep six
+      value.precision(17);
+      value << rate;
+      section["control_rate"] = value.str();  // validated with the rest below
     }
-    config_ = parseMotionControlConfig(section, *model_, names::kConfigParam + std::string(".motion_control"));
+    config_ = parseMotionControlConfig(section, *model_, path);
     controller_ = std::make_unique<MotionController>(model_, robot_config, config_);
   }
   catch (const std::exception& e)
@@ -141,14 +155,18 @@ void MotionControlNodelet::onInit()
       names::kJointStates, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
                                   [this](const sensor_msgs::JointState::ConstPtr& m) { jointStateCallback(m); }),
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  // Targets may wait up to tf_timeout for their transform: on the multi-threaded queue, so that
+  // the waiting never delays the control cycle (the other callbacks and the timers share the
+  // nodelet's single-threaded queue and run one at a time).
+  ros::NodeHandle& mt_nh = getMTNodeHandle();
   for (int e = 0; e < controller_->effectorCount(); ++e)
   {
     const std::string& name = controller_->effector(e).name;
-    subscribers_.push_back(nh.subscribe<geometry_msgs::PointStamped>(
+    subscribers_.push_back(mt_nh.subscribe<geometry_msgs::PointStamped>(
         name + "/" + names::kTargetSuffix, 1,
         boost::function<void(const geometry_msgs::PointStamped::ConstPtr&)>(
             [this, e](const geometry_msgs::PointStamped::ConstPtr& m) { targetCallback(e, m); })));
-    subscribers_.push_back(nh.subscribe<std_msgs::Empty>(
+    subscribers_.push_back(mt_nh.subscribe<std_msgs::Empty>(
         name + "/" + names::kClearTargetSuffix, 1,
         boost::function<void(const std_msgs::Empty::ConstPtr&)>(
             [this, e](const std_msgs::Empty::ConstPtr& m) { clearTargetCallback(e, m); })));
@@ -189,6 +207,7 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
   input_.q = joint_state_q_;
   have_joint_state_ = true;
   joint_state_time_ = ros::Time::now();
+  joint_state_stamp_ = msg->header.stamp;
 }
 
 void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
@@ -309,6 +328,7 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
   const ros::Time now = ros::Time::now();
   sensor_msgs::JointStatePtr command;
   geometry_msgs::TwistStampedPtr walk(new geometry_msgs::TwistStamped);
+  ros::Time stamp = now;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!have_joint_state_)
@@ -330,6 +350,10 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
       was_stopped_ = input_.emergency_stop;
     }
     const MotionControlOutput& out = stale ? controller_->hold() : controller_->step(input_);
+    // A command computed from a joint state carries that state's stamp (latency from measurement
+    // to command can be read off the messages); a hold carries the current time.
+    if (!stale && !joint_state_stamp_.isZero())
+      stamp = joint_state_stamp_;
     reportRefusals(out);
     if (out.status == MotionControlStatus::NoState)
       return;
@@ -339,8 +363,8 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
     walk->twist.linear.y = out.walk_velocity.y();
     walk->twist.angular.z = out.walk_velocity.z();
   }
-  command->header.stamp = now;
-  walk->header.stamp = now;
+  command->header.stamp = stamp;
+  walk->header.stamp = stamp;
   walk->header.frame_id = root_frame_;
   joint_command_pub_.publish(sensor_msgs::JointStateConstPtr(command));
   walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
@@ -374,7 +398,7 @@ void MotionControlNodelet::markerCallback(const ros::TimerEvent&)
             kind == 0 ? in.target : out.effectors[static_cast<std::size_t>(e)].commanded_target;
         m.pose.position = toPointMsg(p);
         m.pose.orientation.w = 1.0;
-        const double scale = kind == 0 ? config_.marker_scale : 0.6 * config_.marker_scale;
+        const double scale = kind == 0 ? config_.marker_scale : kCommandedMarkerRatio * config_.marker_scale;
         m.scale.x = m.scale.y = m.scale.z = scale;
         m.color.r = 1.0f;
         m.color.g = kind == 0 ? 0.9f : 0.5f;

@@ -679,7 +679,15 @@ int run(const Options& o)
   const YAML::Node template_root = sca::loadYamlFile(template_yaml);
   // The zones (paper Section V) are the template's, like the gains: the package keeps its
   // defaults in config/humanoid.yaml only.
-  const sca::Zones zones = sca::parseZones(sca::requireNode(template_root, "zones", ""), template_yaml + ": zones");
+  sca::Zones zones;
+  try
+  {
+    zones = sca::parseZones(sca::requireNode(template_root, "zones", ""), "zones");
+  }
+  catch (const sca::ConfigError& e)
+  {
+    throw std::runtime_error("template " + template_yaml + ": " + e.what());
+  }
 
   // --- Pairs -------------------------------------------------------------------------------
   sca::CapsuleModel capsules = sca::makeCapsuleModel(model, segments);

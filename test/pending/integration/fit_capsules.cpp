@@ -2,7 +2,7 @@
 // - biped7 (urdf/biped7.urdf, meshes only): the written config loads with every parser the
 //   nodelets use, and every fitted primitive contains its link's mesh (read here with an
 //   independent STL/OBJ reader, the URDF scale applied: every vertex and random surface points
-//   inside within 1e-6 m); the shipped config/biped7.yaml is what the tool writes;
+//   inside within 1e-6 m); the shipped config/biped7.yaml is what the tool writes (all sections);
 // - bad inputs (a missing mesh file, an unsupported format, a corrupt file, a link without
 //   geometry): one clear message per link, the rest still fitted and loadable; COLLADA in
 //   millimetres and OBJ through package://, file:// and the unit handling;
@@ -22,13 +22,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -334,9 +337,15 @@ TEST(FitCapsules, TheShippedBiped7ConfigIsWhatTheToolWrites)
 {
   const ToolRun run = runTool("urdf/biped7.urdf");
   ASSERT_EQ(run.status, 0) << run.err;
+  // Every section, the gains copied from config/humanoid.yaml included: after a change there
+  // (or to the fitter, or to biped7.urdf) the shipped file must be written again.
   const YAML::Node fresh = YAML::Load(run.out);
   const YAML::Node shipped = YAML::LoadFile(sourcePath("config/biped7.yaml"));
-  for (const char* key : {"zones", "segments", "exclusions", "effectors", "rest_posture"})
+  std::set<std::string> keys;
+  for (const YAML::Node& root : {fresh, shipped})
+    for (const auto& entry : root)
+      keys.insert(entry.first.as<std::string>());
+  for (const std::string& key : keys)
     EXPECT_EQ(emit(fresh[key]), emit(shipped[key])) << key << ": config/biped7.yaml is stale; regenerate it with "
                                                     << "rosrun self_collision_avoidance fit_capsules urdf/biped7.urdf "
                                                     << "--out config/biped7.yaml";

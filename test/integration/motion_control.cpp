@@ -20,6 +20,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -266,7 +267,9 @@ private:
   }
   void walkCallback(const geometry_msgs::TwistStamped::ConstPtr& msg)
   {
-    const double speed = std::hypot(msg->twist.linear.x, msg->twist.linear.y) + std::abs(msg->twist.angular.z);
+    // Per walking DOF (x, y in m/s, yaw in rad/s): the largest magnitude.
+    const double speed = std::max({std::abs(msg->twist.linear.x), std::abs(msg->twist.linear.y),
+                                   std::abs(msg->twist.angular.z)});
     std::lock_guard<std::mutex> lock(mutex_);
     walk_max_speed_ = std::max(walk_max_speed_, speed);
     walk_last_speed_ = speed;
@@ -362,14 +365,16 @@ TEST(MotionControl, ReachesReachableTargetsWithinOneMillimetre)
   const int right = h.effector("right_arm");
   const Eigen::Vector3d p_left = reachablePoint(left, -1.0, -0.7);
   const Eigen::Vector3d p_right = reachablePoint(right, -0.6, -1.2);
-  ASSERT_GT((p_left - h.wrist(left)).norm(), 0.1);
+  const double d_left = (p_left - h.wrist(left)).norm();
+  const double d_right = (p_right - h.wrist(right)).norm();
+  ASSERT_GT(d_left, 0.1);
   const ros::Time start = ros::Time::now();
   h.publishTarget(left, p_left, "odom");
   h.publishTarget(right, p_right, "odom");
   EXPECT_TRUE(h.waitUntil([&] { return reached(left, p_left) && reached(right, p_right); }, 20.0))
       << "left error " << (h.wrist(left) - p_left).norm() << " m, right " << (h.wrist(right) - p_right).norm();
-  std::printf("reached both targets (%.3f m, %.3f m away) in %.2f s\n", (p_left - h.wrist(left)).norm(),
-              (p_right - h.wrist(right)).norm(), (ros::Time::now() - start).toSec());
+  std::printf("reached both targets (%.3f m, %.3f m away) in %.2f s\n", d_left, d_right,
+              (ros::Time::now() - start).toSec());
   ASSERT_TRUE(h.waitForStillness(1e-7, 10.0));
   EXPECT_LT((h.wrist(left) - p_left).norm(), 1e-5);
   EXPECT_LT((h.wrist(right) - p_right).norm(), 1e-5);
@@ -543,6 +548,8 @@ TEST(MotionControl, WalksToATargetBeyondReachAndReachesIt)
               (h.wrist(left) - target).norm());
   EXPECT_TRUE(ok) << "error " << (h.wrist(left) - target).norm() << " m, walk request " << h.walkLastSpeed();
   EXPECT_GT(h.walkMaxSpeed(), 0.0) << "it never walked";
+  EXPECT_LE(h.walkMaxSpeed(), std::max(h.control().walking.max_speed, h.control().walking.max_yaw_rate) + 1e-12)
+      << "walking faster than configured";
   EXPECT_GT(walked.dot(forward.head<2>()), 0.2) << "it did not walk toward the target";
   // Walking has stopped: the base stands still while the arm holds the target.
   ros::Duration(0.5).sleep();

@@ -12,12 +12,15 @@ namespace test
 {
 namespace
 {
-// Root frame (odom, = the feet while the robot stands), m. In front of the left thigh and
-// behind it, both outside the yellow zone: the straight path between them runs 5 mm outside
-// the thigh's surface, so the forearm's end (which covers the wrist) must cut into it.
+// In the frame of the feet (x forward, y left, z up; m), so that both runs see the same geometry
+// even if the robot walked in between (the avoidance holds the hand back inside the yellow zone,
+// which can trigger walking, paper Section IV). In front of the left thigh and behind it, both
+// outside the yellow zone: the straight path between them runs 5 mm outside the thigh's
+// surface, so the forearm's end (which covers the wrist) must cut into it.
 const Eigen::Vector3d kStart(0.22, 0.15, 0.55);
 const Eigen::Vector3d kTarget(-0.20, 0.15, 0.55);
 constexpr double kReachTime = 30.0;  // s, generous (real time on a shared machine)
+const std::string kFeet = "feet";
 
 struct Result
 {
@@ -25,6 +28,7 @@ struct Result
   double min_distance = 0.0;
   bool stopped = false;
   double final_distance = 0.0;
+  double walked = 0.0;  // m, base displacement during the crossing
 };
 
 // Every crossing starts alike: back to the rest posture (no target), then to the start, each
@@ -36,26 +40,27 @@ Result crossing(AvoidanceHarness& harness, int left)
   harness.clearTarget(left);
   ros::WallDuration(0.5).sleep();
   EXPECT_TRUE(harness.waitFor(settled, kReachTime)) << "not settled at rest";
-  harness.publishTarget(left, kStart);
-  EXPECT_TRUE(harness.waitFor([&] { return (harness.wrist(left) - kStart).norm() < kReachTolerance; }, kReachTime))
+  const Eigen::Vector3d start = harness.publishTargetIn(left, kFeet, kStart);
+  EXPECT_TRUE(harness.waitFor([&] { return (harness.wrist(left) - start).norm() < kReachTolerance; }, kReachTime))
       << "start not reached: wrist at " << harness.wrist(left).transpose();
   EXPECT_TRUE(harness.waitFor(settled, kReachTime)) << "not settled at the start";
   // The start itself is outside the yellow zone (Fig. 6: "the start posture and the target
   // posture do not violate the yellow zone").
   EXPECT_GE(harness.lastState().min_distance, harness.config().zones.yellow_zone);
-  {
+  auto base = [&] {
     const Eigen::VectorXd q = harness.q();
     const KinematicModel& m = harness.model();
-    std::printf("[ Fig. 6 ] at the start: base (walk_x %.4f, walk_y %.4f, walk_yaw %.4f)\n", q[m.dofIndex("walk_x")],
-                q[m.dofIndex("walk_y")], q[m.dofIndex("walk_yaw")]);
-  }
+    return Eigen::Vector2d(q[m.dofIndex("walk_x")], q[m.dofIndex("walk_y")]);
+  };
+  const Eigen::Vector2d base_at_start = base();
   harness.resetTracking();
-  harness.publishTarget(left, kTarget);
-  r.reached = harness.waitFor([&] { return (harness.wrist(left) - kTarget).norm() < kReachTolerance; }, kReachTime);
+  const Eigen::Vector3d target = harness.publishTargetIn(left, kFeet, kTarget);
+  r.reached = harness.waitFor([&] { return (harness.wrist(left) - target).norm() < kReachTolerance; }, kReachTime);
   ros::WallDuration(0.2).sleep();
   r.min_distance = harness.trackedMinDistance();
   r.stopped = harness.trackedStop() || harness.emergencyStop();
   r.final_distance = harness.lastState().min_distance;
+  r.walked = (base() - base_at_start).norm();
   return r;
 }
 
@@ -86,8 +91,8 @@ TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)
   EXPECT_LT(off.min_distance, on.min_distance);
 
   std::printf("[ Fig. 6 ] minimum distance over the crossing: with avoidance %.4f m, without %.4f m "
-              "(yellow zone %.3f m, red zone %.3f m)\n",
-              on.min_distance, off.min_distance, zones.yellow_zone, zones.red_zone);
+              "(yellow zone %.3f m, red zone %.3f m); the base walked %.3f m / %.3f m\n",
+              on.min_distance, off.min_distance, zones.yellow_zone, zones.red_zone, on.walked, off.walked);
   RecordProperty("min_distance_with_avoidance_m", std::to_string(on.min_distance));
   RecordProperty("min_distance_without_avoidance_m", std::to_string(off.min_distance));
 }

@@ -177,6 +177,13 @@ TEST(RedZoneTest, StopLatchesResetRefusedForcedResetRecovers)
   EXPECT_FALSE(harness.emergencyStop());
   EXPECT_EQ(harness.lastState().mode, AvoidanceState::NORMAL);
 
+  // dynamic_reconfigure validates: a red zone beyond the yellow zone is refused, the old value
+  // stays; a valid change is taken (and undone).
+  const double red = config.zones.red_zone;
+  EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", config.zones.yellow_zone + 0.01), red);
+  EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", 0.004), 0.004);
+  EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", red), red);
+
   // Into the red zone: the cycle computed at the first red joint state stops.
   sim.set(q_red);
   AvoidanceState at_red;

@@ -635,14 +635,20 @@ TEST_F(AvoidanceTest, StepDoesNotAllocate)
   }
 }
 
-// Inside the yellow zone the target may pull the effector against eq. 10's displacement by at
-// most approach_distance (across it freely); in recovery the target is ignored.
+// Inside the yellow zone the target may pull the effector by at most approach_distance: in every
+// direction (`all`) or against eq. 10's displacement only (`against`); in recovery the target is
+// ignored.
 TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
 {
   const std::vector<Eigen::VectorXd> postures = yellowPostures(10);
   ASSERT_FALSE(postures.empty());
+  ASSERT_EQ(params.approach_limit, sca::ApproachLimit::All);  // the shipped default
+  for (const sca::ApproachLimit mode : {sca::ApproachLimit::All, sca::ApproachLimit::Against})
+  {
+  SCOPED_TRACE(mode == sca::ApproachLimit::All ? "all" : "against");
   sca::CollisionAvoidanceParams unfiltered = params;
   unfiltered.interval_time_constant = 0.0;
+  unfiltered.approach_limit = mode;
   const double reach = params.approach_distance;
   ASSERT_GT(reach, 0.0);
   int limited = 0, free = 0;
@@ -675,10 +681,19 @@ TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
         far_targets[e].position = x + offset;
         away_avoidance.step(state, result, far_targets, dt, out1);
         const Eigen::Vector3d commanded = out1.commanded_targets[e] - x - eq10;  // what the target adds
-        // Against the displacement at most `reach`; across it the target's own offset.
-        EXPECT_NEAR(-away.dot(commanded), std::min(-away.dot(offset), reach), 1e-9);
-        EXPECT_NEAR(across.dot(commanded), across.dot(offset), 1e-9);
-        (-away.dot(offset) > reach ? limited : free)++;
+        if (mode == sca::ApproachLimit::All)
+        {
+          // The target's offset, shortened to `reach`.
+          EXPECT_LT((commanded - offset * std::min(1.0, reach / offset.norm())).norm(), 1e-9);
+          (offset.norm() > reach ? limited : free)++;
+        }
+        else
+        {
+          // Against the displacement at most `reach`; across it the target's own offset.
+          EXPECT_NEAR(-away.dot(commanded), std::min(-away.dot(offset), reach), 1e-9);
+          EXPECT_NEAR(across.dot(commanded), across.dot(offset), 1e-9);
+          (-away.dot(offset) > reach ? limited : free)++;
+        }
       }
     }
     // Recovery: the commanded target is the effector moved by eq. 10 whatever the target.
@@ -702,8 +717,9 @@ TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
                 1e-9);
     }
   }
-  EXPECT_GE(limited, 10);
-  EXPECT_GE(free, 10);
+  EXPECT_GE(limited, 5);  // both branches exercised
+  EXPECT_GE(free, 5);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -896,6 +912,8 @@ TEST_F(AvoidanceTest, BadEntriesAreNamed)
                 "collision_avoidance.enabled");
   expectRefused(edited([](YAML::Node s) { s["step_widht"] = 1.0; }), model, robot,
                 "collision_avoidance.step_widht");
+  expectRefused(edited([](YAML::Node s) { s["approach_limit"] = "some"; }), model, robot,
+                "collision_avoidance.approach_limit");
   YAML::Node missing = YAML::Clone(yaml);
   missing.remove("collision_avoidance");
   expectRefused(missing, model, robot, "collision_avoidance");

@@ -15,6 +15,7 @@
 
 #include <dynamic_reconfigure/BoolParameter.h>
 #include <dynamic_reconfigure/Config.h>
+#include <dynamic_reconfigure/DoubleParameter.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PointStamped.h>
 #include <gtest/gtest.h>
@@ -85,6 +86,21 @@ public:
     msg.header.frame_id = model_->linkName(model_->rootLink());
     msg.point = toPointMsg(target);
     target_pubs_[static_cast<std::size_t>(effector)].publish(msg);
+  }
+
+  // `relative` given in the frame of link `frame` as it is at the last joint state (e.g. the
+  // feet, which move when the robot walks); published in the root frame. Returns the target in
+  // the root frame.
+  Eigen::Vector3d publishTargetIn(int effector, const std::string& frame, const Eigen::Vector3d& relative)
+  {
+    Eigen::Vector3d target;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      model_->forwardKinematics(q_, state_);
+      target = state_.link_poses[model_->linkIndex(frame)] * relative;
+    }
+    publishTarget(effector, target);
+    return target;
   }
 
   void clearTarget(int effector) { clear_pubs_[static_cast<std::size_t>(effector)].publish(std_msgs::Empty()); }
@@ -244,6 +260,23 @@ public:
       if (b.name == "enabled")
         return b.value == enabled;
     return false;
+  }
+
+  // dynamic_reconfigure of a double; returns the value in force afterwards (NaN on failure).
+  double setDouble(const std::string& name, double value)
+  {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+    if (!ros::service::waitForService("collision_avoidance/set_parameters", ros::Duration(10.0)) ||
+        !ros::service::call("collision_avoidance/set_parameters", srv))
+      return std::numeric_limits<double>::quiet_NaN();
+    for (const dynamic_reconfigure::DoubleParameter& d : srv.response.config.doubles)
+      if (d.name == name)
+        return d.value;
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
   bool reset(bool force, const std::string& reason, ResetEmergencyStop::Response& response)
