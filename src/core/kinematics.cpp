@@ -566,22 +566,14 @@ void KinematicModel::spatialJacobian(const KinematicState& state, int link, cons
     throw std::out_of_range("KinematicModel::spatialJacobian: link index out of range");
   if (J.rows() != 6 || J.cols() != dofCount())
     throw std::invalid_argument("KinematicModel::spatialJacobian: J must be 6 x dofCount()");
-  J.setZero();
+  // Linear rows: the point Jacobian; angular rows: the axes of the rotational joints.
+  pointJacobian(state, link, point, J.topRows(3));
+  J.bottomRows(3).setZero();
   for (int index : link_chain_joints_[link])
   {
     const Joint& joint = joints_[index];
-    if (joint.dof < 0)
-      continue;
-    const Eigen::Vector3d& axis = state.joint_axes[index];
-    if (isRotational(joint.type))
-    {
-      J.block<3, 1>(0, joint.dof) += joint.multiplier * axis.cross(point - state.joint_positions[index]);
-      J.block<3, 1>(3, joint.dof) += joint.multiplier * axis;
-    }
-    else
-    {
-      J.block<3, 1>(0, joint.dof) += joint.multiplier * axis;
-    }
+    if (joint.dof >= 0 && isRotational(joint.type))
+      J.block<3, 1>(3, joint.dof) += joint.multiplier * state.joint_axes[index];
   }
 }
 

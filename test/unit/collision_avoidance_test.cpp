@@ -2,6 +2,7 @@
 // eq. 5 at the yellow-zone boundary, the sign of eq. 9 against FCL distances, the sign of
 // eq. 10 against the cost function H of eq. 4, the filters, the red-zone stop and its reset,
 // the `enabled` switch, the `all` option, the YAML errors and the absence of allocation.
+#include "allocation_counter.h"
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
@@ -21,36 +22,6 @@
 #include <string>
 #include <vector>
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counter: malloc is interposed (Eigen allocates with malloc, operator new ends
-// in malloc too), counting only while g_count_allocations is set.
-namespace
-{
-bool g_count_allocations = false;
-long g_allocations = 0;
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-extern "C" void* __libc_realloc(void* pointer, std::size_t size);
-extern "C" void* malloc(std::size_t size)
-{
-  if (g_count_allocations)
-    ++g_allocations;
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size)
-{
-  if (g_count_allocations)
-    ++g_allocations;
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size)
-{
-  if (g_count_allocations)
-    ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
 
 namespace sca = self_collision_avoidance;
 
@@ -598,6 +569,8 @@ TEST_F(AvoidanceTest, NonFiniteInputHolds)
 // One cycle allocates nothing (inside the yellow zone, both effectors with targets, a stop).
 TEST_F(AvoidanceTest, StepDoesNotAllocate)
 {
+  if (!sca_test::allocationCountingAvailable())
+    GTEST_SKIP() << "allocation counting is off under the address sanitizer";
   const std::vector<Eigen::VectorXd> postures = yellowPostures(1);
   ASSERT_FALSE(postures.empty());
   evaluate(postures[0]);
@@ -607,13 +580,12 @@ TEST_F(AvoidanceTest, StepDoesNotAllocate)
     target.position = Eigen::Vector3d(0.25, 0.0, 0.8);
   }
   // The counter works: a vector allocates.
-  g_allocations = 0;
-  g_count_allocations = true;
+  sca_test::startCountingAllocations();
   std::vector<double>* probe = new std::vector<double>(100);
   Eigen::VectorXd probe_eigen(100);
-  g_count_allocations = false;
+  sca_test::stopCountingAllocations();
   delete probe;
-  ASSERT_GE(g_allocations, 3);
+  ASSERT_GE(sca_test::g_allocations.load(), 3);
   for (const auto selection : {sca::PairSelection::Smallest, sca::PairSelection::All})
   {
     sca::CollisionAvoidanceParams p = params;
@@ -621,17 +593,16 @@ TEST_F(AvoidanceTest, StepDoesNotAllocate)
     sca::CollisionAvoidance avoidance(model, robot, p);
     sca::AvoidanceOutput out = avoidance.makeOutput();
     avoidance.step(state, result, targets, dt, out);  // warm-up
-    g_allocations = 0;
-    g_count_allocations = true;
+    sca_test::startCountingAllocations();
     for (int i = 0; i < 100; ++i)
       avoidance.step(state, result, targets, dt, out);
     const double d = result.minimum.distance;
     result.minimum.distance = 0.0;  // red zone: the stop and its reason string
     avoidance.step(state, result, targets, dt, out);
     result.minimum.distance = d;
-    g_count_allocations = false;
+    sca_test::stopCountingAllocations();
     EXPECT_TRUE(out.emergency_stop);
-    EXPECT_EQ(g_allocations, 0);
+    EXPECT_EQ(sca_test::g_allocations.load(), 0);
   }
 }
 

@@ -1,5 +1,6 @@
 // JointNameMap: joint-state arrays in any order, with extra joints, to the model's q; every bad
 // input refused with an error naming it; the steady state does not allocate.
+#include "allocation_counter.h"
 #include <self_collision_avoidance/joint_name_map.h>
 
 #include <gmock/gmock.h>
@@ -14,49 +15,6 @@ using self_collision_avoidance::JointNameMap;
 using self_collision_avoidance::KinematicModel;
 using ::testing::HasSubstr;
 
-// Heap allocation counter (see kinematics_test.cpp): malloc replaced for this binary.
-#if defined(__SANITIZE_ADDRESS__)
-#define SCA_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SCA_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef SCA_COUNT_ALLOCATIONS
-#define SCA_COUNT_ALLOCATIONS 1
-#endif
-
-namespace
-{
-long g_allocations = 0;
-bool g_counting = false;
-}  // namespace
-
-#if SCA_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* malloc(std::size_t size) noexcept
-{
-  if (g_counting)
-    ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept
-{
-  if (g_counting)
-    ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept
-{
-  if (g_counting)
-    ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
 
 namespace
 {
@@ -225,23 +183,21 @@ TEST_F(JointNameMapTest, SteadyStateDoesNotAllocate)
   Eigen::VectorXd q;
   std::string error;
   ASSERT_TRUE(map.read(names, positions, q, error));  // builds the mapping, sizes q
-  g_allocations = 0;
-  g_counting = true;
+  sca_test::startCountingAllocations();
   bool ok = true;
   for (int i = 0; i < 100; ++i)
     ok = map.read(names, positions, q, error) && ok;
-  g_counting = false;
+  sca_test::stopCountingAllocations();
   EXPECT_TRUE(ok);
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(sca_test::g_allocations.load(), 0);
   // The counter counts: a new order rebuilds the mapping, which allocates.
   std::swap(names[0], names[1]);
   std::swap(positions[0], positions[1]);
-  g_allocations = 0;
-  g_counting = true;
+  sca_test::startCountingAllocations();
   ok = map.read(names, positions, q, error);
-  g_counting = false;
+  sca_test::stopCountingAllocations();
   EXPECT_TRUE(ok);
-  EXPECT_GT(g_allocations, 0);
+  EXPECT_GT(sca_test::g_allocations.load(), 0);
 #endif
 }
 

@@ -1,6 +1,7 @@
 // The kinematics core against two independent oracles: orocos KDL (kdl_parser on the same URDF)
 // and central finite differences of our own forward kinematics; plus the tree structure, the
 // per-cycle calls being allocation-free, and every refusal of the URDF loader.
+#include "allocation_counter.h"
 #include <self_collision_avoidance/kinematics.h>
 
 #include <gmock/gmock.h>
@@ -30,51 +31,6 @@ using self_collision_avoidance::KinematicState;
 using self_collision_avoidance::ModelError;
 using ::testing::HasSubstr;
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counter: malloc and friends are replaced for this test binary and forward to
-// glibc; operator new ends up here too, and so does Eigen (which allocates with malloc).
-#if defined(__SANITIZE_ADDRESS__)
-#define SCA_COUNT_ALLOCATIONS 0  // the sanitizer owns malloc
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SCA_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef SCA_COUNT_ALLOCATIONS
-#define SCA_COUNT_ALLOCATIONS 1
-#endif
-
-namespace
-{
-long g_allocations = 0;
-bool g_counting = false;
-}  // namespace
-
-#if SCA_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* malloc(std::size_t size) noexcept
-{
-  if (g_counting)
-    ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept
-{
-  if (g_counting)
-    ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept
-{
-  if (g_counting)
-    ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
 
 namespace
 {
@@ -588,15 +544,13 @@ TEST(KinematicModelStructure, PerCycleCallsDoNotAllocate)
   const int hand = model.linkIndex("finger_tip");
   Eigen::MatrixXd stacked(6, model.dofCount());
   // The counter itself works: a vector allocates.
-  g_allocations = 0;
-  g_counting = true;
+  sca_test::startCountingAllocations();
   std::vector<double>* probe = new std::vector<double>(100);
-  g_counting = false;
+  sca_test::stopCountingAllocations();
   delete probe;
-  ASSERT_GT(g_allocations, 0);
+  ASSERT_GT(sca_test::g_allocations.load(), 0);
 
-  g_allocations = 0;
-  g_counting = true;
+  sca_test::startCountingAllocations();
   for (int i = 0; i < 10; ++i)
   {
     model.forwardKinematics(q, state);
@@ -605,8 +559,8 @@ TEST(KinematicModelStructure, PerCycleCallsDoNotAllocate)
     // A block of a bigger matrix, as a stacked effector Jacobian is filled.
     model.pointJacobian(state, hand, point, stacked.bottomRows(3));
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations, 0);
+  sca_test::stopCountingAllocations();
+  EXPECT_EQ(sca_test::g_allocations.load(), 0);
 #endif
 }
 

@@ -2,6 +2,7 @@
 // pseudo-inverse and projector against their closed forms, exact nullspace motion, reaching,
 // limits under random and non-finite inputs, emergency stop, task intervals, walking (Fig. 7),
 // and no heap allocation per cycle.
+#include "allocation_counter.h"
 #include <self_collision_avoidance/motion_control.h>
 
 #include <gtest/gtest.h>
@@ -18,46 +19,6 @@
 #include <random>
 #include <string>
 
-// ---- Heap allocation counter: every malloc/calloc/realloc of the process while counting. ----
-// operator new and Eigen's aligned_malloc both end in malloc on glibc.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SCA_ASAN 1
-#endif
-#endif
-#if !defined(__SANITIZE_ADDRESS__) && !defined(SCA_ASAN)
-#define SCA_COUNT_MALLOC 1
-#endif
-
-namespace
-{
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#ifdef SCA_COUNT_MALLOC
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
-extern "C" void* __libc_realloc(void* pointer, std::size_t size);
-extern "C" void* malloc(std::size_t size)
-{
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size)
-{
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size)
-{
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-#endif
 
 namespace self_collision_avoidance
 {
@@ -663,7 +624,7 @@ TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
 
 TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
 {
-#ifndef SCA_COUNT_MALLOC
+#if !SCA_COUNT_ALLOCATIONS
   GTEST_SKIP() << "malloc counting is off under the address sanitizer";
 #else
   setTarget(left_, reachablePoint(left_, -1.0, -0.7));
@@ -671,8 +632,7 @@ TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
   run(0.1);
   MotionControlInput stale = input_;
   stale.q[0] = kNan;
-  g_allocations = 0;
-  g_counting = true;
+  sca_test::startCountingAllocations();
   for (int k = 0; k < 3000; ++k)
   {
     const MotionControlOutput& out = controller_->step(input_);
@@ -684,8 +644,8 @@ TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
     if (k == 2100)
       input_.emergency_stop = false;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  sca_test::stopCountingAllocations();
+  EXPECT_EQ(sca_test::g_allocations.load(), 0);
 #endif
 }
 

@@ -3,6 +3,7 @@
 // Oracles written here, independent of the code under test:
 // - closestPtSegmentSegment(): Ericson, Real-Time Collision Detection (2005), Section 5.1.9;
 // - brute force: every checked pair on the fine models, fine x fine, with that closed form.
+#include "allocation_counter.h"
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/segment_distance.h>
@@ -33,35 +34,6 @@
 #include <utility>
 #include <vector>
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counter (replaces the global operator new of this test binary; FCL's shared
-// library resolves to it as well).
-namespace
-{
-std::atomic<long> g_allocations{ 0 };
-}
-// GCC 12 flags free() on memory from a replaced operator new; the pairing here is deliberate.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size)
-{
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size))
-    return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size)
-{
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size))
-    return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 using namespace self_collision_avoidance;
 using Eigen::Vector3d;
@@ -539,6 +511,8 @@ TEST(FclConventions, ContactAnswers)
 // enabled it takes libccd's GJK/EPA, which does (the reason self_distance.cpp never asks for it).
 TEST(FclConventions, HeapUseOfTheGenericDistance)
 {
+  if (!sca_test::allocationCountingAvailable())
+    GTEST_SKIP() << "allocation counting is off under the address sanitizer";
   const FclShape sa = fclShape(capsule(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), 0.05));
   const FclShape sb = fclShape(sphere(Vector3d(0, 0, 0.02), 0.05));
   fcl::CollisionObjectd oa(sa.geometry, sa.local);
@@ -546,14 +520,14 @@ TEST(FclConventions, HeapUseOfTheGenericDistance)
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;
   fcl::DistanceResultd result;
-  long before = g_allocations.load();
+  sca_test::startCountingAllocations();
   fcl::distance(&oa, &ob, request, result);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(sca_test::stopCountingAllocations(), 0);
   request.enable_signed_distance = true;
   result.clear();
-  before = g_allocations.load();
+  sca_test::startCountingAllocations();
   fcl::distance(&oa, &ob, request, result);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(sca_test::stopCountingAllocations(), 0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -962,6 +936,8 @@ TEST(SelfDistanceRobot, HumanoidMatchesBruteForce)
 
 TEST(SelfDistanceRobot, NoHeapAllocationPerCycle)
 {
+  if (!sca_test::allocationCountingAvailable())
+    GTEST_SKIP() << "allocation counting is off under the address sanitizer";
   const Robot robot = loadRobot(kTestUrdf, kTestYaml);
   SelfDistanceCalculator self_distance(robot.model, robot.config.capsules, robot.config.zones);
   SelfDistanceResult result = self_distance.makeResult();
@@ -974,9 +950,9 @@ TEST(SelfDistanceRobot, NoHeapAllocationPerCycle)
   for (const Eigen::VectorXd& q : configurations)
   {
     robot.model.forwardKinematics(q, state);
-    const long before = g_allocations.load();
+    sca_test::startCountingAllocations();
     self_distance.compute(state, result);
-    allocations += g_allocations.load() - before;
+    allocations += sca_test::stopCountingAllocations();
     max_listed = std::max<long>(max_listed, static_cast<long>(result.pairs.size()));
     contacts += result.minimum.distance <= 0.0;
   }
