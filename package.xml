@@ -36,6 +36,9 @@
   <depend>eigen</depend>
   <depend>fcl</depend>
   <depend>yaml-cpp</depend>
+  <!-- fit_capsules: mesh files through assimp, package:// paths through roslib -->
+  <depend>assimp-dev</depend>
+  <depend>roslib</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbag</exec_depend>
