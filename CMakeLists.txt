@@ -121,8 +121,11 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
 
   # Integration tests: every test/integration/*.test; where test/integration/NAME.cpp exists it
-  # is the gtest node of NAME.test.
+  # is the gtest node of NAME.test. A .test without one runs another test's node (e.g.
+  # avoidance_fig6_standalone.test) or a python test node (test/integration/*.py, executable,
+  # found by rostest in the package): it depends on every gtest node and the tools.
   file(GLOB SCA_ROSTESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/integration/*.test)
+  set(SCA_TEST_NODES)
   foreach(rostest_file ${SCA_ROSTESTS})
     get_filename_component(test_name ${rostest_file} NAME_WE)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/integration/${test_name}.cpp)
@@ -131,8 +134,18 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(${test_name}_node sca_nodelets)
       target_compile_definitions(${test_name}_node PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
       add_dependencies(${test_name}_node sca_nodelets)
-    else()
-      add_rostest(test/integration/${test_name}.test)
+      list(APPEND SCA_TEST_NODES ${test_name}_node)
+    endif()
+  endforeach()
+  set(SCA_TOOLS)
+  foreach(tool_source ${SCA_TOOL_SOURCES})
+    get_filename_component(tool ${tool_source} NAME_WE)
+    list(APPEND SCA_TOOLS ${tool})
+  endforeach()
+  foreach(rostest_file ${SCA_ROSTESTS})
+    get_filename_component(test_name ${rostest_file} NAME_WE)
+    if(NOT EXISTS ${PROJECT_SOURCE_DIR}/test/integration/${test_name}.cpp)
+      add_rostest(test/integration/${test_name}.test DEPENDENCIES ${SCA_TEST_NODES} ${SCA_TOOLS})
     endif()
   endforeach()
 endif()

@@ -13,6 +13,7 @@
   <arg name="start_manager" default="true" doc="false: load into an existing manager named by manager"/>
   <arg name="standalone" default="false" doc="every nodelet in its own process (TCPROS) instead of one manager"/>
   <arg name="avoidance" default="true" doc="false: collision avoidance disabled (comparison experiments only)"/>
+  <arg name="control_rate" default="" doc="Hz, control cycle of the motion control and step of the simulator; empty: the config's motion_control.control_rate and simulation.rate (1000 Hz)"/>
 
   <include file="$(find self_collision_avoidance)/launch/include/robot.launch">
     <arg name="urdf" value="$(arg urdf)"/>
@@ -33,17 +34,17 @@
     <param name="enabled" value="$(arg avoidance)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)">
+    <param if="$(eval control_rate != '')" name="control_rate" type="double" value="$(arg control_rate)"/>
+  </node>
   <node if="$(arg sim)" pkg="nodelet" type="nodelet" name="kinematic_sim" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)">
+    <param if="$(eval control_rate != '')" name="control_rate" type="double" value="$(arg control_rate)"/>
+  </node>
 
-  <group if="$(arg rviz)">
-    <node pkg="self_collision_avoidance" type="target_markers" name="target_markers" output="screen">
-      <param name="marker_scale" value="0.06"/>
-    </node>
-    <node pkg="rviz" type="rviz" name="rviz" args="-d $(find self_collision_avoidance)/rviz/sca.rviz"/>
-  </group>
+  <include if="$(arg rviz)" file="$(find self_collision_avoidance)/launch/include/rviz.launch"/>
 
-  <node if="$(arg record)" pkg="rosbag" type="record" name="sca_record" output="screen"
-        args="-o $(arg record_dir)/sca --regex '/(joint_states|joint_command|self_distance|joint_center|task_intervals|emergency_stop|avoidance_state|walk_request|tf|tf_static|sca/markers|.*/target|.*/clear_target)'"/>
+  <include if="$(arg record)" file="$(find self_collision_avoidance)/launch/include/record.launch">
+    <arg name="record_dir" value="$(arg record_dir)"/>
+  </include>
 </launch>

@@ -8,7 +8,9 @@
 // Publishes: joint_states (sensor_msgs/JointState: position and velocity of every DOF, model
 // order).
 // Parameters: robot_description, sca_config (robot YAML, section simulation); private
-// ~initial_posture ({joint: position}, default the rest posture of the robot YAML).
+// ~initial_posture ({joint: position}, default the rest posture of the robot YAML) and
+// ~control_rate (Hz, overrides simulation.rate; bringup.launch passes the same value to the
+// motion control).
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/kinematic_sim.h>
 #include <self_collision_avoidance/ros/conversions.h>
@@ -61,6 +63,7 @@ void KinematicSimNodelet::onInit()
     model_ = robot.model;
     const YAML::Node& root = robot.yaml;
     config = parseKinematicSimConfig(root["simulation"], names::kConfigParam + std::string(".simulation"));
+    readRateOverride(pnh, names::kControlRateParam, config.rate);
     Eigen::VectorXd initial = robot.config.rest_posture;
     XmlRpc::XmlRpcValue posture;
     if (pnh.getParam("initial_posture", posture))

@@ -21,7 +21,8 @@
 //   sca/markers                visualization_msgs/MarkerArray: targets (yellow spheres, namespace
 //                              targets) and commanded targets (namespace commanded_targets)
 // Parameters: robot_description, sca_config (robot YAML, section motion_control); private
-// ~control_rate overrides motion_control.control_rate.
+// ~control_rate (Hz, validated: > 0) overrides motion_control.control_rate; bringup.launch passes
+// the same value to the kinematic simulator.
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/motion_control.h>
@@ -117,7 +118,7 @@ void MotionControlNodelet::onInit()
     const YAML::Node& root = robot.yaml;
     YAML::Node section = root["motion_control"];
     double rate = 0.0;
-    if (pnh.getParam("control_rate", rate))
+    if (readRateOverride(pnh, names::kControlRateParam, rate))
     {
       if (!section.IsMap())
         throw ConfigError(path + ": missing");

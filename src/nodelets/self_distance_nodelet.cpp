@@ -123,8 +123,7 @@ void SelfDistanceNodelet::onInit()
     model_ = robot.model;
     config_ = robot.config;
     double marker_rate_override = 0.0;
-    if (pnh.getParam("marker_rate", marker_rate_override) && !(marker_rate_override > 0.0))
-      throw ConfigError(pnh.resolveName("marker_rate") + ": must be > 0, got " + std::to_string(marker_rate_override));
+    readRateOverride(pnh, "marker_rate", marker_rate_override);
     params_ = parseParams(robot.yaml, marker_rate_override);
     calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones);
   }

@@ -1,6 +1,10 @@
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
+#include <self_collision_avoidance/config_util.h>
+
+#include <cmath>
+
 #include <sstream>
 #include <stdexcept>
 
@@ -39,6 +43,24 @@ YAML::Node toYaml(const XmlRpc::XmlRpcValue& value)
     default:
       return YAML::Node();
   }
+}
+
+bool readRateOverride(const ros::NodeHandle& pnh, const std::string& name, double& rate)
+{
+  XmlRpc::XmlRpcValue value;
+  if (!pnh.getParam(name, value))
+    return false;
+  double number = 0.0;
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    number = static_cast<double>(value);
+  else if (value.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    number = static_cast<int>(value);
+  else
+    throw ConfigError(pnh.resolveName(name) + ": must be a number (Hz), got '" + value.toXml() + "'");
+  if (!std::isfinite(number) || !(number > 0.0))
+    throw ConfigError(pnh.resolveName(name) + ": must be > 0 (Hz), got " + std::to_string(number));
+  rate = number;
+  return true;
 }
 
 LoadedRobot loadRobot(const ros::NodeHandle& nh)

@@ -2,6 +2,8 @@
 // on a straight path that passes the thigh through the yellow zone. With avoidance the minimum
 // distance stays above the red zone, the target is then reached within 1 mm and nothing stops;
 // the same run with the avoidance disabled (dynamic_reconfigure enabled:=false) comes closer.
+// Run twice: in one manager (avoidance_fig6.test) and every nodelet in its own process
+// (avoidance_fig6_standalone.test, bringup.launch standalone:=true), told apart by ~standalone.
 #include "avoidance_harness.h"
 
 #include <cstdio>
@@ -62,6 +64,36 @@ Result crossing(AvoidanceHarness& harness, int left)
   r.final_distance = harness.lastState().min_distance;
   r.walked = (base() - base_at_start).norm();
   return r;
+}
+
+// Where the pipeline runs, as the .test file says (~standalone): in the one manager (~manager)
+// every pipeline topic is published by the manager's process; standalone (bringup.launch
+// standalone:=true, avoidance_fig6_standalone.test) each by the process of its own nodelet, so
+// the crossing below goes over TCPROS between processes.
+TEST(Fig6Test, PipelineProcesses)
+{
+  ros::NodeHandle pnh("~");
+  bool standalone = false;
+  std::string manager;
+  pnh.param("standalone", standalone, false);
+  pnh.param<std::string>("manager", manager, "/sca_manager");
+  AvoidanceHarness& harness = *new AvoidanceHarness();  // never destroyed: spinner threads
+  ASSERT_TRUE(harness.waitFor([&] { return harness.haveJointState() && harness.haveState(); }, 60.0))
+      << "no joint_states / avoidance_state: is the pipeline up?";
+  const std::vector<std::pair<std::string, std::string>> topic_nodelet = {
+      {names::kSelfDistance, "self_distance"},
+      {names::kAvoidanceState, "collision_avoidance"},
+      {names::kJointCommand, "motion_control"},
+      {names::kJointStates, "kinematic_sim"}};
+  const auto publishers = topicPublishers();
+  for (const auto& tn : topic_nodelet)
+  {
+    const auto it = publishers.find(ros::names::resolve(tn.first));
+    ASSERT_NE(it, publishers.end()) << tn.first << " has no publisher";
+    const std::string expected = ros::names::resolve(standalone ? tn.second : manager);
+    EXPECT_EQ(it->second, std::set<std::string>{expected}) << tn.first;
+  }
+  EXPECT_EQ(ros::service::exists(manager + "/list", false), !standalone) << manager;
 }
 
 TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)

@@ -19,6 +19,7 @@
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PointStamped.h>
 #include <gtest/gtest.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
@@ -30,8 +31,10 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,6 +44,21 @@ namespace test
 {
 constexpr double kReachTolerance = 1e-3;  // m (issue 5: "reached within 1 mm")
 constexpr double kSettleSpeed = 1e-4;     // m/s (issue 5: "velocity < 1e-4 m/s")
+
+// The nodes publishing each topic (resolved names), from the master: where the pipeline runs.
+inline std::map<std::string, std::set<std::string>> topicPublishers()
+{
+  std::map<std::string, std::set<std::string>> out;
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, true))
+    return out;
+  XmlRpc::XmlRpcValue& pubs = payload[0];
+  for (int i = 0; i < pubs.size(); ++i)
+    for (int j = 0; j < pubs[i][1].size(); ++j)
+      out[static_cast<std::string>(pubs[i][0])].insert(static_cast<std::string>(pubs[i][1][j]));
+  return out;
+}
 
 class AvoidanceHarness
 {

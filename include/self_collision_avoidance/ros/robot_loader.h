@@ -25,6 +25,10 @@ struct LoadedRobot
 // Throws std::runtime_error with a message that names the parameter or the YAML entry at fault.
 LoadedRobot loadRobot(const ros::NodeHandle& nh);
 
+// A private rate override in Hz (e.g. ~control_rate): false when the parameter is not set, else
+// true with `rate` set; throws ConfigError naming the parameter when it is not a number > 0.
+bool readRateOverride(const ros::NodeHandle& pnh, const std::string& name, double& rate);
+
 // The parameter server's value as a YAML node (maps, lists, scalars), for the core's parsers.
 YAML::Node toYaml(const XmlRpc::XmlRpcValue& value);
 

@@ -28,6 +28,9 @@ constexpr char kResetEmergencyStop[] = "reset_emergency_stop";   // ResetEmergen
 // Parameters (in the namespace of the nodelets).
 constexpr char kRobotDescriptionParam[] = "robot_description";  // URDF text
 constexpr char kConfigParam[] = "sca_config";  // the robot YAML (config/<robot>.yaml), loaded by rosparam
+// Private, optional (bringup.launch control_rate:=): overrides motion_control.control_rate in the
+// MotionControlNodelet and simulation.rate in the KinematicSimNodelet (Hz).
+constexpr char kControlRateParam[] = "control_rate";
 
 }  // namespace names
 }  // namespace self_collision_avoidance

@@ -1,0 +1,151 @@
+"""Shared by the python integration tests (rviz_screenshot.py, plot_bag_test.py): the running
+pipeline seen from a test node, the paper's cases of config/demo_cases.yaml as targets, helper
+processes (roslaunch of an include, Xvfb) and the folder of the test artefacts."""
+import os
+import signal
+import subprocess
+import time
+
+import rospkg
+import rospy
+import tf2_ros
+import yaml
+from geometry_msgs.msg import PointStamped
+from self_collision_avoidance.msg import AvoidanceState
+
+PKG = "self_collision_avoidance"
+CONFIG = "/sca_config"  # the robot YAML on the parameter server (launch/include/robot.launch)
+
+
+def package_path(*parts):
+    return os.path.join(rospkg.RosPack().get_path(PKG), *parts)
+
+
+def artifact_dir(name):
+    """ROS_HOME/test_artifacts/NAME (scripts/env.sh puts ROS_HOME in the build folder)."""
+    path = os.path.join(rospkg.get_ros_home(), "test_artifacts", name)
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+def wait_for_pipeline(timeout):
+    """Blocks until the avoidance (the end of the pipeline) publishes; raises on timeout."""
+    rospy.wait_for_message("avoidance_state", AvoidanceState, timeout=timeout)
+
+
+def demo_case(name):
+    """A case of config/demo_cases.yaml (effector, optional via point, target; frame `feet`)."""
+    with open(package_path("config", "demo_cases.yaml")) as f:
+        for case in yaml.safe_load(f)["cases"]:
+            if case["name"] == name:
+                return case
+    raise KeyError(f"config/demo_cases.yaml has no case {name!r}")
+
+
+def effector_frames():
+    """{effector: tf frame} from the robot YAML's effectors."""
+    return {e["name"]: e["frame"] for e in rospy.get_param(CONFIG + "/effectors")}
+
+
+def zones():
+    """(warning, yellow, red) in m from the robot YAML."""
+    z = rospy.get_param(CONFIG + "/zones")
+    return z["warning"], z["yellow"], z["red"]
+
+
+class Targets:
+    """Publishes effector targets (as `rostopic pub` or the interactive markers would) and
+    watches the effectors through tf."""
+
+    FRAME = "feet"  # the frame of the demo cases
+
+    def __init__(self):
+        self._pubs = {}
+        self._frames = effector_frames()
+        self._tf = tf2_ros.Buffer()
+        self._listener = tf2_ros.TransformListener(self._tf)
+
+    def publish(self, effector, point):
+        if effector not in self._pubs:
+            self._pubs[effector] = rospy.Publisher(f"{effector}/target", PointStamped, queue_size=1, latch=True)
+            time.sleep(0.5)  # let the subscribers connect
+        msg = PointStamped()
+        msg.header.frame_id = self.FRAME
+        msg.header.stamp = rospy.Time(0)  # the latest transform: the target is fixed on arrival
+        msg.point.x, msg.point.y, msg.point.z = point
+        self._pubs[effector].publish(msg)
+
+    def distance(self, effector, point):
+        """The effector's distance to `point` (frame FRAME) in m; inf while tf lacks it."""
+        try:
+            t = self._tf.lookup_transform(self.FRAME, self._frames[effector], rospy.Time(0), rospy.Duration(0.5))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return float("inf")
+        p = t.transform.translation
+        return ((p.x - point[0]) ** 2 + (p.y - point[1]) ** 2 + (p.z - point[2]) ** 2) ** 0.5
+
+    def go(self, effector, point, tolerance, timeout):
+        """Publishes the target and waits until the effector is within `tolerance` (or `timeout`
+        s passed); returns the last distance."""
+        self.publish(effector, point)
+        end = time.monotonic() + timeout
+        d = self.distance(effector, point)
+        while d > tolerance and time.monotonic() < end and not rospy.is_shutdown():
+            time.sleep(0.1)
+            d = self.distance(effector, point)
+        return d
+
+
+def run_case(targets, name, tolerance, timeout):
+    """Drives a demo case: the via point (if any), then the target. Returns the final distance
+    of the effector to the target (m)."""
+    case = demo_case(name)
+    if "via" in case:
+        targets.go(case["effector"], case["via"], tolerance, timeout)
+    return targets.go(case["effector"], case["target"], tolerance, timeout)
+
+
+class Process:
+    """A helper process, stopped with SIGINT (then SIGKILL) like roslaunch stops its nodes."""
+
+    def __init__(self, args, env=None, log=None):
+        self.args = args
+        self._log = open(log, "w") if log else subprocess.DEVNULL
+        self.proc = subprocess.Popen(args, env=env, stdout=self._log, stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def stop(self, timeout=20.0):
+        if self.alive():
+            os.killpg(self.proc.pid, signal.SIGINT)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait()
+        if self._log is not subprocess.DEVNULL:
+            self._log.close()
+        return self.proc.returncode
+
+
+def roslaunch_include(name, args=(), env=None, log=None):
+    """roslaunch of launch/include/NAME.launch against the running master."""
+    return Process(["roslaunch", package_path("launch", "include", name + ".launch"), *args], env=env, log=log)
+
+
+def start_xvfb(width, height):
+    """A virtual X display on a free number; returns (Process, ":N")."""
+    read_fd, write_fd = os.pipe()
+    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write_fd), "-screen", "0", f"{width}x{height}x24",
+                             "-nolisten", "tcp"], pass_fds=(write_fd,), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    os.close(write_fd)
+    with os.fdopen(read_fd) as f:
+        number = f.readline().strip()
+    if not number:
+        raise RuntimeError("Xvfb did not start (is the package xvfb installed?)")
+    p = Process.__new__(Process)
+    p.args, p._log, p.proc = ["Xvfb"], subprocess.DEVNULL, proc
+    return p, ":" + number
