@@ -6,7 +6,8 @@ Fig. 5b case of config/demo_cases.yaml: a target inside the yellow zone). A scre
 display must show the scene, not an empty or uniform view:
   - the 3D view: the pixels of the rviz background colour (Global Options of sca.rviz) span the
     view, and neither fill it nor are missing;
-  - the robot: a solid (not line-thin) region of the robot model's grey shades;
+  - the robot: a solid (not line-thin) region of the pale shades of the robot model (white and
+    grey, seen through the zone capsules);
   - the zone markers: the green of the free zone (self distance, namespace fine) and the warm
     colours of the warning/yellow zone and the targets.
 Screenshots are taken until they show all of it (rviz starts slowly on a loaded machine) or the
@@ -35,7 +36,9 @@ MIN_BACKGROUND = 0.2  # the view is there (the rest of the screen is Qt panels a
 MAX_BACKGROUND = 0.995  # ... and something is drawn on it
 MIN_ROBOT = 0.002  # solid grey region of the robot model
 MIN_GREEN = 0.002  # free-zone markers
-MIN_WARM = 0.0002  # warning / yellow zone markers and the target spheres
+MIN_WARM = 0.0005  # warning / yellow zone markers and the target spheres
+PALE_MIN_CHANNEL = 100  # 0-255: the darkest channel of a pixel of the robot seen through a capsule
+PALE_MAX_SATURATION = 0.45
 
 
 def background_colour():
@@ -77,8 +80,12 @@ def analyse(rgb, background):
     coloured = (sat > 0.4) & (hi > 60)
     green = coloured & (hue > 80) & (hue < 160)
     warm = coloured & ((hue < 70) | (hue > 340)) & (hi > 100)
-    grey = ~bg & (sat < 0.15) & (hi > max(background) + 20)
-    robot = erode(grey, 2)
+    # The robot model (white and grey, alpha 0.45) is mostly seen through the semi-transparent
+    # zone capsules: pale pixels (every channel bright, little saturation) that neither the
+    # capsules over the background nor the saturated target and control markers give; the grid's
+    # lines and the text labels are as pale but thin, which the erosion removes.
+    pale = ~bg & (lo >= PALE_MIN_CHANNEL) & (sat < PALE_MAX_SATURATION)
+    robot = erode(pale, 2)
     return {"view_px": int(area), "background": bg.sum() / area, "robot": robot.sum() / area,
             "green": green.sum() / area, "warm": warm.sum() / area}
 
