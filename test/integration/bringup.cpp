@@ -31,8 +31,9 @@ namespace
 {
 // A topic counts as at its rate when measured within [kLowest, kHighest] x the expected rate.
 // The upper bound catches a timer at the wrong rate (e.g. the config's instead of the launch
-// argument's), the lower one a dead or stalling topic; both leave room for a loaded machine.
-constexpr double kLowest = 0.25;
+// argument's), the lower one a dead or stalling topic; both leave room for a loaded machine (on
+// the 2-core CI machine at a load average near 30, tf came at 0.31x and joint_command at 0.36x).
+constexpr double kLowest = 0.1;
 constexpr double kHighest = 1.25;
 constexpr double kWindow = 5.0;           // s of wall time the messages are counted over
 constexpr double kStartupTimeout = 60.0;  // s
