@@ -5,9 +5,12 @@ target_run:
   settle_speed: 1.0e-4     # m/s: settled when effector and base move slower than this ...
   settle_window: 0.3       # s: ... over this long
   walk_distance: 0.02      # m: the base moved more than this: the robot walked
-  time_limit: 40.0         # s (simulated): not settled by then: failed
+  time_limit: 40.0         # s, simulated time (lockstep) or real time: not settled by then: failed
 rest_time_limit: 15.0      # s: after a target is dropped, how long the arm may take back to rest
 interval_epsilon: 1.0e-4   # m: a task interval wider than this (|upper - lower|) counts as non-zero
+joint_limit_tolerance: 1.0e-3  # rad or m: a DOF this close to a position limit is at it (the proof
+                               # an out_of_reach target is out of reach: a joint of the arm at its limit)
+stall_timeout: 30.0        # s, wall clock: no joint state for this long: the pipeline stopped, abort
 sampling:
   workspace_samples: 4000  # random arm configurations whose wrist positions span the box
   workspace_margin: 0.25   # m added on every side: space beyond the arm's reach (walking)

@@ -282,6 +282,8 @@ motion_control:
 simulation:
   rate: 1000.0                 # Hz, integration step and joint_states rate
   command_timeout: 0.1         # s, joint_command older than this: the joints hold
+  lockstep_grace: 0.5          # s (wall clock), lockstep: no joint_command for the current step
+                               # within this long: re-publish its joint states and warn
 
 # Self distance (SelfDistanceNodelet, paper Section II): presentation only; the zones above drive
 # the computation. Run-time markers on sca/markers while someone subscribes.

@@ -13,6 +13,9 @@
   <arg name="start_manager" default="true" doc="false: load into an existing manager named by manager"/>
   <arg name="standalone" default="false" doc="every nodelet in its own process (TCPROS) instead of one manager"/>
   <arg name="avoidance" default="true" doc="false: collision avoidance disabled (comparison experiments only)"/>
+  <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
+
+  <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
 
   <include file="$(find self_collision_avoidance)/launch/include/robot.launch">
     <arg name="urdf" value="$(arg urdf)"/>
@@ -25,7 +28,9 @@
 
   <!-- "load CLASS MANAGER" into the manager, or "standalone CLASS" in a process of its own. -->
   <arg name="mode" value="$(eval 'standalone' if standalone else 'load')"/>
-  <arg name="into" value="$(eval '' if standalone else manager)"/>
+  <!-- Lockstep: no bond between loader and manager (bond heartbeats time out on a simulated clock
+       that runs faster than the wall clock); the manager is required, so losing it still ends all. -->
+  <arg name="into" value="$(eval ('' if standalone else manager) + (' --no-bond' if lockstep and not standalone else ''))"/>
   <node pkg="nodelet" type="nodelet" name="self_distance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/SelfDistanceNodelet $(arg into)"/>
   <node pkg="nodelet" type="nodelet" name="collision_avoidance" output="screen" required="true"
@@ -33,9 +38,13 @@
     <param name="enabled" value="$(arg avoidance)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)">
+    <param name="lockstep" value="$(arg lockstep)"/>
+  </node>
   <node if="$(arg sim)" pkg="nodelet" type="nodelet" name="kinematic_sim" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)">
+    <param name="lockstep" value="$(arg lockstep)"/>
+  </node>
 
   <group if="$(arg rviz)">
     <node pkg="self_collision_avoidance" type="target_markers" name="target_markers" output="screen">

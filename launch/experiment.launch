@@ -1,7 +1,7 @@
 <launch>
   <!-- The pipeline for experiments (scripts/random_targets, scripts/demo, tests): bringup.launch
-       and the experiment's parameters for sca_experiment. Runs in real time at the control rate
-       (a lockstep mode of the simulator is future work, issue 7). -->
+       and the experiment's parameters for sca_experiment. By default in lockstep (simulated time,
+       as fast as the pipeline computes); lockstep:=false runs in real time at the control rate. -->
   <arg name="robot" default="humanoid"/>
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml"/>
@@ -10,6 +10,7 @@
   <arg name="record" default="false"/>
   <arg name="record_dir" default="$(env HOME)/.ros"/>
   <arg name="standalone" default="false"/>
+  <arg name="lockstep" default="true" doc="false: real time at the control rate"/>
 
   <include file="$(find self_collision_avoidance)/launch/bringup.launch">
     <arg name="urdf" value="$(arg urdf)"/>
@@ -19,6 +20,7 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="record_dir" value="$(arg record_dir)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
   </include>
   <rosparam command="load" file="$(find self_collision_avoidance)/config/experiment.yaml" ns="sca_experiment/experiment"/>
 </launch>

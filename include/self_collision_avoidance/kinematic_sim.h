@@ -30,6 +30,8 @@ struct KinematicSimConfig
 {
   double rate = 1000.0;           // Hz: integration and joint_states publishing
   double command_timeout = 0.1;   // s: older commands are not followed (hold)
+  double lockstep_grace = 0.5;    // s, wall clock: lockstep mode (lockstep.h) re-publishes the
+                                  // joint states when no command came within this long
 };
 
 // Throws ConfigError naming the entry (e.g. "simulation.rate: must be > 0, got 0").

@@ -7,8 +7,10 @@
 //   walked       the same, after the walking DOFs moved the robot
 //   interval     settled away from the target with the avoidance active and a non-zero task
 //                interval (the target lies inside the yellow zone, paper Fig. 5b)
-//   out_of_reach settled away from the target with the avoidance inactive (joint limits, or a
-//                robot without walking DOFs)
+//   out_of_reach settled away from the target with the avoidance inactive, and this is proven:
+//                a DOF of the effector's arm is at a position limit, or the robot has no
+//                walking DOFs (TargetRunConfig::can_walk); settling away without such a proof
+//                is a failure (the controller stopped short for no reason)
 //   failed       anything else: no settling within the time limit, an emergency stop, a
 //                non-finite value
 #pragma once
@@ -45,6 +47,7 @@ struct TargetRunConfig
   double settle_window;    // s: ... over this long, and the base stopped walking
   double walk_distance;    // m: the base moved more than this: the robot walked
   double time_limit;       // s: no settling by then: failed
+  bool can_walk = true;    // the robot has walking DOFs (from the model, not the YAML)
 };
 
 // What the robot did at one instant of a run.
@@ -58,6 +61,7 @@ struct TargetRunSample
   bool emergency_stop;
   bool avoidance_active;        // a virtual force acted this cycle (yellow zone)
   bool interval_active;         // the effector's task interval is non-zero
+  bool at_joint_limit = false;  // a DOF of the effector's arm (moving it alone) is at a position limit
 };
 
 class TargetRun
@@ -99,6 +103,10 @@ private:
 // YAML (config/experiment.yaml, section `target_run`): reach_tolerance, settle_speed,
 // settle_window, walk_distance, time_limit; errors name the entry.
 TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& path);
+
+// The DOFs of `dofs` within `tolerance` (rad or m) of a position limit at q.
+std::vector<int> dofsAtLimit(const KinematicModel& model, const Eigen::VectorXd& q, const std::vector<int>& dofs,
+                             double tolerance);
 
 // The box random targets are drawn from, for one effector, in the frame of the robot's base
 // (the link the walking DOFs carry; the root when there are none): the bounding box of the

@@ -26,6 +26,7 @@ KinematicSimConfig parseKinematicSimConfig(const YAML::Node& node, const std::st
   KinematicSimConfig config;
   config.rate = requirePositive(node, "rate", path);
   config.command_timeout = requirePositive(node, "command_timeout", path);
+  config.lockstep_grace = requirePositive(node, "lockstep_grace", path);
   return config;
 }
 

@@ -82,8 +82,11 @@ void TargetRun::add(const TargetRunSample& s)
         finish(walked ? TargetOutcome::Walked : TargetOutcome::Reached, "");
       else if (s.avoidance_active && s.interval_active)
         finish(TargetOutcome::Interval, "");
-      else if (!s.avoidance_active)
+      else if (!s.avoidance_active && (s.at_joint_limit || !config_.can_walk))
         finish(TargetOutcome::OutOfReach, "");
+      else if (!s.avoidance_active)
+        finish(TargetOutcome::Failed, "settled away from the target with the avoidance inactive, no joint at its "
+                                      "limit and walking possible");
       else
         finish(TargetOutcome::Failed, "settled away from the target with the avoidance active but no task interval");
       return;
@@ -104,6 +107,18 @@ TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& 
   if (c.time_limit <= c.settle_window)
     throw ConfigError(joinPath(path, "time_limit") + ": must be longer than settle_window");
   return c;
+}
+
+std::vector<int> dofsAtLimit(const KinematicModel& model, const Eigen::VectorXd& q, const std::vector<int>& dofs,
+                             double tolerance)
+{
+  const Eigen::VectorXd lower = model.lowerLimits();
+  const Eigen::VectorXd upper = model.upperLimits();
+  std::vector<int> at;
+  for (int d : dofs)
+    if (q[d] - lower[d] <= tolerance || upper[d] - q[d] <= tolerance)
+      at.push_back(d);
+  return at;
 }
 
 Eigen::AlignedBox3d effectorWorkspaceBox(const KinematicModel& model, int effector_link, const Eigen::VectorXd& rest,

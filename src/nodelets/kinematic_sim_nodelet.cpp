@@ -7,10 +7,17 @@
 // used), emergency_stop (std_msgs/Bool, latched: true holds every joint).
 // Publishes: joint_states (sensor_msgs/JointState: position and velocity of every DOF, model
 // order).
+//   /clock (rosgraph_msgs/Clock) in lockstep mode only.
 // Parameters: robot_description, sca_config (robot YAML, section simulation); private
-// ~initial_posture ({joint: position}, default the rest posture of the robot YAML).
+// ~initial_posture ({joint: position}, default the rest posture of the robot YAML); private
+// ~lockstep (bool, default false): instead of a timer, simulated time (/use_sim_time must be
+// true) advances by one period only when the joint_command stamped with the current step has
+// arrived (include/self_collision_avoidance/lockstep.h); the robot runs as fast as the pipeline
+// computes. No such command within simulation.lockstep_grace (wall clock): the joint states are
+// re-published and a throttled warning names the step.
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
@@ -19,22 +26,34 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 namespace self_collision_avoidance
 {
 class KinematicSimNodelet : public nodelet::Nodelet
 {
+public:
+  ~KinematicSimNodelet() override;
+
 private:
   void onInit() override;
   void commandCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
   void timerCallback(const ros::TimerEvent& event);
+  // Steps the simulator to `now` and publishes the joint states stamped `now` (mutex_ held).
+  void stepAndPublish(const ros::Time& now);
+  void publishJointStates(const ros::Time& stamp);  // mutex_ held
+  void lockstepLoop();
 
   std::shared_ptr<const KinematicModel> model_;
   ros::Publisher joint_states_pub_;
@@ -45,10 +64,27 @@ private:
   std::unique_ptr<JointNameMap> command_map_;  // used by the command callback only
   Eigen::VectorXd command_q_;
 
-  std::mutex mutex_;  // guards the simulator
+  std::mutex mutex_;  // guards the simulator and the lockstep clock
   std::unique_ptr<KinematicSim> sim_;
   SimStatus last_status_ = SimStatus::NoCommand;
+
+  // Lockstep mode.
+  bool lockstep_ = false;
+  ros::Publisher clock_pub_;
+  std::unique_ptr<LockstepClock> clock_;
+  Eigen::VectorXd lockstep_command_;  // the command of the current step
+  std::condition_variable command_arrived_;
+  std::atomic<bool> running_{ false };
+  std::thread lockstep_thread_;
 };
+
+KinematicSimNodelet::~KinematicSimNodelet()
+{
+  running_ = false;
+  command_arrived_.notify_all();
+  if (lockstep_thread_.joinable())
+    lockstep_thread_.join();
+}
 
 void KinematicSimNodelet::onInit()
 {
@@ -74,6 +110,14 @@ void KinematicSimNodelet::onInit()
   }
   command_map_ = std::make_unique<JointNameMap>(*model_);
   command_q_ = sim_->positions();
+  lockstep_command_ = command_q_;
+  pnh.param("lockstep", lockstep_, false);
+  if (lockstep_ && !ros::Time::isSimTime())
+  {
+    NODELET_FATAL("KinematicSimNodelet: %s is true but /use_sim_time is not: lockstep drives simulated time",
+                  pnh.resolveName("lockstep").c_str());
+    throw std::runtime_error("lockstep without /use_sim_time");
+  }
 
   joint_states_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointStates, 1);
   command_sub_ = nh.subscribe<sensor_msgs::JointState>(
@@ -85,9 +129,24 @@ void KinematicSimNodelet::onInit()
       names::kEmergencyStop, 1,
       boost::function<void(const std_msgs::Bool::ConstPtr&)>(
           [this](const std_msgs::Bool::ConstPtr& m) { emergencyStopCallback(m); }));
-  timer_ = nh.createTimer(ros::Duration(1.0 / config.rate), [this](const ros::TimerEvent& ev) { timerCallback(ev); });
-  NODELET_INFO("KinematicSimNodelet: %d DOF at %.0f Hz, command timeout %.3f s", model_->dofCount(), config.rate,
-               config.command_timeout);
+  if (lockstep_)
+  {
+    // One period in whole nanoseconds; the clock starts one period after zero (a zero time
+    // means "no time yet" to roscpp).
+    const auto period = static_cast<std::int64_t>(std::llround(1e9 / config.rate));
+    clock_ = std::make_unique<LockstepClock>(period, period);
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 1);
+    running_ = true;
+    lockstep_thread_ = std::thread([this] { lockstepLoop(); });
+  }
+  else
+  {
+    timer_ =
+        nh.createTimer(ros::Duration(1.0 / config.rate), [this](const ros::TimerEvent& ev) { timerCallback(ev); });
+  }
+  NODELET_INFO("KinematicSimNodelet: %d DOF at %.0f Hz, command timeout %.3f s, %s", model_->dofCount(), config.rate,
+               config.command_timeout,
+               lockstep_ ? "lockstep (simulated time on /clock, one period per command)" : "real time");
 }
 
 void KinematicSimNodelet::commandCallback(const sensor_msgs::JointState::ConstPtr& msg)
@@ -100,6 +159,16 @@ void KinematicSimNodelet::commandCallback(const sensor_msgs::JointState::ConstPt
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (lockstep_)
+  {
+    // Only the command of the current step counts; it is integrated by the lockstep thread.
+    if (clock_->offer(static_cast<std::int64_t>(msg->header.stamp.toNSec())))
+    {
+      lockstep_command_ = command_q_;
+      command_arrived_.notify_all();
+    }
+    return;
+  }
   if (!sim_->setCommand(command_q_, ros::Time::now().toSec(), error))
     NODELET_ERROR_THROTTLE(1.0, "%s refused: %s", names::kJointCommand, error.c_str());
 }
@@ -112,11 +181,55 @@ void KinematicSimNodelet::emergencyStopCallback(const std_msgs::Bool::ConstPtr& 
 
 void KinematicSimNodelet::timerCallback(const ros::TimerEvent&)
 {
-  const ros::Time now = ros::Time::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  stepAndPublish(ros::Time::now());
+}
+
+void KinematicSimNodelet::lockstepLoop()
+{
+  const auto grace = std::chrono::duration<double>(sim_->config().lockstep_grace);
+  std::unique_lock<std::mutex> lock(mutex_);
+  ros::Time now;
+  now.fromNSec(static_cast<std::uint64_t>(clock_->now()));
+  sim_->step(now.toSec());  // starts the simulator's clock
+  rosgraph_msgs::ClockPtr clock(new rosgraph_msgs::Clock);
+  clock->clock = now;
+  clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
+  publishJointStates(now);
+  while (running_ && ros::ok())
+  {
+    if (!command_arrived_.wait_for(lock, grace, [this] { return !running_ || clock_->commandArrived(); }))
+    {
+      // A lost message or a pipeline that is not up yet: never wait forever.
+      NODELET_WARN_THROTTLE(5.0, "lockstep: no %s stamped %.3f within %.3f s (wall clock): re-publishing %s",
+                            names::kJointCommand, now.toSec(), grace.count(), names::kJointStates);
+      publishJointStates(now);
+      continue;
+    }
+    if (!running_)
+      break;
+    std::string error;
+    if (!sim_->setCommand(lockstep_command_, now.toSec(), error))
+      NODELET_ERROR_THROTTLE(1.0, "%s refused: %s", names::kJointCommand, error.c_str());
+    clock_->advance();
+    now.fromNSec(static_cast<std::uint64_t>(clock_->now()));
+    clock.reset(new rosgraph_msgs::Clock);
+    clock->clock = now;
+    clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
+    stepAndPublish(now);
+  }
+}
+
+void KinematicSimNodelet::stepAndPublish(const ros::Time& now)
+{
+  sim_->step(now.toSec());
+  publishJointStates(now);
+}
+
+void KinematicSimNodelet::publishJointStates(const ros::Time& now)
+{
   sensor_msgs::JointStatePtr msg(new sensor_msgs::JointState);
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    sim_->step(now.toSec());
     const SimStatus status = sim_->status();
     if (status != last_status_)
     {

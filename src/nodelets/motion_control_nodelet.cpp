@@ -21,9 +21,14 @@
 //   sca/markers                visualization_msgs/MarkerArray: targets (yellow spheres, namespace
 //                              targets) and commanded targets (namespace commanded_targets)
 // Parameters: robot_description, sca_config (robot YAML, section motion_control); private
-// ~control_rate overrides motion_control.control_rate.
+// ~control_rate overrides motion_control.control_rate; private ~lockstep (bool, default false):
+// the control cycle (the same code) runs not on the timer but once the joint state, the joint
+// center and the task intervals of one stamp have arrived, i.e. on the avoidance outputs
+// computed from the very joint state it controls from (include/self_collision_avoidance/
+// lockstep.h; the kinematic simulator in lockstep mode advances simulated time on its command).
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
@@ -69,6 +74,10 @@ private:
   void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
   void controlCallback(const ros::TimerEvent& event);
+  // The control cycle, at `now`: on the timer (real time) or on the lockstep trigger.
+  void controlCycle(const ros::Time& now);
+  // Lockstep: what the trigger said, acted on (outside mutex_).
+  void lockstepAction(LockstepTrigger::Action action);
   void markerCallback(const ros::TimerEvent& event);
   void reportRefusals(const MotionControlOutput& out);
 
@@ -99,6 +108,10 @@ private:
   ros::Time joint_state_stamp_;  // its header stamp
   bool was_stale_ = false;
   bool was_stopped_ = false;
+  bool lockstep_ = false;
+  LockstepTrigger trigger_;
+  sensor_msgs::JointStateConstPtr last_command_;  // lockstep: re-sent on a re-published joint state
+  geometry_msgs::TwistStampedConstPtr last_walk_;
 };
 
 void MotionControlNodelet::onInit()
@@ -135,6 +148,7 @@ void MotionControlNodelet::onInit()
     NODELET_FATAL("MotionControlNodelet: %s", e.what());
     throw;
   }
+  pnh.param("lockstep", lockstep_, false);
   root_frame_ = model_->linkName(model_->rootLink());
   input_ = controller_->makeInput();
   input_.dt = 1.0 / config_.control_rate;
@@ -185,14 +199,16 @@ void MotionControlNodelet::onInit()
         emergencyStopCallback(m);
       })));
 
-  // ros::Timer (not WallTimer): runs on simulated time too.
-  control_timer_ = nh.createTimer(ros::Duration(1.0 / config_.control_rate),
-                                  [this](const ros::TimerEvent& ev) { controlCallback(ev); });
+  // ros::Timer (not WallTimer): runs on simulated time too. Lockstep: no timer, the trigger.
+  if (!lockstep_)
+    control_timer_ = nh.createTimer(ros::Duration(1.0 / config_.control_rate),
+                                    [this](const ros::TimerEvent& ev) { controlCallback(ev); });
   marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
                                  [this](const ros::TimerEvent& ev) { markerCallback(ev); });
-  NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s",
+  NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s, %s",
                model_->dofCount(), controller_->effectorCount(), config_.control_rate, root_frame_.c_str(),
-               config_.walking.enabled ? "enabled" : "disabled");
+               config_.walking.enabled ? "enabled" : "disabled",
+               lockstep_ ? "lockstep (one cycle per joint state and its avoidance outputs)" : "timer");
 }
 
 void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
@@ -203,11 +219,37 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
     NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (holding)", names::kJointStates, error.c_str());
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  input_.q = joint_state_q_;
-  have_joint_state_ = true;
-  joint_state_time_ = ros::Time::now();
-  joint_state_stamp_ = msg->header.stamp;
+  LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (lockstep_)
+    {
+      action = trigger_.jointState(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
+      if (action == LockstepTrigger::Action::Resend && last_command_)
+      {
+        joint_command_pub_.publish(last_command_);
+        walk_request_pub_.publish(last_walk_);
+        return;
+      }
+    }
+    input_.q = joint_state_q_;
+    have_joint_state_ = true;
+    // Lockstep: simulated time is the stamp (this process's clock may lag a step behind).
+    joint_state_time_ = lockstep_ ? msg->header.stamp : ros::Time::now();
+    joint_state_stamp_ = msg->header.stamp;
+  }
+  lockstepAction(action);
+}
+
+// trigger_ is used by the joint state, joint center and task interval callbacks only, which
+// share the nodelet's single-threaded queue.
+void MotionControlNodelet::lockstepAction(LockstepTrigger::Action action)
+{
+  if (action != LockstepTrigger::Action::Step)
+    return;
+  ros::Time stamp;
+  stamp.fromNSec(static_cast<std::uint64_t>(trigger_.lastStepped()));
+  controlCycle(stamp);
 }
 
 void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
@@ -266,8 +308,14 @@ void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::Co
                            error.c_str());
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  input_.joint_center = joint_center_q_;
+  LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    input_.joint_center = joint_center_q_;
+    if (lockstep_)
+      action = trigger_.jointCenter(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
+  }
+  lockstepAction(action);
 }
 
 void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& msg)
@@ -278,23 +326,29 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
                            msg->header.frame_id.c_str(), root_frame_.c_str());
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  for (const EffectorTaskInterval& m : msg->intervals)
+  LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
   {
-    const int e = controller_->effectorIndex(m.effector);
-    if (e < 0)
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const EffectorTaskInterval& m : msg->intervals)
     {
-      NODELET_ERROR_THROTTLE(1.0, "%s: unknown effector '%s' ignored", names::kTaskIntervals, m.effector.c_str());
-      continue;
+      const int e = controller_->effectorIndex(m.effector);
+      if (e < 0)
+      {
+        NODELET_ERROR_THROTTLE(1.0, "%s: unknown effector '%s' ignored", names::kTaskIntervals, m.effector.c_str());
+        continue;
+      }
+      TaskInterval interval;
+      interval.lower = toEigen(m.lower);
+      interval.upper = toEigen(m.upper);
+      interval.displacement = toEigen(m.displacement);
+      // The core refuses a bad interval (non-finite, or not lower <= 0 <= upper) and keeps the
+      // last valid one; the refusal is reported by the control cycle.
+      input_.effectors[static_cast<std::size_t>(e)].interval = interval;
     }
-    TaskInterval interval;
-    interval.lower = toEigen(m.lower);
-    interval.upper = toEigen(m.upper);
-    interval.displacement = toEigen(m.displacement);
-    // The core refuses a bad interval (non-finite, or not lower <= 0 <= upper) and keeps the
-    // last valid one; the refusal is reported by the control cycle.
-    input_.effectors[static_cast<std::size_t>(e)].interval = interval;
+    if (lockstep_)
+      action = trigger_.taskIntervals(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
+  lockstepAction(action);
 }
 
 void MotionControlNodelet::emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg)
@@ -325,7 +379,11 @@ void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
 
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
 {
-  const ros::Time now = ros::Time::now();
+  controlCycle(ros::Time::now());
+}
+
+void MotionControlNodelet::controlCycle(const ros::Time& now)
+{
   sensor_msgs::JointStatePtr command;
   geometry_msgs::TwistStampedPtr walk(new geometry_msgs::TwistStamped);
   ros::Time stamp = now;
@@ -366,6 +424,12 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
   command->header.stamp = stamp;
   walk->header.stamp = stamp;
   walk->header.frame_id = root_frame_;
+  if (lockstep_)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_command_ = command;
+    last_walk_ = walk;
+  }
   joint_command_pub_.publish(sensor_msgs::JointStateConstPtr(command));
   walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
 }

@@ -15,6 +15,7 @@
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/kinematic_sim.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
@@ -43,6 +44,9 @@ namespace sca = self_collision_avoidance;
 
 namespace
 {
+constexpr double kSameTarget = 1e-9;   // m: the avoidance reports the target this experiment sent
+constexpr std::uint32_t kQueue = 1000;  // messages per subscription (a few wall-clock ms of lockstep)
+
 struct Case
 {
   std::string name;
@@ -61,6 +65,7 @@ struct Result
   double error, min_distance, settle_time, walked;
   bool red_zone;
   bool as_expected;
+  std::string limits;  // the DOFs of the effector's arm at a position limit when it settled ("" none)
 };
 
 sca::TargetOutcome outcomeFromName(const std::string& name, const std::string& path)
@@ -85,6 +90,8 @@ public:
     workspace_margin_ = sca::requireNonNegative(sampling, "workspace_margin", "experiment.sampling");
     interval_epsilon_ = sca::requirePositive(experiment, "interval_epsilon", "experiment");
     rest_time_limit_ = sca::requirePositive(experiment, "rest_time_limit", "experiment");
+    limit_tolerance_ = sca::requirePositive(experiment, "joint_limit_tolerance", "experiment");
+    stall_timeout_ = sca::requirePositive(experiment, "stall_timeout", "experiment");
 
     const sca::MotionControlConfig control =
         sca::parseMotionControlConfig(robot.yaml["motion_control"], model_, "motion_control");
@@ -98,6 +105,24 @@ public:
       if (std::find(walking_dofs_.begin(), walking_dofs_.end(), j.dof) != walking_dofs_.end() &&
           isAncestor(base_link_, j.child_link))
         base_link_ = j.child_link;
+    period_ = 1.0 / sca::parseKinematicSimConfig(robot.yaml["simulation"], "simulation").rate;
+    run_config_.can_walk = !walking_dofs_.empty();
+    // Per effector: the DOFs of its arm, i.e. those that move it and no other effector (the
+    // body DOFs, shared by the arms, have small ranges and sit at a limit for reachable targets
+    // too; the walking DOFs have no effective limit).
+    for (const sca::Effector& e : robot.config.effectors)
+    {
+      effector_dofs_.emplace_back();
+      for (int d = 0; d < model_.dofCount(); ++d)
+      {
+        bool own = model_.dofMovesLink(d, e.link_index);
+        for (const sca::Effector& other : robot.config.effectors)
+          if (other.link_index != e.link_index && model_.dofMovesLink(d, other.link_index))
+            own = false;
+        if (own)
+          effector_dofs_.back().push_back(d);
+      }
+    }
     model_.forwardKinematics(robot.config.rest_posture, state_);
     base_at_rest_ = state_.link_poses[base_link_];
 
@@ -106,21 +131,24 @@ public:
       target_pubs_.push_back(nh.advertise<geometry_msgs::PointStamped>(e.name + "/" + sca::names::kTargetSuffix, 1, true));
       clear_pubs_.push_back(nh.advertise<std_msgs::Empty>(e.name + "/" + sca::names::kClearTargetSuffix, 1));
     }
+    // Deep queues: in lockstep the pipeline may outrun this process for a while.
     joint_sub_ = nh.subscribe<sensor_msgs::JointState>(
-        sca::names::kJointStates, 10,
+        sca::names::kJointStates, kQueue,
         boost::function<void(const sensor_msgs::JointStateConstPtr&)>(
             [this](const sensor_msgs::JointStateConstPtr& m) { onJointState(*m); }),
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     state_sub_ = nh.subscribe<sca::AvoidanceState>(
-        sca::names::kAvoidanceState, 10,
+        sca::names::kAvoidanceState, kQueue,
         boost::function<void(const sca::AvoidanceStateConstPtr&)>([this](const sca::AvoidanceStateConstPtr& m) {
           avoidance_ = m;
-        }));
+        }),
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     interval_sub_ = nh.subscribe<sca::TaskIntervals>(
-        sca::names::kTaskIntervals, 10,
+        sca::names::kTaskIntervals, kQueue,
         boost::function<void(const sca::TaskIntervalsConstPtr&)>([this](const sca::TaskIntervalsConstPtr& m) {
-          intervals_ = m;
-        }));
+          onTaskIntervals(m);
+        }),
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     stop_sub_ = nh.subscribe<std_msgs::Bool>(
         sca::names::kEmergencyStop, 1,
         boost::function<void(const std_msgs::BoolConstPtr&)>([this](const std_msgs::BoolConstPtr& m) {
@@ -209,23 +237,48 @@ public:
     sca::TargetRun run(run_config_, Eigen::Vector3d::Zero());
     goTo(c.effector, c.target, &run);
     Result r{c, run.outcome(), run.reason(), run.error(), run.minDistance(), run.settleTime(), run.walkedDistance(),
-             run.redZoneEntered(), false};
+             run.redZoneEntered(), false, limitNames()};
     r.as_expected = c.expect.empty() ? r.outcome != sca::TargetOutcome::Failed
                                      : std::find(c.expect.begin(), c.expect.end(), r.outcome) != c.expect.end();
     std::printf("[%3d/%d] %-22s %-9s target (%6.3f %6.3f %6.3f) %-12s error %7.1f mm  min distance %6.1f mm  "
-                "settled %5.2f s%s%s%s\n",
+                "settled %5.2f s%s%s%s%s\n",
                 index, count, c.name.c_str(), robot_.config.effectors[c.effector].name.c_str(), c.target.x(),
                 c.target.y(), c.target.z(), sca::targetOutcomeName(r.outcome), 1000.0 * r.error,
                 1000.0 * r.min_distance, r.settle_time, r.walked > run_config_.walk_distance ? "  walked" : "",
-                r.red_zone ? "  RED ZONE" : "", r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
+                r.red_zone ? "  RED ZONE" : "", r.limits.empty() ? "" : ("  at limit: " + r.limits).c_str(),
+                r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
     std::fflush(stdout);
     // Back to rest for the next target (not scored).
+    armGate(c.effector, false, Eigen::Vector3d::Zero());
     clear_pubs_[c.effector].publish(std_msgs::Empty());
     settle(c.effector, rest_time_limit_);
     return r;
   }
 
+  // Joint states that arrived with a gap larger than one period (dropped on the way here).
+  long missedSamples() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return missed_;
+  }
+  long samples() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return samples_;
+  }
+
 private:
+  // The DOFs of the arm at a position limit in the sample that finished the last run, by name,
+  // separated by '+'.
+  std::string limitNames() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string names;
+    for (int d : final_limits_)
+      names += (names.empty() ? "" : "+") + model_.dofs()[static_cast<std::size_t>(d)].name;
+    return names;
+  }
+
   int effectorIndex(const std::string& name, const std::string& path) const
   {
     for (std::size_t i = 0; i < robot_.config.effectors.size(); ++i)
@@ -263,6 +316,7 @@ private:
     msg.point.x = target.x();
     msg.point.y = target.y();
     msg.point.z = target.z();
+    armGate(effector, true, target);
     target_pubs_[effector].publish(msg);
     waitFor(run, effector);
     return run.outcome() == sca::TargetOutcome::Reached || run.outcome() == sca::TargetOutcome::Walked;
@@ -277,6 +331,37 @@ private:
     waitFor(run, effector);
   }
 
+  // The run is fed only from the joint states from the cycle on which the avoidance reports the
+  // effector's new target (or, want_target false, no target): the motion starts there, and the
+  // robot standing still before the pipeline has the target is not "settled".
+  void armGate(int effector, bool want_target, const Eigen::Vector3d& target)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gate_pending_ = true;
+    gate_effector_ = effector;
+    gate_want_target_ = want_target;
+    gate_target_ = target;
+  }
+
+  void onTaskIntervals(const sca::TaskIntervalsConstPtr& m)
+  {
+    intervals_ = m;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!gate_pending_)
+      return;
+    for (const auto& i : m->intervals)
+    {
+      if (i.effector != robot_.config.effectors[static_cast<std::size_t>(gate_effector_)].name)
+        continue;
+      const Eigen::Vector3d t(i.target.x, i.target.y, i.target.z);
+      if (gate_want_target_ ? (i.has_target && (t - gate_target_).norm() < kSameTarget) : !i.has_target)
+      {
+        gate_pending_ = false;
+        gate_stamp_ = m->header.stamp;
+      }
+    }
+  }
+
   // Feeds `run` from the joint-state callback until it finishes.
   void waitFor(sca::TargetRun& run, int effector)
   {
@@ -285,11 +370,24 @@ private:
       active_ = &run;
       active_effector_ = effector;
     }
+    long seen = -1;
+    ros::WallTime last_progress = ros::WallTime::now();
     for (bool done = false; ros::ok() && !done;)
     {
       ros::WallDuration(0.001).sleep();
       std::lock_guard<std::mutex> lock(mutex_);
       done = run.finished();
+      if (samples_ != seen)
+      {
+        seen = samples_;
+        last_progress = ros::WallTime::now();
+      }
+      else if ((ros::WallTime::now() - last_progress).toSec() > stall_timeout_)
+      {
+        active_ = nullptr;
+        throw std::runtime_error("no joint states for " + std::to_string(stall_timeout_) +
+                                 " s (wall clock): the pipeline stopped");
+      }
     }
     std::lock_guard<std::mutex> lock(mutex_);
     active_ = nullptr;
@@ -307,8 +405,12 @@ private:
     model_.forwardKinematics(q_, state_);
     last_base_pose_ = state_.link_poses[base_link_];
     have_state_ = true;
+    ++samples_;
+    if (!last_stamp_.isZero() && (msg.header.stamp - last_stamp_).toSec() > 1.5 * period_)
+      ++missed_;
+    last_stamp_ = msg.header.stamp;
     sca::TargetRun* run = active_;
-    if (!run)
+    if (!run || gate_pending_ || msg.header.stamp < gate_stamp_)
       return;
     sca::TargetRunSample s;
     s.time = msg.header.stamp.toSec();
@@ -331,7 +433,12 @@ private:
         if (i.effector == robot_.config.effectors[active_effector_].name)
           s.interval_active = std::hypot(i.upper.x - i.lower.x, i.upper.y - i.lower.y, i.upper.z - i.lower.z) >
                               interval_epsilon_;
+    const std::vector<int> limits =
+        sca::dofsAtLimit(model_, q_, effector_dofs_[static_cast<std::size_t>(active_effector_)], limit_tolerance_);
+    s.at_joint_limit = !limits.empty();
     run->add(s);
+    if (run->finished())
+      final_limits_ = limits;
   }
 
   const sca::LoadedRobot& robot_;
@@ -344,6 +451,19 @@ private:
   double workspace_margin_ = 0.0;
   double interval_epsilon_ = 0.0;
   double rest_time_limit_ = 0.0;
+  double limit_tolerance_ = 0.0;
+  double stall_timeout_ = 0.0;
+  std::vector<int> final_limits_;  // of the sample that finished the last run
+  std::vector<std::vector<int>> effector_dofs_;
+  double period_ = 0.0;  // s, of the joint states (simulation.rate)
+  ros::Time last_stamp_;
+  bool gate_pending_ = false;  // armGate() .. onTaskIntervals()
+  int gate_effector_ = 0;
+  bool gate_want_target_ = false;
+  Eigen::Vector3d gate_target_ = Eigen::Vector3d::Zero();
+  ros::Time gate_stamp_;
+  long samples_ = 0;
+  long missed_ = 0;
   std::vector<int> walking_dofs_;
   int base_link_ = 0;
   Eigen::Isometry3d base_at_rest_ = Eigen::Isometry3d::Identity();
@@ -397,12 +517,12 @@ void printSummary(const std::vector<Result>& results, const std::string& csv, co
   {
     std::ofstream out(csv);
     out << "label,name,effector_index,target_x,target_y,target_z,outcome,reason,error_m,min_distance_m,settle_time_s,"
-           "walked_m,red_zone,as_expected\n";
+           "walked_m,red_zone,as_expected,dofs_at_limit\n";
     for (const Result& r : results)
       out << label << ',' << r.c.name << ',' << r.c.effector << ',' << r.c.target.x() << ',' << r.c.target.y() << ','
           << r.c.target.z() << ',' << sca::targetOutcomeName(r.outcome) << ",\"" << r.reason << "\"," << r.error << ','
           << r.min_distance << ',' << r.settle_time << ',' << r.walked << ',' << (r.red_zone ? 1 : 0) << ','
-          << (r.as_expected ? 1 : 0) << '\n';
+          << (r.as_expected ? 1 : 0) << ',' << r.limits << '\n';
     std::printf("[experiment] CSV: %s\n", csv.c_str());
   }
   std::printf("targets: %zu reached: %zu walked: %zu interval: %zu out_of_reach: %zu failed: %zu red_zone_entries: %d "
@@ -479,6 +599,8 @@ int main(int argc, char** argv)
       results.push_back(experiment.runCase(cases[i], static_cast<int>(i + 1), static_cast<int>(cases.size())));
       ok = ok && results.back().as_expected;
     }
+    std::printf("[experiment] %ld joint states received, %ld gaps (joint states dropped on the way to this node)\n",
+                experiment.samples(), experiment.missedSamples());
     printSummary(results, csv, label);
     return ok && results.size() == cases.size() ? 0 : 1;
   }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
+#include <vector>
 
 using namespace self_collision_avoidance;
 
@@ -28,9 +30,10 @@ const Eigen::Vector3d kStart(0.2, 0.25, 0.7);
 constexpr double kDt = 0.001;
 
 // Feeds samples at 1 kHz until the run finishes or `duration` passes; `make` fills one sample.
-TargetRun run(const std::function<void(double, TargetRunSample&)>& make, double duration = 20.0)
+TargetRun run(const std::function<void(double, TargetRunSample&)>& make, double duration = 20.0,
+              const TargetRunConfig& c = config())
 {
-  TargetRun r(config(), kTarget);
+  TargetRun r(c, kTarget);
   for (double t = 0.0; t < duration && !r.finished(); t += kDt)
   {
     TargetRunSample s;
@@ -92,12 +95,48 @@ TEST(TargetRun, SettlingAwayWithAvoidanceAndIntervalIsInterval)
   EXPECT_NEAR(r.error(), 0.04, 1e-4);
 }
 
-TEST(TargetRun, SettlingAwayWithoutAvoidanceIsOutOfReach)
+TEST(TargetRun, SettlingAwayWithoutAvoidanceAtAJointLimitIsOutOfReach)
+{
+  const Eigen::Vector3d nearest = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
+  const TargetRun r = run([&nearest](double t, TargetRunSample& s) {
+    s.effector = approach(nearest, t);
+    s.at_joint_limit = true;
+  });
+  ASSERT_TRUE(r.finished());
+  EXPECT_EQ(r.outcome(), TargetOutcome::OutOfReach);
+}
+
+TEST(TargetRun, SettlingAwayWithoutAvoidanceNorJointLimitFailsWhenTheRobotCanWalk)
 {
   const Eigen::Vector3d nearest = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
   const TargetRun r = run([&nearest](double t, TargetRunSample& s) { s.effector = approach(nearest, t); });
   ASSERT_TRUE(r.finished());
+  EXPECT_EQ(r.outcome(), TargetOutcome::Failed);
+}
+
+TEST(TargetRun, SettlingAwayWithoutWalkingDofsIsOutOfReach)
+{
+  const Eigen::Vector3d nearest = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
+  TargetRunConfig c = config();
+  c.can_walk = false;
+  const TargetRun r = run([&nearest](double t, TargetRunSample& s) { s.effector = approach(nearest, t); }, 20.0, c);
+  ASSERT_TRUE(r.finished());
   EXPECT_EQ(r.outcome(), TargetOutcome::OutOfReach);
+}
+
+TEST(TargetRun, DofsAtLimit)
+{
+  const KinematicModel model = KinematicModel::fromUrdfFile(std::string(SCA_SOURCE_DIR) + "/urdf/humanoid.urdf");
+  Eigen::VectorXd q = 0.5 * (model.lowerLimits() + model.upperLimits());
+  std::vector<int> all(static_cast<std::size_t>(model.dofCount()));
+  for (int d = 0; d < model.dofCount(); ++d)
+    all[static_cast<std::size_t>(d)] = d;
+  EXPECT_TRUE(dofsAtLimit(model, q, all, 1e-3).empty());
+  const int last = model.dofCount() - 1;
+  q[last] = model.upperLimits()[last] - 5e-4;
+  q[0] = model.lowerLimits()[0] + 2e-3;
+  EXPECT_EQ(dofsAtLimit(model, q, all, 1e-3), std::vector<int>{ last });
+  EXPECT_TRUE(dofsAtLimit(model, q, { 0 }, 1e-3).empty());
 }
 
 TEST(TargetRun, SettlingAwayWithAvoidanceButNoIntervalFails)
