@@ -40,6 +40,11 @@
 
 namespace self_collision_avoidance
 {
+namespace
+{
+constexpr double kWarningPeriod = 5.0;  // s, wall clock: lockstep warnings at most this often (logging only)
+}  // namespace
+
 class KinematicSimNodelet : public nodelet::Nodelet
 {
 public:
@@ -196,13 +201,22 @@ void KinematicSimNodelet::lockstepLoop()
   clock->clock = now;
   clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
   publishJointStates(now);
+  long republished = 0;
+  ros::WallTime last_warning;
   while (running_ && ros::ok())
   {
     if (!command_arrived_.wait_for(lock, grace, [this] { return !running_ || clock_->commandArrived(); }))
     {
-      // A lost message or a pipeline that is not up yet: never wait forever.
-      NODELET_WARN_THROTTLE(5.0, "lockstep: no %s stamped %.3f within %.3f s (wall clock): re-publishing %s",
-                            names::kJointCommand, now.toSec(), grace.count(), names::kJointStates);
+      // A lost message or a pipeline that is not up yet: never wait forever. Throttled on the
+      // wall clock (simulated time stands still meanwhile).
+      ++republished;
+      const ros::WallTime wall = ros::WallTime::now();
+      if (last_warning.isZero() || (wall - last_warning).toSec() >= kWarningPeriod)
+      {
+        NODELET_WARN("lockstep: no %s stamped %.3f within %.3f s (wall clock): re-publishing %s (%ld times so far)",
+                     names::kJointCommand, now.toSec(), grace.count(), names::kJointStates, republished);
+        last_warning = wall;
+      }
       publishJointStates(now);
       continue;
     }

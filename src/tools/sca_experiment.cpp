@@ -386,7 +386,8 @@ private:
       {
         active_ = nullptr;
         throw std::runtime_error("no joint states for " + std::to_string(stall_timeout_) +
-                                 " s (wall clock): the pipeline stopped");
+                                 " s (wall clock) after the one stamped " + std::to_string(last_stamp_.toSec()) +
+                                 ": the pipeline stopped");
       }
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -592,12 +593,21 @@ int main(int argc, char** argv)
       throw std::runtime_error("the pipeline did not come up (joint_states, avoidance_state, target subscribers)");
     std::vector<Result> results;
     bool ok = true;
-    for (std::size_t i = 0; i < cases.size() && ros::ok(); ++i)
+    try
     {
-      if (!cases[i].description.empty())
-        std::printf("[experiment] %s: %s\n", cases[i].name.c_str(), cases[i].description.c_str());
-      results.push_back(experiment.runCase(cases[i], static_cast<int>(i + 1), static_cast<int>(cases.size())));
-      ok = ok && results.back().as_expected;
+      for (std::size_t i = 0; i < cases.size() && ros::ok(); ++i)
+      {
+        if (!cases[i].description.empty())
+          std::printf("[experiment] %s: %s\n", cases[i].name.c_str(), cases[i].description.c_str());
+        results.push_back(experiment.runCase(cases[i], static_cast<int>(i + 1), static_cast<int>(cases.size())));
+        ok = ok && results.back().as_expected;
+      }
+    }
+    catch (const std::runtime_error& e)
+    {
+      // The pipeline stopped: the summary of the targets done so far, then the error.
+      std::fprintf(stderr, "sca_experiment: %s\n", e.what());
+      ok = false;
     }
     std::printf("[experiment] %ld joint states received, %ld gaps (joint states dropped on the way to this node)\n",
                 experiment.samples(), experiment.missedSamples());
