@@ -437,8 +437,9 @@ private:
     const std::vector<int> limits =
         sca::dofsAtLimit(model_, q_, effector_dofs_[static_cast<std::size_t>(active_effector_)], limit_tolerance_);
     s.at_joint_limit = !limits.empty();
+    const bool was_finished = run->finished();
     run->add(s);
-    if (run->finished())
+    if (run->finished() && !was_finished)
       final_limits_ = limits;
   }
 
