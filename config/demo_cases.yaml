@@ -16,5 +16,8 @@ cases:
   - name: fig7_walk
     description: "paper Fig. 7: a target beyond the arm's reach in front of the robot"
     effector: right_arm
-    target: [0.75, -0.20, 0.85]
+    # More than the 50 mm walking threshold beyond the stretched arm's reach (which ends about
+    # 0.71 m in front of the base at this height): a target closer than that settles at the
+    # arm's nearest point without walking, by the paper's rule (README, the paper's experiment).
+    target: [0.85, -0.20, 0.85]
     expect: [walked]
