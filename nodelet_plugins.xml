@@ -15,4 +15,8 @@
          type="self_collision_avoidance::KinematicSimNodelet" base_class_type="nodelet::Nodelet">
     <description>Kinematic simulator: integrates joint_command, publishes joint_states.</description>
   </class>
+  <class name="self_collision_avoidance/LatencyProbeNodelet"
+         type="self_collision_avoidance::LatencyProbeNodelet" base_class_type="nodelet::Nodelet">
+    <description>Performance probe (scripts/bench): latency from joint state to avoidance output and joint command, missed control deadlines, CPU, zero-copy evidence.</description>
+  </class>
 </library>

@@ -35,6 +35,7 @@
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
@@ -346,7 +347,9 @@ void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
   sensor_msgs::JointStatePtr center(new sensor_msgs::JointState);
   center->header.stamp = stamp;
   toJointStateMsg(*model_, out_.joint_center, *center);
-  joint_center_pub_.publish(sensor_msgs::JointStateConstPtr(center));
+  const sensor_msgs::JointStateConstPtr published(center);
+  publish_registry::notePublished(names::kJointCenter, published);  // zero-copy evidence (scripts/bench)
+  joint_center_pub_.publish(published);
 
   TaskIntervalsPtr intervals(new TaskIntervals);
   intervals->header.stamp = stamp;

@@ -26,6 +26,7 @@
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
@@ -366,7 +367,9 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
   command->header.stamp = stamp;
   walk->header.stamp = stamp;
   walk->header.frame_id = root_frame_;
-  joint_command_pub_.publish(sensor_msgs::JointStateConstPtr(command));
+  const sensor_msgs::JointStateConstPtr published(command);
+  publish_registry::notePublished(names::kJointCommand, published);  // zero-copy evidence (scripts/bench)
+  joint_command_pub_.publish(published);
   walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
 }
 

@@ -21,6 +21,7 @@
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/self_distance_markers.h>
@@ -196,7 +197,9 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
   out->header.stamp = msg->header.stamp;
   out->header.frame_id = root_frame_;
   out->joint_state.header = out->header;
-  distance_pub_.publish(SelfDistanceConstPtr(out));
+  const SelfDistanceConstPtr published(out);
+  publish_registry::notePublished(names::kSelfDistance, published);  // zero-copy evidence (scripts/bench)
+  distance_pub_.publish(published);
 }
 
 bool SelfDistanceNodelet::checkConfiguration(CheckConfiguration::Request& request,

@@ -1,0 +1,30 @@
+<launch>
+  <!-- The performance run of scripts/bench: the pipeline of bringup.launch (with the kinematic
+       simulator at the control rate) plus a LatencyProbeNodelet, which moves the targets through
+       the cases of config/demo_cases.yaml and reports latencies, missed control deadlines, CPU
+       and zero-copy evidence (src/nodelets/latency_probe_nodelet.cpp).
+       standalone:=false: everything in one manager, the probe too (zero-copy).
+       standalone:=true: every nodelet in its own process, the probe too (TCPROS). -->
+  <arg name="robot" default="humanoid"/>
+  <arg name="standalone" default="false"/>
+  <arg name="duration" default="60.0" doc="s of measurement after the warm-up"/>
+  <arg name="warmup" default="5.0" doc="s before the measurement starts"/>
+  <arg name="report_file" default="" doc="where the probe writes its report (YAML)"/>
+  <arg name="manager" default="sca_manager"/>
+
+  <include file="$(find self_collision_avoidance)/launch/bringup.launch">
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="sim" value="true"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+  <include file="$(find self_collision_avoidance)/launch/include/latency_probe.launch">
+    <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="warmup" value="$(arg warmup)"/>
+    <arg name="report_file" value="$(arg report_file)"/>
+    <!-- CPU of the pipeline: the manager, or the four processes of the split pipeline. -->
+    <arg name="cpu_nodes" value="$(eval '[self_distance, collision_avoidance, motion_control, kinematic_sim]' if standalone else '[' + manager + ']')"/>
+  </include>
+</launch>

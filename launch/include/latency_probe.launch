@@ -1,0 +1,25 @@
+<launch>
+  <!-- One LatencyProbeNodelet (src/nodelets/latency_probe_nodelet.cpp), in the manager or in a
+       process of its own. Used by launch/bench.launch and test/integration/latency_probe.test. -->
+  <arg name="name" default="latency_probe"/>
+  <arg name="standalone" default="false" doc="true: its own process (sees the pipeline over TCPROS)"/>
+  <arg name="manager" default="sca_manager"/>
+  <arg name="duration" default="60.0" doc="s of measurement after the warm-up"/>
+  <arg name="warmup" default="5.0" doc="s before the measurement starts"/>
+  <arg name="report_file" default="" doc="where the report (YAML) is written; empty: only on ~report"/>
+  <arg name="cpu_nodes" default="[$(arg manager)]" doc="nodes whose processes' CPU is measured"/>
+  <arg name="move_targets" default="true" doc="cycle the targets of config/demo_cases.yaml"/>
+
+  <arg name="mode" value="$(eval 'standalone' if standalone else 'load')"/>
+  <arg name="into" value="$(eval '' if standalone else manager)"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg name)" output="screen"
+        args="$(arg mode) self_collision_avoidance/LatencyProbeNodelet $(arg into)">
+    <rosparam command="load" file="$(find self_collision_avoidance)/config/bench.yaml"/>
+    <param name="duration" value="$(arg duration)"/>
+    <param name="warmup" value="$(arg warmup)"/>
+    <param name="report_file" value="$(arg report_file)"/>
+    <param if="$(arg move_targets)" name="targets_file"
+           value="$(find self_collision_avoidance)/config/demo_cases.yaml"/>
+    <rosparam param="cpu_nodes" subst_value="true">$(arg cpu_nodes)</rosparam>
+  </node>
+</launch>

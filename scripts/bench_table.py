@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""The table of scripts/bench: reads OUT/benchmarks.json (Google Benchmark) and the probe
+reports OUT/report_manager.yaml, OUT/report_standalone.yaml (LatencyProbeNodelet), prints one
+Markdown table of every figure, then the line
+  latency_p99_us: X deadline_miss_pct: Y manager_cpu_pct: Z
+Usage: bench_table.py OUT"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import yaml
+
+UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+
+
+def machine():
+    model = "unknown CPU"
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout.splitlines():
+            if line.startswith("Model name:"):
+                model = line.split(":", 1)[1].strip()
+    except (OSError, subprocess.CalledProcessError):
+        pass
+    load = open("/proc/loadavg").read().split()[:3]
+    return "%s, %d cores; load average %s" % (model, os.cpu_count() or 0, " ".join(load))
+
+
+def fmt(x, digits=1):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "n/a"
+    return "%.*f" % (digits, x)
+
+
+def main(out):
+    rows = []  # (figure, one manager / value, separate processes)
+    bench = {}
+    path = os.path.join(out, "benchmarks.json")
+    if os.path.exists(path):
+        for b in json.load(open(path))["benchmarks"]:
+            if b.get("run_type", "iteration") == "iteration" and "error_occurred" not in b:
+                bench[b["name"]] = b
+
+    def ns(name):
+        b = bench.get(name)
+        return None if b is None else b["real_time"] * UNIT_NS[b.get("time_unit", "ns")]
+
+    def us_row(figure, name):
+        t = ns(name)
+        if t is not None:
+            rows.append((figure, fmt(t / 1e3, 2) + " µs", ""))
+
+    for posture in ("rest", "near"):
+        name = "BM_SelfDistance/" + posture
+        if name in bench:
+            b = bench[name]
+            narrow = ns("BM_SelfDistanceNarrowPhase/" + posture)
+            rows.append(("%s (FK + self distance cycle)" % name, fmt(ns(name) / 1e3, 2) + " µs", ""))
+            rows.append(("  narrow-phase calls per cycle (coarse + fine)",
+                         "%d (%d + %d)" % (b["narrow_phase_calls"], b["coarse_calls"], b["fine_calls"]), ""))
+            if narrow:
+                rows.append(("  cycle / sum of its narrow-phase calls", fmt(ns(name) / narrow, 2) + "x", ""))
+    for figure, name in (("BM_FclCapsulePair (fcl::distance, one capsule pair)", "BM_FclCapsulePair"),
+                         ("BM_ClosedFormCapsulePair (segment_distance.h)", "BM_ClosedFormCapsulePair")):
+        t = ns(name)
+        if t is not None:
+            rows.append((figure, fmt(t, 0) + " ns", ""))
+    us_row("BM_AvoidanceStep (eqs. 5-10, one pair in the yellow zone)", "BM_AvoidanceStep")
+    us_row("BM_ControlStep/0 (eqs. 1-4, both targets reachable)", "BM_ControlStep/0")
+    us_row("BM_ControlStep/1 (walking)", "BM_ControlStep/1")
+    us_row("BM_ForwardKinematics (every link)", "BM_ForwardKinematics")
+    us_row("BM_Kinematics (FK + 2 effector + 2 closest-point Jacobians)", "BM_Kinematics")
+
+    reports = {}
+    for mode in ("manager", "standalone"):
+        p = os.path.join(out, "report_%s.yaml" % mode)
+        if os.path.exists(p):
+            reports[mode] = yaml.safe_load(open(p))
+    m = reports.get("manager", {})
+    s = reports.get("standalone", {})
+
+    def both(figure, get, digits=1, unit=""):
+        def one(r):
+            try:
+                v = get(r)
+            except (KeyError, TypeError):
+                return "" if not r else "n/a"
+            return (fmt(v, digits) if isinstance(v, float) else str(v)) + unit
+        rows.append((figure, one(m), one(s)))
+
+    if m or s:
+        rows.append(("**pipeline at the control rate**", "**one manager**", "**separate processes (TCPROS)**"))
+        both("measurement window", lambda r: r["window_s"], 1, " s")
+        for topic, what in (("self_distance", "self_distance"), ("joint_center", "avoidance output (joint_center)"),
+                            ("joint_command", "joint_command")):
+            for key in ("p50", "p99", "max"):
+                both("joint state -> %s, %s" % (what, key), lambda r, t=topic, k=key: float(r[t]["latency_us"][k]),
+                     0, " µs")
+        both("joint_states delivery to the probe, p99", lambda r: float(r["joint_states"]["latency_us"]["p99"]), 0, " µs")
+        both("missed control deadlines (joint_command gap > %s periods)" % m.get("deadline_tolerance", 1.5),
+             lambda r: "%d of %.0f (%.3f %%)" % (r["joint_command"]["deadline_missed"],
+                                                 r["joint_command"]["control_periods"],
+                                                 r["joint_command"]["deadline_miss_pct"]))
+        both("  largest joint_command gap", lambda r: float(r["joint_command"]["largest_gap_us"]), 0, " µs")
+        both("joint states no command was computed from", lambda r: r["joint_command"]["joint_states_without_command"])
+        both("commands computed again from the previous joint state", lambda r: r["joint_command"]["repeated_stamps"])
+        both("simulator steps missed (joint_states stamp gaps)", lambda r: r["joint_states"]["missed_steps"])
+        both("CPU, % of one core (manager / sum of the 4 processes)", lambda r: float(r["cpu"]["pct_of_one_core"]), 1, " %")
+        both("zero-copy: received messages that are the published object",
+             lambda r: ", ".join("%s %d/%d" % (t, r[t]["zero_copy"], r[t]["received"])
+                                 for t in ("self_distance", "joint_center", "joint_command")))
+
+    print()
+    print("Machine: " + machine())
+    print()
+    print("| figure | value / one manager | separate processes (TCPROS) |")
+    print("| --- | --- | --- |")
+    for figure, a, b in rows:
+        print("| %s | %s | %s |" % (figure, a, b))
+    print()
+    try:
+        jc = m["joint_command"]
+        print("latency_p99_us: %s deadline_miss_pct: %s manager_cpu_pct: %s"
+              % (fmt(float(jc["latency_us"]["p99"]), 0), fmt(float(jc["deadline_miss_pct"]), 3),
+                 fmt(float(m["cpu"]["pct_of_one_core"]), 1)))
+    except (KeyError, TypeError):
+        print("latency_p99_us: n/a deadline_miss_pct: n/a manager_cpu_pct: n/a")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1]))

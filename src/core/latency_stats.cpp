@@ -1,0 +1,74 @@
+#include <self_collision_avoidance/latency_stats.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace self_collision_avoidance
+{
+double nearestRankPercentile(const std::vector<double>& sorted, double p)
+{
+  if (sorted.empty() || !(p > 0.0 && p <= 100.0))
+    throw std::invalid_argument("nearestRankPercentile: needs samples and 0 < p <= 100");
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(sorted.size()));
+  const std::size_t index = static_cast<std::size_t>(std::max(rank, 1.0)) - 1;
+  return sorted[std::min(index, sorted.size() - 1)];
+}
+
+LatencySummary summarizeLatencies(std::vector<double> samples)
+{
+  LatencySummary summary;
+  summary.count = samples.size();
+  if (samples.empty())
+    return summary;
+  std::sort(samples.begin(), samples.end());
+  summary.p50 = nearestRankPercentile(samples, 50.0);
+  summary.p99 = nearestRankPercentile(samples, 99.0);
+  summary.max = samples.back();
+  return summary;
+}
+
+PeriodMonitor::PeriodMonitor(double period, double tolerance) : period_(period), tolerance_(tolerance)
+{
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw std::invalid_argument("PeriodMonitor: period must be > 0");
+  if (!(tolerance > 1.0) || !std::isfinite(tolerance))
+    throw std::invalid_argument("PeriodMonitor: tolerance must be > 1");
+}
+
+void PeriodMonitor::add(double time)
+{
+  if (samples_ == 0)
+    first_ = time;
+  else
+  {
+    const double step = time - last_;
+    largest_step_ = std::max(largest_step_, step);
+    if (step == 0.0)
+      ++repeats_;
+    else if (step > tolerance_ * period_)
+      missed_ += std::max(1L, std::lround(step / period_) - 1);
+  }
+  last_ = time;
+  ++samples_;
+}
+
+double PeriodMonitor::expectedPeriods() const
+{
+  return samples_ < 2 ? 0.0 : (last_ - first_) / period_;
+}
+
+double PeriodMonitor::missedPercent() const
+{
+  const double expected = expectedPeriods();
+  return expected > 0.0 ? 100.0 * static_cast<double>(missed_) / expected : 0.0;
+}
+
+double cpuPercent(double cpu_seconds, double wall_seconds)
+{
+  if (!(wall_seconds > 0.0))
+    throw std::invalid_argument("cpuPercent: wall_seconds must be > 0");
+  return 100.0 * cpu_seconds / wall_seconds;
+}
+
+}  // namespace self_collision_avoidance

@@ -1,0 +1,101 @@
+// The statistics of the performance probe (latency_stats.h): nearest-rank percentiles, missed
+// periods of a periodic stream, CPU percentage.
+#include <self_collision_avoidance/latency_stats.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+using namespace self_collision_avoidance;
+
+TEST(LatencyStats, NearestRankOnOneToHundred)
+{
+  std::vector<double> samples;
+  for (int i = 100; i >= 1; --i)  // unsorted on purpose
+    samples.push_back(static_cast<double>(i));
+  const LatencySummary s = summarizeLatencies(samples);
+  EXPECT_EQ(s.count, 100u);
+  EXPECT_EQ(s.p50, 50.0);
+  EXPECT_EQ(s.p99, 99.0);
+  EXPECT_EQ(s.max, 100.0);
+}
+
+TEST(LatencyStats, PercentilesAreSampleValuesAndOrdered)
+{
+  std::mt19937 rng(7);
+  std::exponential_distribution<double> latency(1.0 / 80.0);
+  std::vector<double> samples;
+  for (int i = 0; i < 1001; ++i)
+    samples.push_back(latency(rng));
+  const LatencySummary s = summarizeLatencies(samples);
+  EXPECT_LE(s.p50, s.p99);
+  EXPECT_LE(s.p99, s.max);
+  int below_p99 = 0;
+  for (double x : samples)
+    below_p99 += x <= s.p99;
+  EXPECT_EQ(below_p99, 991);  // rank ceil(0.99 * 1001); distinct samples
+}
+
+TEST(LatencyStats, EmptyIsNaN)
+{
+  const LatencySummary s = summarizeLatencies({});
+  EXPECT_EQ(s.count, 0u);
+  EXPECT_TRUE(std::isnan(s.p50));
+  EXPECT_TRUE(std::isnan(s.p99));
+  EXPECT_TRUE(std::isnan(s.max));
+  EXPECT_THROW(nearestRankPercentile({}, 50.0), std::invalid_argument);
+  EXPECT_THROW(nearestRankPercentile({ 1.0 }, 0.0), std::invalid_argument);
+}
+
+TEST(PeriodMonitor, RegularStreamMissesNothing)
+{
+  PeriodMonitor m(0.001, 1.5);
+  for (int i = 0; i < 1000; ++i)
+    m.add(10.0 + 0.001 * i + (i % 2 ? 0.0004 : -0.0004));  // jitter below the tolerance
+  EXPECT_EQ(m.samples(), 1000);
+  EXPECT_EQ(m.missed(), 0);
+  EXPECT_EQ(m.repeats(), 0);
+  EXPECT_NEAR(m.expectedPeriods(), 999.0, 1.0);
+  EXPECT_EQ(m.missedPercent(), 0.0);
+}
+
+TEST(PeriodMonitor, GapsCountTheSkippedPeriods)
+{
+  PeriodMonitor m(0.001, 1.5);
+  double t = 0.0;
+  m.add(t);
+  for (int i = 0; i < 99; ++i)
+    m.add(t += 0.001);
+  m.add(t += 0.002);  // one period skipped
+  m.add(t += 0.005);  // four skipped
+  m.add(t += 0.0016);  // just above the tolerance: one
+  m.add(t);  // repeated stamp
+  m.add(t += 0.001);
+  EXPECT_EQ(m.missed(), 6);
+  EXPECT_EQ(m.repeats(), 1);
+  EXPECT_NEAR(m.largestStep(), 0.005, 1e-12);
+  EXPECT_NEAR(m.missedPercent(), 100.0 * 6.0 / m.expectedPeriods(), 1e-9);
+}
+
+TEST(PeriodMonitor, RefusesBadArguments)
+{
+  EXPECT_THROW(PeriodMonitor(0.0, 1.5), std::invalid_argument);
+  EXPECT_THROW(PeriodMonitor(0.001, 1.0), std::invalid_argument);
+  EXPECT_THROW(PeriodMonitor(std::nan(""), 1.5), std::invalid_argument);
+}
+
+TEST(CpuPercent, OfOneCore)
+{
+  EXPECT_DOUBLE_EQ(cpuPercent(1.5, 10.0), 15.0);
+  EXPECT_DOUBLE_EQ(cpuPercent(20.0, 10.0), 200.0);  // two busy cores
+  EXPECT_THROW(cpuPercent(1.0, 0.0), std::invalid_argument);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
