@@ -11,14 +11,20 @@
   <arg name="warmup" default="5.0" doc="s before the measurement starts"/>
   <arg name="report_file" default="" doc="where the probe writes its report (YAML)"/>
   <arg name="manager" default="sca_manager"/>
+  <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="cycle_on_joint_state" default="false" doc="the motion control cycles on each joint state"/>
+  <arg name="stage_topics" default="false" doc="the probe also measures joint_states and self_distance (more load)"/>
 
   <include file="$(find self_collision_avoidance)/launch/bringup.launch">
     <arg name="robot" value="$(arg robot)"/>
     <arg name="sim" value="true"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
+    <arg name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
   </include>
   <include file="$(find self_collision_avoidance)/launch/include/latency_probe.launch">
+    <arg name="stage_topics" value="$(arg stage_topics)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="duration" value="$(arg duration)"/>

@@ -13,6 +13,8 @@
   <arg name="start_manager" default="true" doc="false: load into an existing manager named by manager"/>
   <arg name="standalone" default="false" doc="every nodelet in its own process (TCPROS) instead of one manager"/>
   <arg name="avoidance" default="true" doc="false: collision avoidance disabled (comparison experiments only)"/>
+  <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="cycle_on_joint_state" default="false" doc="true: the motion control cycles on each joint state instead of on its timer"/>
 
   <include file="$(find self_collision_avoidance)/launch/include/robot.launch">
     <arg name="urdf" value="$(arg urdf)"/>
@@ -21,6 +23,7 @@
   <include if="$(eval start_manager and not standalone)"
            file="$(find self_collision_avoidance)/launch/include/manager.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
   </include>
 
   <!-- "load CLASS MANAGER" into the manager, or "standalone CLASS" in a process of its own. -->
@@ -33,7 +36,9 @@
     <param name="enabled" value="$(arg avoidance)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)">
+    <param name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
+  </node>
   <node if="$(arg sim)" pkg="nodelet" type="nodelet" name="kinematic_sim" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)"/>
 

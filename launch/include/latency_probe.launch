@@ -9,6 +9,7 @@
   <arg name="report_file" default="" doc="where the report (YAML) is written; empty: only on ~report"/>
   <arg name="cpu_nodes" default="[$(arg manager)]" doc="nodes whose processes' CPU is measured"/>
   <arg name="move_targets" default="true" doc="cycle the targets of config/demo_cases.yaml"/>
+  <arg name="stage_topics" default="false" doc="also measure joint_states and self_distance (more load)"/>
 
   <arg name="mode" value="$(eval 'standalone' if standalone else 'load')"/>
   <arg name="into" value="$(eval '' if standalone else manager)"/>
@@ -18,6 +19,7 @@
     <param name="duration" value="$(arg duration)"/>
     <param name="warmup" value="$(arg warmup)"/>
     <param name="report_file" value="$(arg report_file)"/>
+    <param name="stage_topics" value="$(arg stage_topics)"/>
     <param if="$(arg move_targets)" name="targets_file"
            value="$(find self_collision_avoidance)/config/demo_cases.yaml"/>
     <rosparam param="cpu_nodes" subst_value="true">$(arg cpu_nodes)</rosparam>

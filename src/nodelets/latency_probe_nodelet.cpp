@@ -161,6 +161,7 @@ private:
   template <class M>
   void record(const char* topic, const boost::shared_ptr<const M>& msg, TopicStats& stats, const ros::Time& now);
 
+  bool stage_topics_ = false;
   double warmup_ = 0.0;
   double duration_ = 0.0;
   double tolerance_ = 0.0;
@@ -272,6 +273,11 @@ void LatencyProbeNodelet::onInit()
   // The multi-threaded queue: a message is taken by the first free worker thread of the manager.
   ros::NodeHandle& mt = getMTNodeHandle();
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  // Every subscription of the probe is load on the process it measures (two more callbacks per
+  // cycle each): joint_states and self_distance only with ~stage_topics.
+  pnh.param("stage_topics", stage_topics_, false);
+  if (stage_topics_)
+  {
   subscribers_.push_back(mt.subscribe<sensor_msgs::JointState>(
       names::kJointStates, 10,
       boost::function<void(const sensor_msgs::JointState::ConstPtr&)>([this](const sensor_msgs::JointState::ConstPtr& m) {
@@ -292,6 +298,7 @@ void LatencyProbeNodelet::onInit()
           record(names::kSelfDistance, m, self_distance_, now);
       }),
       ros::VoidConstPtr(), hints));
+  }
   subscribers_.push_back(mt.subscribe<sensor_msgs::JointState>(
       names::kJointCenter, 10,
       boost::function<void(const sensor_msgs::JointState::ConstPtr&)>([this](const sensor_msgs::JointState::ConstPtr& m) {
@@ -393,10 +400,13 @@ void LatencyProbeNodelet::finishWindow()
     out << YAML::Key << "window_s" << YAML::Value << wall;
     out << YAML::Key << "control_period_us" << YAML::Value << 1e6 * control_period_;
     out << YAML::Key << "deadline_tolerance" << YAML::Value << tolerance_;
-    emitTopic(out, "joint_states", joint_states_, false);
-    out << YAML::Key << "missed_steps" << YAML::Value << sim_steps_->missed() << YAML::EndMap;
-    emitTopic(out, "self_distance", self_distance_);
-    out << YAML::EndMap;
+    if (stage_topics_)
+    {
+      emitTopic(out, "joint_states", joint_states_, false);
+      out << YAML::Key << "missed_steps" << YAML::Value << sim_steps_->missed() << YAML::EndMap;
+      emitTopic(out, "self_distance", self_distance_);
+      out << YAML::EndMap;
+    }
     emitTopic(out, "joint_center", joint_center_);
     out << YAML::EndMap;
     emitTopic(out, "joint_command", joint_command_);

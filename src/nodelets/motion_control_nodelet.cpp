@@ -21,7 +21,13 @@
 //   sca/markers                visualization_msgs/MarkerArray: targets (yellow spheres, namespace
 //                              targets) and commanded targets (namespace commanded_targets)
 // Parameters: robot_description, sca_config (robot YAML, section motion_control); private
-// ~control_rate overrides motion_control.control_rate.
+// ~control_rate overrides motion_control.control_rate; private ~cycle_on_joint_state (bool):
+// false (bringup.launch's default) runs the control cycle on a timer at the control rate, on
+// the latest joint state; true runs it as soon as a joint state arrives (no wait for the next
+// timer tick: the latency from measurement to command is the computation alone), the timer then
+// only holds the last command when the joint states stop. True expects joint states at the
+// control rate (dt = 1 / control_rate either way); the timer then runs at twice per
+// motion_control.joint_state_timeout.
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/motion_control.h>
@@ -45,6 +51,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -70,6 +77,7 @@ private:
   void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
   void controlCallback(const ros::TimerEvent& event);
+  void controlCycle(bool on_joint_state);
   void markerCallback(const ros::TimerEvent& event);
   void reportRefusals(const MotionControlOutput& out);
 
@@ -85,6 +93,7 @@ private:
   std::vector<ros::Subscriber> subscribers_;
   ros::Timer control_timer_;
   ros::Timer marker_timer_;
+  bool cycle_on_joint_state_ = false;
 
   // Each subscription's callbacks run one at a time, so each map has one user.
   std::unique_ptr<JointNameMap> joint_state_map_;
@@ -139,6 +148,7 @@ void MotionControlNodelet::onInit()
   root_frame_ = model_->linkName(model_->rootLink());
   input_ = controller_->makeInput();
   input_.dt = 1.0 / config_.control_rate;
+  pnh.param("cycle_on_joint_state", cycle_on_joint_state_, false);
   joint_state_map_ = std::make_unique<JointNameMap>(*model_);
   joint_center_map_ = std::make_unique<JointNameMap>(*model_);
   joint_state_q_ = input_.q;
@@ -187,7 +197,11 @@ void MotionControlNodelet::onInit()
       })));
 
   // ros::Timer (not WallTimer): runs on simulated time too.
-  control_timer_ = nh.createTimer(ros::Duration(1.0 / config_.control_rate),
+  // Cycling on joint states, the timer only has to notice that they stopped: twice per
+  // joint_state_timeout (a stop is held within 1.5 timeouts), not at the control rate.
+  const double timer_period = cycle_on_joint_state_ ? std::max(1.0 / config_.control_rate, 0.5 * config_.joint_state_timeout)
+                                                    : 1.0 / config_.control_rate;
+  control_timer_ = nh.createTimer(ros::Duration(timer_period),
                                   [this](const ros::TimerEvent& ev) { controlCallback(ev); });
   marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
                                  [this](const ros::TimerEvent& ev) { markerCallback(ev); });
@@ -204,11 +218,15 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
     NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (holding)", names::kJointStates, error.c_str());
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  input_.q = joint_state_q_;
-  have_joint_state_ = true;
-  joint_state_time_ = ros::Time::now();
-  joint_state_stamp_ = msg->header.stamp;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    input_.q = joint_state_q_;
+    have_joint_state_ = true;
+    joint_state_time_ = ros::Time::now();
+    joint_state_stamp_ = msg->header.stamp;
+  }
+  if (cycle_on_joint_state_)
+    controlCycle(true);
 }
 
 void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
@@ -326,6 +344,11 @@ void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
 
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
 {
+  controlCycle(false);
+}
+
+void MotionControlNodelet::controlCycle(bool on_joint_state)
+{
   const ros::Time now = ros::Time::now();
   sensor_msgs::JointStatePtr command;
   geometry_msgs::TwistStampedPtr walk(new geometry_msgs::TwistStamped);
@@ -336,6 +359,8 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
       return;  // nothing to command from yet
     const double age = (now - joint_state_time_).toSec();
     const bool stale = age > config_.joint_state_timeout;
+    if (cycle_on_joint_state_ && !on_joint_state && !stale)
+      return;  // the joint-state callback runs the cycle; the timer only holds
     if (stale && !was_stale_)
       NODELET_ERROR("%s: no joint state for %.3f s (timeout %.3f s): holding the last command", names::kJointStates,
                     age, config_.joint_state_timeout);
