@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The table of scripts/bench: reads OUT/benchmarks.json (Google Benchmark) and the probe
-reports OUT/report_manager.yaml, OUT/report_standalone.yaml (LatencyProbeNodelet), prints one
+reports OUT/report_{manager,manager_on_joint_state,standalone}.yaml (LatencyProbeNodelet), prints one
 Markdown table of every figure, then the line
   latency_p99_us: X deadline_miss_pct: Y manager_cpu_pct: Z
 Usage: bench_table.py OUT"""
@@ -15,7 +15,7 @@ import yaml
 UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
 
 
-def machine():
+def machine(out):
     model = "unknown CPU"
     try:
         for line in subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout.splitlines():
@@ -23,8 +23,11 @@ def machine():
                 model = line.split(":", 1)[1].strip()
     except (OSError, subprocess.CalledProcessError):
         pass
-    load = open("/proc/loadavg").read().split()[:3]
-    return "%s, %d cores; load average %s" % (model, os.cpu_count() or 0, " ".join(load))
+    end = " ".join(open("/proc/loadavg").read().split()[:3])
+    start_file = os.path.join(out, "loadavg_start")
+    start = open(start_file).read().strip() if os.path.exists(start_file) else "n/a"
+    return "%s, %d cores; load average (1, 5, 15 min) at the start %s, at the end %s" % (
+        model, os.cpu_count() or 0, start, end)
 
 
 def fmt(x, digits=1):
@@ -34,7 +37,7 @@ def fmt(x, digits=1):
 
 
 def main(out):
-    rows = []  # (figure, one manager / value, separate processes)
+    rows = []  # (figure, value / one manager, one manager cycling on joint states, separate processes)
     bench = {}
     path = os.path.join(out, "benchmarks.json")
     if os.path.exists(path):
@@ -42,30 +45,37 @@ def main(out):
             if b.get("run_type", "iteration") == "iteration" and "error_occurred" not in b:
                 bench[b["name"]] = b
 
-    def ns(name):
+    # CPU time of the benchmark thread per call: what the code costs. The wall time next to it
+    # also counts the time the thread waited for a core (a loaded machine).
+    def ns(name, key="cpu_time"):
         b = bench.get(name)
-        return None if b is None else b["real_time"] * UNIT_NS[b.get("time_unit", "ns")]
+        return None if b is None else b[key] * UNIT_NS[b.get("time_unit", "ns")]
 
     def us_row(figure, name):
         t = ns(name)
         if t is not None:
-            rows.append((figure, fmt(t / 1e3, 2) + " µs", ""))
+            rows.append((figure, fmt(t / 1e3, 2) + " µs", fmt(ns(name, "real_time") / 1e3, 2) + " µs", ""))
+
+    if bench:
+        rows.append(("**Google Benchmark, per call**", "**CPU time**", "**wall time**", ""))
 
     for posture in ("rest", "near"):
         name = "BM_SelfDistance/" + posture
         if name in bench:
             b = bench[name]
             narrow = ns("BM_SelfDistanceNarrowPhase/" + posture)
-            rows.append(("%s (FK + self distance cycle)" % name, fmt(ns(name) / 1e3, 2) + " µs", ""))
+            us_row("%s (FK + self distance cycle)" % name, name)
             rows.append(("  narrow-phase calls per cycle (coarse + fine)",
-                         "%d (%d + %d)" % (b["narrow_phase_calls"], b["coarse_calls"], b["fine_calls"]), ""))
+                         "%d (%d + %d)" % (b["narrow_phase_calls"], b["coarse_calls"], b["fine_calls"]), "", ""))
             if narrow:
-                rows.append(("  cycle / sum of its narrow-phase calls", fmt(ns(name) / narrow, 2) + "x", ""))
+                rows.append(("  cycle / sum of its narrow-phase calls", fmt(ns(name) / narrow, 2) + "x",
+                             fmt(ns(name, "real_time") / ns("BM_SelfDistanceNarrowPhase/" + posture, "real_time"), 2) + "x",
+                             ""))
     for figure, name in (("BM_FclCapsulePair (fcl::distance, one capsule pair)", "BM_FclCapsulePair"),
                          ("BM_ClosedFormCapsulePair (segment_distance.h)", "BM_ClosedFormCapsulePair")):
         t = ns(name)
         if t is not None:
-            rows.append((figure, fmt(t, 0) + " ns", ""))
+            rows.append((figure, fmt(t, 0) + " ns", fmt(ns(name, "real_time"), 0) + " ns", ""))
     us_row("BM_AvoidanceStep (eqs. 5-10, one pair in the yellow zone)", "BM_AvoidanceStep")
     us_row("BM_ControlStep/0 (eqs. 1-4, both targets reachable)", "BM_ControlStep/0")
     us_row("BM_ControlStep/1 (walking)", "BM_ControlStep/1")
@@ -73,11 +83,12 @@ def main(out):
     us_row("BM_Kinematics (FK + 2 effector + 2 closest-point Jacobians)", "BM_Kinematics")
 
     reports = {}
-    for mode in ("manager", "standalone"):
+    for mode in ("manager", "manager_on_joint_state", "standalone"):
         p = os.path.join(out, "report_%s.yaml" % mode)
         if os.path.exists(p):
             reports[mode] = yaml.safe_load(open(p))
     m = reports.get("manager", {})
+    e = reports.get("manager_on_joint_state", {})
     s = reports.get("standalone", {})
 
     def both(figure, get, digits=1, unit=""):
@@ -87,17 +98,16 @@ def main(out):
             except (KeyError, TypeError):
                 return "" if not r else "n/a"
             return (fmt(v, digits) if isinstance(v, float) else str(v)) + unit
-        rows.append((figure, one(m), one(s)))
+        rows.append((figure, one(m), one(e), one(s)))
 
-    if m or s:
-        rows.append(("**pipeline at the control rate**", "**one manager**", "**separate processes (TCPROS)**"))
+    if m or e or s:
+        rows.append(("**pipeline at the control rate**", "**one manager (bringup.launch)**",
+                     "**one manager, cycle on joint state**", "**separate processes (TCPROS)**"))
         both("measurement window", lambda r: r["window_s"], 1, " s")
-        for topic, what in (("self_distance", "self_distance"), ("joint_center", "avoidance output (joint_center)"),
-                            ("joint_command", "joint_command")):
+        for topic, what in (("joint_center", "avoidance output (joint_center)"), ("joint_command", "joint_command")):
             for key in ("p50", "p99", "max"):
                 both("joint state -> %s, %s" % (what, key), lambda r, t=topic, k=key: float(r[t]["latency_us"][k]),
                      0, " µs")
-        both("joint_states delivery to the probe, p99", lambda r: float(r["joint_states"]["latency_us"]["p99"]), 0, " µs")
         both("missed control deadlines (joint_command gap > %s periods)" % m.get("deadline_tolerance", 1.5),
              lambda r: "%d of %.0f (%.3f %%)" % (r["joint_command"]["deadline_missed"],
                                                  r["joint_command"]["control_periods"],
@@ -105,19 +115,18 @@ def main(out):
         both("  largest joint_command gap", lambda r: float(r["joint_command"]["largest_gap_us"]), 0, " µs")
         both("joint states no command was computed from", lambda r: r["joint_command"]["joint_states_without_command"])
         both("commands computed again from the previous joint state", lambda r: r["joint_command"]["repeated_stamps"])
-        both("simulator steps missed (joint_states stamp gaps)", lambda r: r["joint_states"]["missed_steps"])
         both("CPU, % of one core (manager / sum of the 4 processes)", lambda r: float(r["cpu"]["pct_of_one_core"]), 1, " %")
         both("zero-copy: received messages that are the published object",
              lambda r: ", ".join("%s %d/%d" % (t, r[t]["zero_copy"], r[t]["received"])
-                                 for t in ("self_distance", "joint_center", "joint_command")))
+                                 for t in ("joint_center", "joint_command")))
 
     print()
-    print("Machine: " + machine())
+    print("Machine: " + machine(out))
     print()
-    print("| figure | value / one manager | separate processes (TCPROS) |")
-    print("| --- | --- | --- |")
-    for figure, a, b in rows:
-        print("| %s | %s | %s |" % (figure, a, b))
+    print("| figure | value | | |")
+    print("| --- | --- | --- | --- |")
+    for row in rows:
+        print("| %s |" % " | ".join(row))
     print()
     try:
         jc = m["joint_command"]

@@ -1,5 +1,6 @@
 // Test node of latency_probe.test: waits for the reports of the two probes and checks that they
-// measured (finite, non-negative latencies from every topic) and that the zero-copy evidence
+// measured (finite, non-negative latencies from every topic; the probe in the manager with
+// ~stage_topics, so joint_states and self_distance too) and that the zero-copy evidence
 // discriminates: every message the probe inside the manager received is the published object,
 // none that the probe in its own process received is. No timing assertions.
 #include <gtest/gtest.h>
@@ -53,6 +54,7 @@ TEST(LatencyProbe, InsideTheManagerSeesZeroCopy)
     EXPECT_EQ(report[topic]["zero_copy"].as<long>(), report[topic]["received"].as<long>()) << topic;
   }
   expectMeasured(report, "joint_states");
+  EXPECT_GE(report["joint_states"]["missed_steps"].as<long>(), 0);
   EXPECT_GE(report["joint_command"]["deadline_missed"].as<long>(), 0);
   EXPECT_GT(report["joint_command"]["control_periods"].as<double>(), 0.0);
   const double cpu = report["cpu"]["pct_of_one_core"].as<double>();
@@ -65,7 +67,8 @@ TEST(LatencyProbe, OutsideTheManagerSeesCopies)
 {
   const YAML::Node report = waitForReport("probe_outside");
   ASSERT_TRUE(report.IsMap());
-  for (const char* topic : { "self_distance", "joint_center", "joint_command" })
+  EXPECT_FALSE(report["self_distance"]) << "stage topics measured without ~stage_topics";
+  for (const char* topic : { "joint_center", "joint_command" })
   {
     expectMeasured(report, topic);
     EXPECT_EQ(report[topic]["zero_copy"].as<long>(), 0) << topic;
