@@ -54,12 +54,24 @@ TEST(PeriodMonitor, RegularStreamMissesNothing)
 {
   PeriodMonitor m(0.001, 1.5);
   for (int i = 0; i < 1000; ++i)
-    m.add(10.0 + 0.001 * i + (i % 2 ? 0.0004 : -0.0004));  // jitter below the tolerance
+    m.add(10.0 + 0.001 * i + (i % 2 ? 0.0002 : -0.0002));  // steps of 1.4 and 0.6 periods
   EXPECT_EQ(m.samples(), 1000);
   EXPECT_EQ(m.missed(), 0);
   EXPECT_EQ(m.repeats(), 0);
   EXPECT_NEAR(m.expectedPeriods(), 999.0, 1.0);
   EXPECT_EQ(m.missedPercent(), 0.0);
+}
+
+TEST(PeriodMonitor, LateThenOnTimeIsAMiss)
+{
+  // One element 0.6 periods late: the step to it is 1.6 periods (a deadline missed), the next
+  // one 0.4.
+  PeriodMonitor m(0.001, 1.5);
+  m.add(0.000);
+  m.add(0.001);
+  m.add(0.0026);
+  m.add(0.003);
+  EXPECT_EQ(m.missed(), 1);
 }
 
 TEST(PeriodMonitor, GapsCountTheSkippedPeriods)
