@@ -16,6 +16,9 @@
   <arg name="control_rate" default="" doc="Hz, control cycle of the motion control and step of the simulator; empty: the config's motion_control.control_rate and simulation.rate (1000 Hz)"/>
   <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
 
+  <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="cycle_on_joint_state" default="false" doc="true: the motion control cycles on each joint state instead of on its timer (real time)"/>
+
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
 
   <include file="$(find self_collision_avoidance)/launch/include/robot.launch">
@@ -25,6 +28,7 @@
   <include if="$(eval start_manager and not standalone)"
            file="$(find self_collision_avoidance)/launch/include/manager.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
   </include>
 
   <!-- "load CLASS MANAGER" into the manager, or "standalone CLASS" in a process of its own. -->
@@ -42,6 +46,7 @@
         args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)">
     <param if="$(eval control_rate != '')" name="control_rate" type="double" value="$(arg control_rate)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
   </node>
   <node if="$(arg sim)" pkg="nodelet" type="nodelet" name="kinematic_sim" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)">

@@ -27,11 +27,17 @@
 // center and the task intervals of one stamp have arrived, i.e. on the avoidance outputs
 // computed from the very joint state it controls from (include/self_collision_avoidance/
 // lockstep.h; the kinematic simulator in lockstep mode advances simulated time on its command).
+// Private ~cycle_on_joint_state (bool, default false; real time only): true runs the cycle as
+// soon as a joint state arrives (no wait for the next timer tick: the latency from measurement
+// to command is the computation alone); the timer then only holds the last command when the
+// joint states stop. True expects joint states at the control rate (dt = 1 / control_rate
+// either way); the timer then runs at twice per motion_control.joint_state_timeout.
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
@@ -50,6 +56,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -75,8 +82,9 @@ private:
   void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
   void controlCallback(const ros::TimerEvent& event);
-  // The control cycle, at `now`: on the timer (real time) or on the lockstep trigger.
-  void controlCycle(const ros::Time& now);
+  // The control cycle, at `now`: on the timer (real time), on a joint state
+  // (cycle_on_joint_state) or on the lockstep trigger.
+  void controlCycle(const ros::Time& now, bool on_joint_state);
   // Lockstep: what the trigger said, acted on (outside mutex_).
   void lockstepAction(LockstepTrigger::Action action);
   void markerCallback(const ros::TimerEvent& event);
@@ -94,6 +102,7 @@ private:
   std::vector<ros::Subscriber> subscribers_;
   ros::Timer control_timer_;
   ros::Timer marker_timer_;
+  bool cycle_on_joint_state_ = false;
 
   // Each subscription's callbacks run one at a time, so each map has one user.
   std::unique_ptr<JointNameMap> joint_state_map_;
@@ -153,6 +162,7 @@ void MotionControlNodelet::onInit()
   root_frame_ = model_->linkName(model_->rootLink());
   input_ = controller_->makeInput();
   input_.dt = 1.0 / config_.control_rate;
+  pnh.param("cycle_on_joint_state", cycle_on_joint_state_, false);
   joint_state_map_ = std::make_unique<JointNameMap>(*model_);
   joint_center_map_ = std::make_unique<JointNameMap>(*model_);
   joint_state_q_ = input_.q;
@@ -201,9 +211,16 @@ void MotionControlNodelet::onInit()
       })));
 
   // ros::Timer (not WallTimer): runs on simulated time too. Lockstep: no timer, the trigger.
+  // Cycling on joint states, the timer only has to notice that they stopped: twice per
+  // joint_state_timeout (a stop is held within 1.5 timeouts), not at the control rate.
   if (!lockstep_)
-    control_timer_ = nh.createTimer(ros::Duration(1.0 / config_.control_rate),
+  {
+    const double timer_period = cycle_on_joint_state_
+                                    ? std::max(1.0 / config_.control_rate, 0.5 * config_.joint_state_timeout)
+                                    : 1.0 / config_.control_rate;
+    control_timer_ = nh.createTimer(ros::Duration(timer_period),
                                     [this](const ros::TimerEvent& ev) { controlCallback(ev); });
+  }
   marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
                                  [this](const ros::TimerEvent& ev) { markerCallback(ev); });
   NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s, %s",
@@ -239,7 +256,10 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
     joint_state_time_ = lockstep_ ? msg->header.stamp : ros::Time::now();
     joint_state_stamp_ = msg->header.stamp;
   }
-  lockstepAction(action);
+  if (lockstep_)
+    lockstepAction(action);
+  else if (cycle_on_joint_state_)
+    controlCycle(ros::Time::now(), true);
 }
 
 // trigger_ is used by the joint state, joint center and task interval callbacks only, which
@@ -250,7 +270,7 @@ void MotionControlNodelet::lockstepAction(LockstepTrigger::Action action)
     return;
   ros::Time stamp;
   stamp.fromNSec(static_cast<std::uint64_t>(trigger_.lastStepped()));
-  controlCycle(stamp);
+  controlCycle(stamp, true);
 }
 
 void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
@@ -380,10 +400,10 @@ void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
 
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
 {
-  controlCycle(ros::Time::now());
+  controlCycle(ros::Time::now(), false);
 }
 
-void MotionControlNodelet::controlCycle(const ros::Time& now)
+void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_state)
 {
   sensor_msgs::JointStatePtr command;
   geometry_msgs::TwistStampedPtr walk(new geometry_msgs::TwistStamped);
@@ -394,6 +414,8 @@ void MotionControlNodelet::controlCycle(const ros::Time& now)
       return;  // nothing to command from yet
     const double age = (now - joint_state_time_).toSec();
     const bool stale = age > config_.joint_state_timeout;
+    if (cycle_on_joint_state_ && !on_joint_state && !stale)
+      return;  // the joint-state callback runs the cycle; the timer only holds
     if (stale && !was_stale_)
       NODELET_ERROR("%s: no joint state for %.3f s (timeout %.3f s): holding the last command", names::kJointStates,
                     age, config_.joint_state_timeout);
@@ -431,7 +453,9 @@ void MotionControlNodelet::controlCycle(const ros::Time& now)
     last_command_ = command;
     last_walk_ = walk;
   }
-  joint_command_pub_.publish(sensor_msgs::JointStateConstPtr(command));
+  const sensor_msgs::JointStateConstPtr published(command);
+  publish_registry::notePublished(names::kJointCommand, published);  // zero-copy evidence (scripts/bench)
+  joint_command_pub_.publish(published);
   walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
 }
 
