@@ -189,6 +189,15 @@ rest_posture:
 #   dropped 'body_x' (not a DOF of biped7): body_x: 10.0               # the upper body shifts relative to the feet only a little
 #   dropped 'body_y' (not a DOF of biped7): body_y: 10.0
 #   dropped 'body_z' (not a DOF of biped7): body_z: 10.0
+# Input checks (issue 8; include/self_collision_avoidance/input_checks.h): every nodelet refuses
+# a bad input with a throttled message naming the field and keeps its last valid value (targets)
+# or holds (joint states). Besides these numbers: non-finite values, empty or unknown frames,
+# missing, repeated or unknown-length joint arrays, out-of-order or repeated stamps.
+input_checks:
+  joint_limit_tolerance: 0.01  # rad or m: a measured position further outside its URDF limits is refused
+  max_target_distance: 5.0     # m: a target further from the effector's current position is refused
+  max_stamp_offset: 10.0       # s: a joint state or target stamped further from now is refused (stamp 0: now)
+
 # Collision avoidance (paper Section III.B-C; include/self_collision_avoidance/collision_avoidance.h
 # documents the equations and the equilibrium). Run-time adjustable through dynamic_reconfigure
 # (config/CollisionAvoidance.cfg); a private parameter of the nodelet with the same name

@@ -27,6 +27,17 @@ public:
   // finite. Entries for joints the model does not have are ignored.
   bool read(const std::vector<std::string>& names, const std::vector<double>& positions,
             Eigen::VectorXd& q, std::string& error);
+  // As read(), and (issue 8) refuses a message stamped (s) not after the last accepted one: an
+  // out-of-order or repeated stamp. A zero stamp is not checked and not remembered.
+  bool read(const std::vector<std::string>& names, const std::vector<double>& positions, double stamp,
+            Eigen::VectorXd& q, std::string& error);
+
+  // From now on read() also refuses a position of a DOF with limits that lies more than
+  // `tolerance` (>= 0; rad or m) outside [lower, upper] (a measurement that far off is a
+  // fault, not noise). Default: off (positions are only required to be finite).
+  void setLimitTolerance(double tolerance);
+  // Forget the last accepted stamp (e.g. after the clock jumped back).
+  void resetStamp() { last_stamp_ = 0.0; }
 
   int dofCount() const { return static_cast<int>(dof_names_.size()); }
 
@@ -38,6 +49,9 @@ private:
   std::vector<std::string> cached_names_;  // the name order the mapping below was built for
   std::vector<int> source_of_dof_;         // index into names/positions for each DOF
   bool cache_valid_ = false;
+  std::vector<double> lower_, upper_;  // per DOF
+  double limit_tolerance_ = -1.0;      // < 0: off
+  double last_stamp_ = 0.0;            // of the last accepted stamped message; 0: none
 };
 
 }  // namespace self_collision_avoidance

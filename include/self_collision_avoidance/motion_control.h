@@ -6,7 +6,9 @@
 //
 //  1. Inputs are checked; a bad one is refused and never propagated: a non-finite or wrongly
 //     sized measured q, or a dt that is not finite and > 0, holds the last command (zero
-//     velocity); a non-finite target, task interval or joint center keeps the last valid one.
+//     velocity); a non-finite target, task interval or joint center keeps the last valid one,
+//     as does a target further than input_checks.max_target_distance from the effector's
+//     position at the measured q (a new target waits while q is refused).
 //     The measured q is clamped into the URDF limits (q_ref) before anything uses it.
 //  2. Trajectory (Section IV, "low pass filtering the difference between the target and the
 //     actual position"): per effector with a target, a trajectory point x_traj follows the
@@ -222,7 +224,9 @@ enum MotionControlRefusal : unsigned
   kRefusedJointCenter = 1u << 2,  // wrong size or not finite
   kRefusedTarget = 1u << 3,       // a target not finite
   kRefusedInterval = 1u << 4,     // not finite, or not lower <= 0 <= upper
-  kRefusedEffectors = 1u << 5     // input.effectors of the wrong length: all targets kept
+  kRefusedEffectors = 1u << 5,    // input.effectors of the wrong length: all targets kept
+  kRefusedTargetDistance = 1u << 6  // a target further than input_checks.max_target_distance
+                                    // from its effector (issue 8)
 };
 
 struct EffectorOutput
@@ -295,7 +299,8 @@ private:
     double deviation_time = 0.0;                          // s above the walking threshold
   };
 
-  void acceptInputs(const MotionControlInput& input);
+  // positions_known: kin_ holds the forward kinematics of the measured q (else new targets wait).
+  void acceptInputs(const MotionControlInput& input, bool positions_known);
   void slowNullspaceNearSingularities();
   void restartMotion();
   void solve(double dt);
@@ -304,6 +309,7 @@ private:
   std::shared_ptr<const KinematicModel> model_;
   MotionControlConfig config_;
   std::vector<Effector> effectors_;
+  double max_target_distance_ = 0.0;
   int n_ = 0;
   int m_ = 0;
   Eigen::VectorXd lower_, upper_, velocity_limit_;

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <self_collision_avoidance/config_util.h>
+#include <self_collision_avoidance/input_checks.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/zones.h>
 
@@ -86,6 +87,7 @@ struct RobotConfig
   CapsuleModel capsules;
   std::vector<Effector> effectors;
   Eigen::VectorXd rest_posture;  // dofCount(), inside the joint limits
+  InputChecks input_checks;      // section input_checks (optional)
 };
 
 // Parses the robot part of the YAML document `root` against `model`. Throws ConfigError whose

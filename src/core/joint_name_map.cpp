@@ -12,6 +12,8 @@ JointNameMap::JointNameMap(const KinematicModel& model)
   {
     dof_of_name_.emplace(dof.name, static_cast<int>(dof_names_.size()));
     dof_names_.push_back(dof.name);
+    lower_.push_back(dof.lower);
+    upper_.push_back(dof.upper);
   }
   source_of_dof_.assign(dof_names_.size(), -1);
 }
@@ -71,6 +73,15 @@ bool JointNameMap::read(const std::vector<std::string>& names, const std::vector
       error = out.str();
       return false;
     }
+    if (limit_tolerance_ >= 0.0 &&
+        (position < lower_[dof] - limit_tolerance_ || position > upper_[dof] + limit_tolerance_))
+    {
+      std::ostringstream out;
+      out << "joint '" << dof_names_[dof] << "' position " << position << " is outside its limits [" << lower_[dof]
+          << ", " << upper_[dof] << "] by more than " << limit_tolerance_;
+      error = out.str();
+      return false;
+    }
   }
   if (q.size() != dofCount())
     q.resize(dofCount());
@@ -78,5 +89,26 @@ bool JointNameMap::read(const std::vector<std::string>& names, const std::vector
     q[static_cast<Eigen::Index>(dof)] = positions[static_cast<std::size_t>(source_of_dof_[dof])];
   return true;
 }
+
+bool JointNameMap::read(const std::vector<std::string>& names, const std::vector<double>& positions, double stamp,
+                        Eigen::VectorXd& q, std::string& error)
+{
+  if (stamp != 0.0 && last_stamp_ != 0.0 && !(stamp > last_stamp_))
+  {
+    std::ostringstream out;
+    out.precision(12);
+    out << "header.stamp " << stamp << (stamp == last_stamp_ ? " repeats" : " is before") << " the last accepted one ("
+        << last_stamp_ << ")";
+    error = out.str();
+    return false;
+  }
+  if (!read(names, positions, q, error))
+    return false;
+  if (stamp != 0.0)
+    last_stamp_ = stamp;
+  return true;
+}
+
+void JointNameMap::setLimitTolerance(double tolerance) { limit_tolerance_ = tolerance; }
 
 }  // namespace self_collision_avoidance

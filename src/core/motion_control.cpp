@@ -286,6 +286,7 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
   : model_(std::move(model))
   , config_(config)
   , effectors_(robot.effectors)
+  , max_target_distance_(robot.input_checks.max_target_distance)
   , n_(model_ ? model_->dofCount() : 0)
   , m_(3 * static_cast<int>(robot.effectors.size()))
   , solver_(3 * static_cast<int>(robot.effectors.size()), model_ ? model_->dofCount() : 0)
@@ -411,7 +412,7 @@ const MotionControlOutput& MotionController::hold()
   return out_;
 }
 
-void MotionController::acceptInputs(const MotionControlInput& input)
+void MotionController::acceptInputs(const MotionControlInput& input, bool positions_known)
 {
   if (input.effectors.size() != state_.size())
   {
@@ -429,16 +430,31 @@ void MotionController::acceptInputs(const MotionControlInput& input)
         s.trajectory_valid = false;
         s.deviation_time = 0.0;
       }
-      else if (allFinite(in.target))
-      {
-        s.has_target = true;
-        s.target = in.target;
-      }
-      else
+      else if (!allFinite(in.target))
       {
         out_.refused |= kRefusedTarget;
         if (out_.refused_effector < 0)
           out_.refused_effector = static_cast<int>(e);
+      }
+      else if (s.has_target && in.target == s.target)
+      {
+        // unchanged (already checked)
+      }
+      else if (!positions_known)
+      {
+        // a new target waits for a valid measurement (its distance cannot be checked yet)
+      }
+      else if ((in.target - kin_.link_poses[static_cast<std::size_t>(effectors_[e].link_index)].translation())
+                   .norm() > max_target_distance_)
+      {
+        out_.refused |= kRefusedTargetDistance;
+        if (out_.refused_effector < 0)
+          out_.refused_effector = static_cast<int>(e);
+      }
+      else
+      {
+        s.has_target = true;
+        s.target = in.target;
       }
       if (validInterval(in.interval))
         s.interval = in.interval;
@@ -460,10 +476,15 @@ const MotionControlOutput& MotionController::step(const MotionControlInput& inpu
 {
   out_.refused = 0;
   out_.refused_effector = -1;
-  acceptInputs(input);
-
   const bool q_ok = input.q.size() == n_ && input.q.allFinite();
   const bool dt_ok = std::isfinite(input.dt) && input.dt > 0.0;
+  if (q_ok)
+  {
+    q_ref_ = input.q.cwiseMax(lower_).cwiseMin(upper_);
+    model_->forwardKinematics(q_ref_, kin_);
+  }
+  acceptInputs(input, q_ok);
+
   if (!q_ok)
     out_.refused |= kRefusedJointState;
   if (!dt_ok)
@@ -478,8 +499,6 @@ const MotionControlOutput& MotionController::step(const MotionControlInput& inpu
     return out_;
   }
 
-  q_ref_ = input.q.cwiseMax(lower_).cwiseMin(upper_);
-  model_->forwardKinematics(q_ref_, kin_);
   for (std::size_t e = 0; e < state_.size(); ++e)
   {
     EffectorOutput& o = out_.effectors[e];

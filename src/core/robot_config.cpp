@@ -75,6 +75,9 @@ Primitive parsePrimitive(const YAML::Node& node, const std::string& path)
 
 std::vector<Segment> parseSegments(const YAML::Node& root, const KinematicModel& model)
 {
+  if (!root["segments"])
+    throw ConfigError("segments: missing: the robot YAML has no capsule model (the self distance needs one; for a "
+                      "URDF with mesh collision geometry fit it: rosrun self_collision_avoidance fit_capsules)");
   const YAML::Node segments_node = requireNode(root, "segments", "");
   if (!segments_node.IsSequence())
     throw ConfigError("segments: must be a list of segments");
@@ -293,6 +296,7 @@ RobotConfig parseRobotConfig(const YAML::Node& root, const KinematicModel& model
   parsePairs(root, model, config.capsules);
   config.effectors = parseEffectors(root, model);
   config.rest_posture = parseRestPosture(root, model);
+  config.input_checks = parseInputChecks(root["input_checks"], "input_checks");
   return config;
 }
 

@@ -35,6 +35,7 @@
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/input_checks.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
@@ -169,7 +170,7 @@ void CollisionAvoidanceNodelet::onInit()
     throw;
   }
   root_frame_ = model_->linkName(model_->rootLink());
-  joint_map_ = std::make_unique<JointNameMap>(*model_);
+  joint_map_ = makeJointStateMap(*model_, robot_.input_checks);
   state_ = model_->makeState();
   result_.pairs.reserve(robot_.capsules.pairs.size());
   out_ = avoidance_->makeOutput();
@@ -295,7 +296,7 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
   std::string error;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!joint_map_->read(js.name, js.position, q_, error))
+    if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
     {
       NODELET_ERROR_THROTTLE(1.0, "%s refused: joint_state: %s (outputs held)", names::kSelfDistance,
                              error.c_str());
@@ -443,13 +444,14 @@ void CollisionAvoidanceNodelet::publishMarkers(const ros::Time& stamp)
 void CollisionAvoidanceNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
 {
   const std::string topic = robot_.effectors[static_cast<std::size_t>(effector)].name + "/" + names::kTargetSuffix;
-  if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y) || !std::isfinite(msg->point.z))
+  std::string error;
+  if (!checkTargetMsg(*msg, robot_.input_checks, ros::Time::now().toSec(), error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: non-finite point; keeping the last valid target", topic.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), error.c_str());
     return;
   }
   Eigen::Vector3d target = toEigen(msg->point);
-  if (!msg->header.frame_id.empty() && msg->header.frame_id != root_frame_)
+  if (msg->header.frame_id != root_frame_)
   {
     geometry_msgs::PointStamped transformed;
     try
@@ -464,13 +466,18 @@ void CollisionAvoidanceNodelet::targetCallback(int effector, const geometry_msgs
     }
     target = toEigen(transformed.point);
   }
-  else if (msg->header.frame_id.empty())
+  std::lock_guard<std::mutex> lock(mutex_);
+  // As the motion control (which refuses the same target): no further than
+  // input_checks.max_target_distance from the effector at the last joint state.
+  const Eigen::Vector3d effector_position =
+      state_.link_poses[static_cast<std::size_t>(robot_.effectors[static_cast<std::size_t>(effector)].link_index)]
+          .translation();
+  if (have_cycle_ &&
+      !checkTargetDistance(target, effector_position, robot_.input_checks.max_target_distance, error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: header.frame_id is empty; keeping the last valid target",
-                           topic.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), error.c_str());
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
   targets_[static_cast<std::size_t>(effector)].active = true;
   targets_[static_cast<std::size_t>(effector)].position = target;
 }

@@ -26,6 +26,7 @@
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/input_checks.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
@@ -75,6 +76,7 @@ private:
   std::shared_ptr<const KinematicModel> model_;
   std::string root_frame_;
   MotionControlConfig config_;
+  InputChecks checks_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
@@ -138,7 +140,8 @@ void MotionControlNodelet::onInit()
   root_frame_ = model_->linkName(model_->rootLink());
   input_ = controller_->makeInput();
   input_.dt = 1.0 / config_.control_rate;
-  joint_state_map_ = std::make_unique<JointNameMap>(*model_);
+  checks_ = robot_config.input_checks;
+  joint_state_map_ = makeJointStateMap(*model_, checks_);
   joint_center_map_ = std::make_unique<JointNameMap>(*model_);
   joint_state_q_ = input_.q;
   joint_center_q_ = input_.joint_center;
@@ -198,7 +201,7 @@ void MotionControlNodelet::onInit()
 void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
   std::string error;
-  if (!joint_state_map_->read(msg->name, msg->position, joint_state_q_, error))
+  if (!readJointState(*joint_state_map_, *msg, checks_, ros::Time::now().toSec(), joint_state_q_, error))
   {
     NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (holding)", names::kJointStates, error.c_str());
     return;
@@ -213,17 +216,11 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
 void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
 {
   const std::string topic = controller_->effector(effector).name + "/" + names::kTargetSuffix;
-  if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y) || !std::isfinite(msg->point.z))
+  std::string error;
+  if (!checkTargetMsg(*msg, checks_, ros::Time::now().toSec(), error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: non-finite point (%g, %g, %g); keeping the last valid target",
-                           topic.c_str(), msg->point.x, msg->point.y, msg->point.z);
-    return;
-  }
-  if (msg->header.frame_id.empty())
-  {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: header.frame_id is empty (give the frame of the point, e.g. '%s'); "
-                           "keeping the last valid target",
-                           topic.c_str(), root_frame_.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (root frame '%s'); keeping the last valid target", topic.c_str(),
+                           error.c_str(), root_frame_.c_str());
     return;
   }
   Eigen::Vector3d target = toEigen(msg->point);
@@ -318,6 +315,8 @@ void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
     what += " joint_center (not finite);";
   if (out.refused & kRefusedTarget)
     what += " " + effector + "/target (not finite);";
+  if (out.refused & kRefusedTargetDistance)
+    what += " " + effector + "/target (further than input_checks.max_target_distance from the effector);";
   if (out.refused & kRefusedInterval)
     what += " task_intervals of " + effector + " (not finite, or not lower <= 0 <= upper);";
   NODELET_ERROR_THROTTLE(1.0, "refused:%s keeping the last valid values", what.c_str());

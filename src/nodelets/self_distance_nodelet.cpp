@@ -21,6 +21,7 @@
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/input_checks.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/self_distance_markers.h>
@@ -134,7 +135,7 @@ void SelfDistanceNodelet::onInit()
     throw;
   }
   root_frame_ = model_->linkName(model_->rootLink());
-  joint_state_map_ = std::make_unique<JointNameMap>(*model_);
+  joint_state_map_ = makeJointStateMap(*model_, config_.input_checks);
   service_map_ = std::make_unique<JointNameMap>(*model_);
   q_ = config_.rest_posture;
   state_ = model_->makeState();
@@ -173,7 +174,7 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
   {
     std::lock_guard<std::mutex> lock(mutex_);
     std::string error;
-    if (!joint_state_map_->read(msg->name, msg->position, q_, error))
+    if (!readJointState(*joint_state_map_, *msg, config_.input_checks, ros::Time::now().toSec(), q_, error))
     {
       ++refused_;
       last_refusal_ = error;

@@ -22,7 +22,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -154,10 +156,12 @@ public:
         timeout);
   }
 
-  void publishTarget(int effector, const Eigen::Vector3d& p, const std::string& frame)
+  void publishTarget(int effector, const Eigen::Vector3d& p, const std::string& frame,
+                     const ros::Time& stamp = ros::Time())
   {
     geometry_msgs::PointStamped msg;
     msg.header.frame_id = frame;  // stamp 0: the latest transform, as `rostopic pub` sends it
+    msg.header.stamp = stamp;
     msg.point.x = p.x();
     msg.point.y = p.y();
     msg.point.z = p.z();
@@ -441,6 +445,66 @@ TEST(MotionControl, NonFiniteAndUntransformableTargetsAreRefused)
   h.publishTarget(left, Eigen::Vector3d(0.3, 0.2, 1.0), "");
   ros::Duration(0.5).sleep();
   EXPECT_LT((h.wrist(left) - before).norm(), 1e-6) << "the last valid target stays";
+  EXPECT_TRUE(h.q().allFinite());
+}
+
+TEST(MotionControl, InfiniteFarAndBadlyStampedTargetsAreRefused)
+{
+  // Issue 8: +-inf coordinates, a point 100 m away (the robot would walk off), stamps an hour in
+  // the past or future (in the root frame, where no transform would catch them): each refused,
+  // the last valid target stays, the robot neither moves nor walks.
+  Harness& h = *harness;
+  ASSERT_TRUE(h.waitForStillness(1e-7, 10.0));
+  const int left = h.effector("left_arm");
+  const Eigen::Vector3d before = h.wrist(left);
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d elsewhere = reachablePoint(left, -1.1, -0.7);
+  ASSERT_GT((elsewhere - before).norm(), 0.05) << "the refused targets must differ from the current one";
+  h.resetWalkRecord();
+  h.publishTarget(left, Eigen::Vector3d(inf, 0.0, 1.0), "odom");
+  ros::Duration(0.3).sleep();
+  h.publishTarget(left, Eigen::Vector3d(0.3, -inf, 1.0), "odom");
+  ros::Duration(0.3).sleep();
+  h.publishTarget(left, before + Eigen::Vector3d(100.0, 0.0, 0.0), "odom");
+  ros::Duration(0.3).sleep();
+  h.publishTarget(left, elsewhere, "odom", ros::Time::now() - ros::Duration(3600.0));
+  ros::Duration(0.3).sleep();
+  h.publishTarget(left, elsewhere, "odom", ros::Time::now() + ros::Duration(3600.0));
+  ros::Duration(0.8).sleep();
+  EXPECT_LT((h.wrist(left) - before).norm(), 1e-6) << "the last valid target stays";
+  EXPECT_EQ(h.walkMaxSpeed(), 0.0) << "it walked";
+  EXPECT_TRUE(h.q().allFinite());
+}
+
+TEST(MotionControl, TargetFloodAt10kHzIsHarmless)
+{
+  // Issue 8: 10000 targets in about a second, alternating between two points: the nodelet keeps
+  // up (queue of one), the command stays within the velocity limits (NoPublishedJointState-
+  // ViolatedALimit checks every state) and the last target is reached.
+  Harness& h = *harness;
+  backToRest();
+  const int left = h.effector("left_arm");
+  const Eigen::Vector3d a = reachablePoint(left, -0.8, -1.0);
+  const Eigen::Vector3d b = reachablePoint(left, -1.0, -0.8);
+  h.resetCommandRecord();
+  const ros::WallTime start = ros::WallTime::now();
+  constexpr int kFlood = 10000;
+  for (int k = 0; k < kFlood; ++k)
+  {
+    h.publishTarget(left, k % 2 == 0 ? a : b, "odom");
+    const ros::WallTime next = start + ros::WallDuration(1e-4 * (k + 1));
+    const ros::WallDuration wait = next - ros::WallTime::now();
+    if (wait > ros::WallDuration(0))
+      wait.sleep();
+  }
+  std::printf("%d targets in %.2f s\n", kFlood, (ros::WallTime::now() - start).toSec());
+  const Eigen::Vector3d last = (kFlood - 1) % 2 == 0 ? a : b;
+  EXPECT_TRUE(h.waitUntil([&] { return reached(left, last); }, 30.0)) << "error " << (h.wrist(left) - last).norm();
+  double motion = 0.0, speed = 0.0;
+  long commands = 0;
+  h.commandRecord(motion, speed, commands);
+  EXPECT_GT(commands, 100) << "joint_command stopped during the flood";
+  EXPECT_LE(speed, h.model().velocityLimits().maxCoeff() * (1 + 1e-9));
   EXPECT_TRUE(h.q().allFinite());
 }
 

@@ -491,6 +491,47 @@ TEST_F(MotionControlTest, NonFiniteInputsAreRefusedAndNeverPropagated)
   EXPECT_NE(cycle().refused & kRefusedInterval, 0u);
 }
 
+TEST_F(MotionControlTest, TargetFarFromTheEffectorIsRefusedAndTheCommandNeverJumps)
+{
+  // Issue 8: a target 100 m away (the robot would walk off) is refused; the last valid target
+  // stays; the command moves at most velocity limit x dt per cycle throughout.
+  const Eigen::VectorXd vmax = h_.model->velocityLimits();
+  const Eigen::Vector3d target = reachablePoint(left_, -0.9, -1.0);
+  setTarget(left_, target);
+  Eigen::VectorXd last = controller_->step(input_).q_cmd;
+  input_.q = last;
+  auto checkedCycle = [&](unsigned expect_refused) {
+    const MotionControlOutput& out = cycle();
+    EXPECT_TRUE(out.q_cmd.allFinite());
+    EXPECT_TRUE(((out.q_cmd - last).cwiseAbs().array() <= vmax.array() * input_.dt * (1 + 1e-9) + 1e-15).all());
+    if (expect_refused)
+      EXPECT_NE(out.refused & expect_refused, 0u);
+    last = out.q_cmd;
+    return out;
+  };
+  for (int k = 0; k < 200; ++k)
+    checkedCycle(0);
+  const Eigen::Vector3d far = effectorPosition(input_.q, left_) + Eigen::Vector3d(100.0, 0.0, 0.0);
+  input_.effectors[left_].target = far;
+  for (int k = 0; k < 100; ++k)
+  {
+    const MotionControlOutput out = checkedCycle(kRefusedTargetDistance);
+    EXPECT_EQ(out.refused_effector, left_);
+    EXPECT_EQ(out.effectors[left_].target, target) << "the last valid target stays";
+    EXPECT_FALSE(out.walking);
+  }
+  // Just inside max_target_distance: accepted.
+  const Eigen::Vector3d effector = effectorPosition(input_.q, left_);
+  const Eigen::Vector3d near = effector + Eigen::Vector3d(0.0, 0.0, 0.99 * h_.robot.input_checks.max_target_distance);
+  input_.effectors[left_].target = near;
+  EXPECT_EQ(checkedCycle(0).effectors[left_].target, near);
+  // Back to the first target; it is reached.
+  input_.effectors[left_].target = target;
+  for (int k = 0; k < 5000; ++k)
+    checkedCycle(0);
+  EXPECT_LT((effectorPosition(input_.q, left_) - target).norm(), 1e-4);
+}
+
 TEST_F(MotionControlTest, EmergencyStopHoldsEveryDofUntilReleased)
 {
   setTarget(left_, reachablePoint(left_, -1.4, -0.3));
