@@ -469,11 +469,12 @@ void CollisionAvoidanceNodelet::targetCallback(int effector, const geometry_msgs
   std::lock_guard<std::mutex> lock(mutex_);
   // As the motion control (which refuses the same target): no further than
   // input_checks.max_target_distance from the effector at the last joint state.
-  const Eigen::Vector3d effector_position =
-      state_.link_poses[static_cast<std::size_t>(robot_.effectors[static_cast<std::size_t>(effector)].link_index)]
-          .translation();
   if (have_cycle_ &&
-      !checkTargetDistance(target, effector_position, robot_.input_checks.max_target_distance, error))
+      !checkTargetDistance(
+          target,
+          state_.link_poses[static_cast<std::size_t>(robot_.effectors[static_cast<std::size_t>(effector)].link_index)]
+              .translation(),
+          robot_.input_checks.max_target_distance, error))
   {
     NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), error.c_str());
     return;

@@ -152,12 +152,19 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     return {commands_, distances_, states_, violations_, first_violation_};
   }
-  // /rosout messages from `file` (a nodelet's source file) containing `text` since the start.
-  bool logged(const std::string& file, const std::string& text)
+  // /rosout messages received so far.
+  std::size_t logSize()
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const rosgraph_msgs::Log& m : log_)
-      if (m.file.find(file) != std::string::npos && m.msg.find(text) != std::string::npos)
+    return log_.size();
+  }
+  // A /rosout message from `file` (a nodelet's source file) containing `text`, among those
+  // received after the first `from`.
+  bool logged(const std::string& file, const std::string& text, std::size_t from = 0)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = from; i < log_.size(); ++i)
+      if (log_[i].file.find(file) != std::string::npos && log_[i].msg.find(text) != std::string::npos)
         return true;
     return false;
   }
@@ -395,6 +402,7 @@ TEST(BadInput, EveryBadJointStateIsRefusedWithoutAJumpOrNaN)
   for (const BadCase& c : badCases(h.model()))
   {
     const Harness::Counts before = h.counts();
+    const std::size_t log_from = h.logSize();
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(kCaseTime);
     for (int k = 0; k < 20; ++k)
     {
@@ -417,7 +425,7 @@ TEST(BadInput, EveryBadJointStateIsRefusedWithoutAJumpOrNaN)
       // In the pipeline the avoidance sees only what the self distance accepted.
       if (h.pipeline() == (file == "collision_avoidance_nodelet.cpp"))
         continue;
-      EXPECT_TRUE(h.waitFor([&] { return h.logged(file, c.message); }, 2.0))
+      EXPECT_TRUE(h.waitFor([&] { return h.logged(file, c.message, log_from); }, 2.0))
           << c.name << ": no message containing \"" << c.message << "\" from " << file;
     }
   }
@@ -459,12 +467,13 @@ TEST(BadInput, ReconfigureWithBadValuesIsRefusedAndTheOldValuesKept)
              {"warning_zone", 0.5 * yellow, "warning zone inside the yellow zone"},
              {"red_zone", 0.0, "red zone zero"},
              {"spring_constant", 0.0, "no spring"}};
+  const std::size_t log_from = h.logSize();
   for (const auto& b : bad)
   {
     const std::map<std::string, double> after = reconfigure(b.name, b.value);
     EXPECT_EQ(after, good) << b.why << ": not refused, or the old values changed";
   }
-  EXPECT_TRUE(h.waitFor([&] { return h.logged("collision_avoidance_nodelet.cpp", "dynamic_reconfigure refused"); }, 2.0));
+  EXPECT_TRUE(h.waitFor([&] { return h.logged("collision_avoidance_nodelet.cpp", "dynamic_reconfigure refused", log_from); }, 2.0));
   // The avoidance runs on with the old values.
   const long states = h.counts().states;
   EXPECT_TRUE(h.waitFor([&] { return h.counts().states > states + 50; }, 5.0));
