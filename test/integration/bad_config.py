@@ -54,9 +54,14 @@ class BadConfigTest(unittest.TestCase):
         for nodelet in NODELETS:
             name = ns + "/" + nodelet
             started = time.time()
-            response = self.load(name=name, type=PKG + "/" + nodelet, remap_source_args=[], remap_target_args=[],
-                                 my_argv=[], bond_id="")
-            self.assertFalse(response.success, f"{case}: {nodelet} started with a bad configuration")
+            try:
+                # onInit's exception reaches the service call (roscpp answers with an error), or
+                # the loader catches it and answers success=false: either way refused.
+                loaded = self.load(name=name, type=PKG + "/" + nodelet, remap_source_args=[], remap_target_args=[],
+                                   my_argv=[], bond_id="").success
+            except rospy.ServiceException:
+                loaded = False
+            self.assertFalse(loaded, f"{case}: {nodelet} started with a bad configuration")
             self.assertNotIn(name, self.list().nodelets, f"{case}: {nodelet} half-started (still listed)")
             # One FATAL message from the nodelet naming the problem (rosout may lag a little).
             deadline = time.time() + 5.0
