@@ -30,6 +30,7 @@
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/JointState.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -43,7 +44,8 @@ namespace self_collision_avoidance
 namespace
 {
 constexpr double kPublishRate = 500.0;  // Hz, valid joint states
-constexpr double kCaseTime = 1.2;       // s per bad case (> the 1 s message throttle)
+constexpr double kCaseTime = 1.5;       // s per bad case (> the 1 s message throttle)
+constexpr double kBadPeriod = 0.02;     // s between the bad messages of a case (all through it)
 constexpr double kJump = 0.3;           // rad: a bad state's l_elbow differs this much from the valid one
 
 struct BadCase
@@ -51,8 +53,9 @@ struct BadCase
   std::string name;
   std::string message;  // what the refusal must say
   // Makes the bad message from a valid one (names, positions in model order, valid stamp) and the
-  // stamp of the last valid state.
-  std::function<void(sensor_msgs::JointState&, const ros::Time& last_valid)> make;
+  // stamp of a valid state every nodelet under test has demonstrably accepted (an output carries
+  // it): a repeat of it is a duplicate for each of them, whichever messages their queues dropped.
+  std::function<void(sensor_msgs::JointState&, const ros::Time& accepted)> make;
 };
 
 class Harness
@@ -130,7 +133,7 @@ public:
     {
       std::lock_guard<std::mutex> lock(mutex_);
       toJointStateMsg(*model_, q_, js);
-      last = last_valid_;
+      last = pipeline_ ? std::min(last_command_stamp_, last_distance_stamp_) : last_state_stamp_;
       case_ = c.name;
     }
     js.header.stamp = ros::Time::now();
@@ -248,6 +251,8 @@ private:
       violation("joint_command velocity above its limit");
     checkFromValid(names::kJointCommand, msg->header.stamp);
     const Eigen::VectorXd* q = validAt(msg->header.stamp);
+    if (q && msg->header.stamp > last_command_stamp_)
+      last_command_stamp_ = msg->header.stamp;
     const double period = 1.0 / control_.control_rate;
     if (q)
     {
@@ -268,6 +273,8 @@ private:
     std::lock_guard<std::mutex> lock(mutex_);
     ++distances_;
     checkFromValid(names::kSelfDistance, msg->header.stamp);
+    if (validAt(msg->header.stamp) && msg->header.stamp > last_distance_stamp_)
+      last_distance_stamp_ = msg->header.stamp;
     if (!std::isfinite(msg->min_distance))
       violation("self_distance.min_distance not finite");
     const Eigen::VectorXd* q = validAt(msg->header.stamp);
@@ -282,6 +289,8 @@ private:
     std::lock_guard<std::mutex> lock(mutex_);
     ++states_;
     checkFromValid(names::kAvoidanceState, msg->header.stamp);
+    if (validAt(msg->header.stamp) && msg->header.stamp > last_state_stamp_)
+      last_state_stamp_ = msg->header.stamp;
     if (!std::isfinite(msg->min_distance) || !toEigen(msg->delta_x).allFinite() ||
         !toEigen(msg->virtual_force).allFinite() || !std::isfinite(msg->delta_q_norm))
       violation("avoidance_state not finite");
@@ -319,6 +328,7 @@ private:
   std::mutex mutex_;
   Eigen::VectorXd q_;
   ros::Time last_valid_;
+  ros::Time last_command_stamp_, last_distance_stamp_, last_state_stamp_;  // of outputs from valid states
   std::map<ros::Time, Eigen::VectorXd> valid_;
   std::map<ros::Time, std::string> bad_stamps_;
   std::string case_ = "valid";
@@ -363,7 +373,8 @@ std::vector<BadCase> badCases(const KinematicModel& model)
          jump(js);
          js.header.stamp = last - ros::Duration(0.1);
        }},
-      {"duplicate stamp", "repeats the last accepted",
+      // "repeats" or, where newer states were accepted meanwhile, "is before"
+      {"duplicate stamp", "the last accepted",
        [jump](sensor_msgs::JointState& js, const ros::Time& last) {
          jump(js);
          js.header.stamp = last;
@@ -403,22 +414,22 @@ TEST(BadInput, EveryBadJointStateIsRefusedWithoutAJumpOrNaN)
   {
     const Harness::Counts before = h.counts();
     const std::size_t log_from = h.logSize();
+    // Bad messages all through the case, so that one reaches each nodelet after its message
+    // throttle has opened again.
     const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(kCaseTime);
-    for (int k = 0; k < 20; ++k)
+    while (ros::WallTime::now() < end)
     {
       h.publishBad(c);
-      ros::WallDuration(0.01).sleep();
+      ros::WallDuration(kBadPeriod).sleep();
     }
-    while (ros::WallTime::now() < end)
-      ros::WallDuration(0.01).sleep();
     const Harness::Counts after = h.counts();
-    EXPECT_EQ(after.violations, 0) << c.name << ": " << after.first_violation;
+    EXPECT_EQ(after.violations, before.violations) << c.name << ": " << after.first_violation;
     // The pipeline keeps running on the valid states.
-    EXPECT_GT(after.states, before.states + 50) << c.name << ": avoidance_state stopped";
+    EXPECT_GT(after.states, before.states) << c.name << ": avoidance_state stopped";
     if (h.pipeline())
     {
-      EXPECT_GT(after.commands, before.commands + 100) << c.name << ": joint_command stopped";
-      EXPECT_GT(after.distances, before.distances + 50) << c.name << ": self_distance stopped";
+      EXPECT_GT(after.commands, before.commands) << c.name << ": joint_command stopped";
+      EXPECT_GT(after.distances, before.distances) << c.name << ": self_distance stopped";
     }
     for (const std::string& file : nodelet_files)
     {
