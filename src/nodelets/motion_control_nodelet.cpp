@@ -234,6 +234,18 @@ void MotionControlNodelet::onInit()
 
 void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
+  if (lockstep_)
+  {
+    // The simulator re-publishes the joint state of a step whose command it did not get: that
+    // repeated stamp is the lockstep protocol, not bad input (the checks would refuse it).
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (last_command_ && static_cast<std::int64_t>(msg->header.stamp.toNSec()) == trigger_.lastStepped())
+    {
+      joint_command_pub_.publish(last_command_);
+      walk_request_pub_.publish(last_walk_);
+      return;
+    }
+  }
   std::string error;
   if (!readJointState(*joint_state_map_, *msg, checks_, ros::Time::now().toSec(), joint_state_q_, error))
   {
