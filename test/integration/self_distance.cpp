@@ -166,17 +166,21 @@ public:
   // Publishes `msg` (with a fresh stamp) until a self_distance message with that stamp arrives.
   bool compute(sensor_msgs::JointState msg, SelfDistance& out)
   {
-    msg.header.stamp = uniqueStamp();
+    // Each try with a new stamp: the nodelet refuses a repeated stamp (issue 8), and an answer
+    // to an earlier try may have been published before this node's subscription was connected.
+    std::set<ros::Time> sent;
     const ros::Time deadline = ros::Time::now() + kAnswerTimeout;
     while (ros::ok() && ros::Time::now() < deadline)
     {
+      msg.header.stamp = uniqueStamp();
+      sent.insert(msg.header.stamp);
       joint_pub_.publish(msg);
       for (int i = 0; i < 20; ++i)
       {
         ros::Duration(0.005).sleep();
         std::lock_guard<std::mutex> lock(mutex_);
         for (const SelfDistance::ConstPtr& d : distances_)
-          if (d->header.stamp == msg.header.stamp)
+          if (sent.count(d->header.stamp))
           {
             out = *d;
             return true;
