@@ -84,14 +84,22 @@ class Targets:
         p = t.transform.translation
         return ((p.x - point[0]) ** 2 + (p.y - point[1]) ** 2 + (p.z - point[2]) ** 2) ** 0.5
 
+    REPUBLISH_PERIOD = 1.0  # s
+
     def go(self, effector, point, tolerance, timeout):
         """Publishes the target and waits until the effector is within `tolerance` (or `timeout`
-        s passed); returns the last distance."""
+        s passed); returns the last distance. The target is published again every
+        REPUBLISH_PERIOD s, as an operator would: a target that arrives before the motion
+        control's tf buffer has the frames is refused (untransformable) and not retried."""
         self.publish(effector, point)
         end = time.monotonic() + timeout
+        next_publish = time.monotonic() + self.REPUBLISH_PERIOD
         d = self.distance(effector, point)
         while d > tolerance and time.monotonic() < end and not rospy.is_shutdown():
             time.sleep(0.1)
+            if time.monotonic() >= next_publish:
+                self.publish(effector, point)
+                next_publish += self.REPUBLISH_PERIOD
             d = self.distance(effector, point)
         return d
 
