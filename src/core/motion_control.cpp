@@ -573,7 +573,11 @@ void MotionController::solve(double dt)
       s.deviation_time = 0.0;
     }
     const Eigen::Vector3d step = lowPassStep(s.trajectory, o.commanded_target, dt, tau, vmax * dt);
-    lowPassStep(s.reference, s.target, dt, tau, vmax * dt);
+    // The walking reference follows the commanded target (target + the task interval's
+    // displacement, Section III.C), not the user's target: a hand the avoidance holds back is
+    // not out of reach, and walking must not undo the avoidance (it would move the body under
+    // the hand). Outside the yellow zone the two are the same.
+    lowPassStep(s.reference, o.commanded_target, dt, tau, vmax * dt);
     Eigen::Vector3d xdot = step / dt + config_.tracking_gain * (s.trajectory - o.position);
     const double speed = xdot.norm();
     if (speed > vmax)
