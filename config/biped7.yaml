@@ -297,6 +297,11 @@ motion_control:
     max_yaw_rate: 0.3          # rad/s
     stop_speed: 0.005          # m/s, walking stops below the threshold once the base is slower
     stop_yaw_rate: 0.02        # rad/s, and turns slower than this
+    # Stall trigger (not in the paper): a hand stopped short of its target, which the paper's
+    # 50 mm threshold would leave there, walks too (include/self_collision_avoidance/motion_control.h).
+    stall_threshold: 0.002     # m, horizontal distance to the commanded target that still counts as short
+    stall_progress: 0.001      # m, a hand that gets closer by less than this ...
+    stall_time: 1.0            # s, ... over this long has stalled
 
 # Kinematic simulator (KinematicSimNodelet, include/self_collision_avoidance/kinematic_sim.h).
 simulation:

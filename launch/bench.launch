@@ -12,6 +12,7 @@
   <arg name="report_file" default="" doc="where the probe writes its report (YAML)"/>
   <arg name="manager" default="sca_manager"/>
   <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="realtime_priority" default="0" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO"/>
   <arg name="cycle_on_joint_state" default="false" doc="the motion control cycles on each joint state"/>
   <arg name="stage_topics" default="false" doc="the probe also measures joint_states and self_distance (more load)"/>
 
@@ -21,6 +22,7 @@
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
   </include>
   <include file="$(find self_collision_avoidance)/launch/include/latency_probe.launch">

@@ -17,6 +17,7 @@
   <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
 
   <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="realtime_priority" default="0" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO at this priority (chrt -f; needs root or an rtprio limit)"/>
   <arg name="cycle_on_joint_state" default="false" doc="true: the motion control cycles on each joint state instead of on its timer (real time)"/>
 
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
@@ -29,6 +30,7 @@
            file="$(find self_collision_avoidance)/launch/include/manager.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 
   <!-- "load CLASS MANAGER" into the manager, or "standalone CLASS" in a process of its own. -->

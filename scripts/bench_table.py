@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The table of scripts/bench: reads OUT/benchmarks.json (Google Benchmark) and the probe
-reports OUT/report_{manager,manager_on_joint_state,standalone}.yaml (LatencyProbeNodelet), prints one
+reports OUT/report_{manager,manager_on_joint_state,manager_realtime,standalone}.yaml (LatencyProbeNodelet), prints one
 Markdown table of every figure, then the line
   latency_p99_us: X deadline_miss_pct: Y manager_cpu_pct: Z
 Usage: bench_table.py OUT"""
@@ -82,14 +82,17 @@ def main(out):
     us_row("BM_ForwardKinematics (every link)", "BM_ForwardKinematics")
     us_row("BM_Kinematics (FK + 2 effector + 2 closest-point Jacobians)", "BM_Kinematics")
 
+    # The pipeline runs of scripts/bench, in its order: (report name, column heading).
+    modes = (("manager", "**one manager (bringup.launch)**"),
+             ("manager_on_joint_state", "**one manager, cycle on joint state**"),
+             ("manager_realtime", "**one manager, cycle on joint state, SCHED_FIFO**"),
+             ("standalone", "**separate processes (TCPROS)**"))
     reports = {}
-    for mode in ("manager", "manager_on_joint_state", "standalone"):
+    for mode, _ in modes:
         p = os.path.join(out, "report_%s.yaml" % mode)
         if os.path.exists(p):
             reports[mode] = yaml.safe_load(open(p))
-    m = reports.get("manager", {})
-    e = reports.get("manager_on_joint_state", {})
-    s = reports.get("standalone", {})
+    columns = [(mode, heading) for mode, heading in modes if mode in reports]
 
     def both(figure, get, digits=1, unit=""):
         def one(r):
@@ -98,17 +101,17 @@ def main(out):
             except (KeyError, TypeError):
                 return "" if not r else "n/a"
             return (fmt(v, digits) if isinstance(v, float) else str(v)) + unit
-        rows.append((figure, one(m), one(e), one(s)))
+        rows.append((figure,) + tuple(one(reports[mode]) for mode, _ in columns))
 
-    if m or e or s:
-        rows.append(("**pipeline at the control rate**", "**one manager (bringup.launch)**",
-                     "**one manager, cycle on joint state**", "**separate processes (TCPROS)**"))
+    if columns:
+        rows.append(("**pipeline at the control rate**",) + tuple(heading for _, heading in columns))
         both("measurement window", lambda r: r["window_s"], 1, " s")
         for topic, what in (("joint_center", "avoidance output (joint_center)"), ("joint_command", "joint_command")):
             for key in ("p50", "p99", "max"):
                 both("joint state -> %s, %s" % (what, key), lambda r, t=topic, k=key: float(r[t]["latency_us"][k]),
                      0, " µs")
-        both("missed control deadlines (joint_command gap > %s periods)" % m.get("deadline_tolerance", 1.5),
+        tolerance = reports[columns[0][0]].get("deadline_tolerance", 1.5)
+        both("missed control deadlines (joint_command gap > %s periods)" % tolerance,
              lambda r: "%d of %.0f (%.3f %%)" % (r["joint_command"]["deadline_missed"],
                                                  r["joint_command"]["control_periods"],
                                                  r["joint_command"]["deadline_miss_pct"]))
@@ -119,20 +122,27 @@ def main(out):
         both("zero-copy: received messages that are the published object",
              lambda r: ", ".join("%s %d/%d" % (t, r[t]["zero_copy"], r[t]["received"])
                                  for t in ("joint_center", "joint_command")))
+    width = max([len(r) for r in rows] + [2])
+    rows = [tuple(r) + ("",) * (width - len(r)) for r in rows]
 
     print()
     print("Machine: " + machine(out))
     print()
-    print("| figure | value | | |")
-    print("| --- | --- | --- | --- |")
+    print("| figure | value |" + " |" * (width - 2))
+    print("|" + " --- |" * width)
     for row in rows:
         print("| %s |" % " | ".join(row))
     print()
+    # The summary line: the one-manager run as a robot would run it (SCHED_FIFO, cycle on joint
+    # state) where the machine allowed SCHED_FIFO, else the one-manager run of bringup's defaults.
+    summary = "manager_realtime" if "manager_realtime" in reports else "manager"
     try:
-        jc = m["joint_command"]
+        r = reports[summary]
+        jc = r["joint_command"]
+        print("summary line from: %s" % dict(modes)[summary].strip("*"))
         print("latency_p99_us: %s deadline_miss_pct: %s manager_cpu_pct: %s"
               % (fmt(float(jc["latency_us"]["p99"]), 0), fmt(float(jc["deadline_miss_pct"]), 3),
-                 fmt(float(m["cpu"]["pct_of_one_core"]), 1)))
+                 fmt(float(r["cpu"]["pct_of_one_core"]), 1)))
     except (KeyError, TypeError):
         print("latency_p99_us: n/a deadline_miss_pct: n/a manager_cpu_pct: n/a")
         return 1

@@ -75,6 +75,15 @@
 // which it then could not reach. The walking DOFs' velocities are the walk request (zero when
 // not walking); a kinematic simulator executes them as ordinary joints.
 //
+// The stall trigger (not in the paper). The paper's rule leaves a dead band: a target less than
+// walking.threshold (50 mm) beyond the stretched arm never starts the walk, and the hand settles
+// short of it. So a hand also walks when it has stalled: its horizontal distance to the
+// commanded target stays above walking.stall_threshold and has not shrunk by
+// walking.stall_progress for walking.stall_time, and walking removes most of it (the horizontal
+// part is at least the vertical one). Not while the avoidance holds the hand (the
+// task interval's displacement is larger than stall_threshold): walking must not undo the
+// avoidance. A stalled hand keeps the walk going until it is within stall_threshold.
+//
 // Emergency stop (input): every DOF holds the position it had when the stop began (zero
 // velocity, walking stopped) until released; trajectories restart from the actual positions.
 //
@@ -91,6 +100,7 @@
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -111,6 +121,10 @@ struct WalkingConfig
   double max_yaw_rate = 0.3;  // rad/s, bound on the yaw walking DOF
   double stop_speed = 0.005;  // m/s, base speed below which walking may stop
   double stop_yaw_rate = 0.02;  // rad/s, base yaw rate below which walking may stop
+  // The stall trigger (beyond the paper; see the header comment):
+  double stall_threshold = 0.002;  // m, horizontal distance to the commanded target of a stalled hand
+  double stall_progress = 0.001;   // m, less progress than this ...
+  double stall_time = 1.0;         // s, ... over this long: the hand has stalled
 };
 
 // YAML section motion_control (config/humanoid.yaml documents every entry).
@@ -297,6 +311,18 @@ private:
     Eigen::Vector3d trajectory = Eigen::Vector3d::Zero();
     Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // low pass of the user's target
     double deviation_time = 0.0;                          // s above the walking threshold
+    // Stall trigger: the smallest horizontal distance to the commanded target since the last
+    // progress, how long ago that was, and whether the hand has stalled (walks).
+    double stall_best = std::numeric_limits<double>::infinity();
+    double stall_time = 0.0;
+    bool stalled = false;
+    void resetWalkTriggers()
+    {
+      deviation_time = 0.0;
+      stall_best = std::numeric_limits<double>::infinity();
+      stall_time = 0.0;
+      stalled = false;
+    }
   };
 
   // positions_known: kin_ holds the forward kinematics of the measured q (else new targets wait).

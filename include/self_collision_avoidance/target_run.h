@@ -70,6 +70,8 @@ public:
   TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target);
 
   void add(const TargetRunSample& sample);
+  // Ends an unfinished run as failed, e.g. when the pipeline never took the target.
+  void abort(const std::string& reason);
   // True once the outcome is known: settled, failed, or past the time limit.
   bool finished() const { return finished_; }
   TargetOutcome outcome() const { return outcome_; }

@@ -141,6 +141,12 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
   w.max_yaw_rate = requireNonNegative(walking, "max_yaw_rate", walking_path);
   w.stop_speed = requirePositive(walking, "stop_speed", walking_path);
   w.stop_yaw_rate = requirePositive(walking, "stop_yaw_rate", walking_path);
+  w.stall_threshold = requirePositive(walking, "stall_threshold", walking_path);
+  w.stall_progress = requirePositive(walking, "stall_progress", walking_path);
+  w.stall_time = requirePositive(walking, "stall_time", walking_path);
+  if (w.stall_threshold >= w.threshold)
+    throw ConfigError(joinPath(walking_path, "stall_threshold") + ": must be < threshold (" +
+                      formatNumber(w.threshold) + " m), the dead band it closes");
   return config;
 }
 
@@ -395,7 +401,7 @@ void MotionController::restartMotion()
   for (EffectorState& s : state_)
   {
     s.trajectory_valid = false;
-    s.deviation_time = 0.0;
+    s.resetWalkTriggers();
   }
   walking_ = false;
 }
@@ -428,7 +434,7 @@ void MotionController::acceptInputs(const MotionControlInput& input, bool positi
       {
         s.has_target = false;
         s.trajectory_valid = false;
-        s.deviation_time = 0.0;
+        s.resetWalkTriggers();
       }
       else if (!allFinite(in.target))
       {
@@ -455,6 +461,7 @@ void MotionController::acceptInputs(const MotionControlInput& input, bool positi
       {
         s.has_target = true;
         s.target = in.target;
+        s.resetWalkTriggers();  // a new target: its own stall history
       }
       if (validInterval(in.interval))
         s.interval = in.interval;
@@ -570,7 +577,7 @@ void MotionController::solve(double dt)
       s.trajectory = o.position;
       s.reference = o.position;
       s.trajectory_valid = true;
-      s.deviation_time = 0.0;
+      s.resetWalkTriggers();
     }
     const Eigen::Vector3d step = lowPassStep(s.trajectory, o.commanded_target, dt, tau, vmax * dt);
     // The walking reference follows the commanded target (target + the task interval's
@@ -592,7 +599,31 @@ void MotionController::solve(double dt)
       s.deviation_time += dt;
     else
       s.deviation_time = 0.0;
-    o.walk_demand = w.enabled && s.deviation_time >= w.delay && o.walk_deviation > w.threshold;
+    // The stall trigger (header comment): the hand has stopped short of its commanded target
+    // by more than stall_threshold, and the avoidance does not hold it there.
+    // Only where walking removes most of what is left: the horizontal part at least as large as
+    // the vertical one (a target far above the hand stays out of reach wherever the robot stands).
+    const Eigen::Vector3d short_of = o.commanded_target - o.position;
+    const double stall_distance = short_of.head<2>().norm();
+    const bool held_by_avoidance = (o.commanded_target - s.target).norm() > w.stall_threshold;
+    const bool walking_helps = stall_distance >= std::abs(short_of.z());
+    if (!w.enabled || held_by_avoidance || !walking_helps || stall_distance <= w.stall_threshold)
+    {
+      s.stall_best = stall_distance;
+      s.stall_time = 0.0;
+      s.stalled = false;
+    }
+    else if (stall_distance < s.stall_best - w.stall_progress)
+    {
+      s.stall_best = stall_distance;
+      s.stall_time = 0.0;
+    }
+    else
+    {
+      s.stall_time += dt;
+      s.stalled = s.stalled || s.stall_time >= w.stall_time;
+    }
+    o.walk_demand = w.enabled && ((s.deviation_time >= w.delay && o.walk_deviation > w.threshold) || s.stalled);
     any_demand = any_demand || o.walk_demand;
 
     model_->pointJacobian(kin_, effectors_[e].link_index, o.position, J_full_.block(row, 0, 3, n_));
@@ -622,7 +653,7 @@ void MotionController::solve(double dt)
     for (std::size_t e = 0; e < state_.size(); ++e)
     {
       const EffectorOutput& o = out_.effectors[e];
-      if (!state_[e].has_target || o.walk_deviation <= w.threshold)
+      if (!state_[e].has_target || !(o.walk_deviation > w.threshold || state_[e].stalled))
         continue;
       const int row = 3 * static_cast<int>(e);
       deviation += (state_[e].reference - o.position).head<2>();
@@ -755,14 +786,14 @@ void MotionController::solve(double dt)
     // Walking ends when every deviation is below the threshold and the base has settled.
     bool below = true;
     for (std::size_t e = 0; e < state_.size(); ++e)
-      if (state_[e].has_target && out_.effectors[e].walk_deviation > w.threshold)
+      if (state_[e].has_target && (out_.effectors[e].walk_deviation > w.threshold || state_[e].stalled))
         below = false;
     if (below && out_.walk_velocity.head<2>().norm() < w.stop_speed &&
         std::abs(out_.walk_velocity[2]) < w.stop_yaw_rate)
     {
       walking_ = false;
       for (EffectorState& s : state_)
-        s.deviation_time = 0.0;
+        s.resetWalkTriggers();
     }
   }
 }

@@ -36,6 +36,12 @@ void TargetRun::finish(TargetOutcome outcome, const std::string& reason)
   reason_ = reason;
 }
 
+void TargetRun::abort(const std::string& reason)
+{
+  if (!finished_)
+    finish(TargetOutcome::Failed, reason);
+}
+
 void TargetRun::add(const TargetRunSample& s)
 {
   if (finished_)

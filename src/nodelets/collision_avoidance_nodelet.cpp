@@ -38,20 +38,18 @@
 #include <self_collision_avoidance/ros/input_checks.h>
 #include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
 #include <boost/function.hpp>
 #include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
-#include <geometry_msgs/PointStamped.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
-#include <std_msgs/Empty.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -72,8 +70,8 @@ private:
   void onInit() override;
   void readPrivateOverrides(const ros::NodeHandle& pnh, CollisionAvoidanceParams& params) const;
   void selfDistanceCallback(const SelfDistance::ConstPtr& msg);
-  void targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg);
-  void clearTargetCallback(int effector);
+  void acceptTarget(int effector, const Eigen::Vector3d& target);  // in the root frame, checked
+  void clearTarget(int effector);
   bool resetCallback(ResetEmergencyStop::Request& request, ResetEmergencyStop::Response& response);
   void reconfigureCallback(CollisionAvoidanceConfig& config, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -108,6 +106,9 @@ private:
   bool have_cycle_ = false;
   ros::Time last_stamp_;
   ros::Time last_marker_time_;
+
+  // Last: destroyed first, so that no target callback runs on a half-destroyed nodelet.
+  std::unique_ptr<TargetListener> target_listener_;
 };
 
 void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
@@ -226,19 +227,18 @@ void CollisionAvoidanceNodelet::onInit()
       boost::function<void(const SelfDistance::ConstPtr&)>(
           [this](const SelfDistance::ConstPtr& m) { selfDistanceCallback(m); }),
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
-  for (std::size_t e = 0; e < robot_.effectors.size(); ++e)
-  {
-    const std::string& name = robot_.effectors[e].name;
-    const int index = static_cast<int>(e);
-    subscribers_.push_back(nh.subscribe<geometry_msgs::PointStamped>(
-        name + "/" + names::kTargetSuffix, 1,
-        boost::function<void(const geometry_msgs::PointStamped::ConstPtr&)>(
-            [this, index](const geometry_msgs::PointStamped::ConstPtr& m) { targetCallback(index, m); })));
-    subscribers_.push_back(nh.subscribe<std_msgs::Empty>(
-        name + "/" + names::kClearTargetSuffix, 1,
-        boost::function<void(const std_msgs::Empty::ConstPtr&)>(
-            [this, index](const std_msgs::Empty::ConstPtr&) { clearTargetCallback(index); })));
-  }
+  // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
+  // holds up the self-distance callbacks (include/self_collision_avoidance/ros/target_listener.h).
+  std::vector<std::string> effectors;
+  for (const Effector& effector : robot_.effectors)
+    effectors.push_back(effector.name);
+  target_listener_ = std::make_unique<TargetListener>(
+      nh, effectors, root_frame_, *tf_buffer_, tf_timeout_, robot_.input_checks,
+      [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
+      [this](const std::string& topic, const std::string& reason) {
+        NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), reason.c_str());
+      },
+      [this](int e) { clearTarget(e); });
   NODELET_INFO("CollisionAvoidanceNodelet: %d DOF, %zu effectors, zones red %.3f yellow %.3f m, "
                "k %.1f, alpha %.3f, pairs %s, avoidance %s",
                model_->dofCount(), robot_.effectors.size(), params.zones.red_zone, params.zones.yellow_zone,
@@ -444,31 +444,10 @@ void CollisionAvoidanceNodelet::publishMarkers(const ros::Time& stamp)
   marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
 }
 
-void CollisionAvoidanceNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
+void CollisionAvoidanceNodelet::acceptTarget(int effector, const Eigen::Vector3d& target)
 {
   const std::string topic = robot_.effectors[static_cast<std::size_t>(effector)].name + "/" + names::kTargetSuffix;
   std::string error;
-  if (!checkTargetMsg(*msg, robot_.input_checks, ros::Time::now().toSec(), error))
-  {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), error.c_str());
-    return;
-  }
-  Eigen::Vector3d target = toEigen(msg->point);
-  if (msg->header.frame_id != root_frame_)
-  {
-    geometry_msgs::PointStamped transformed;
-    try
-    {
-      tf_buffer_->transform(*msg, transformed, root_frame_, ros::Duration(tf_timeout_));
-    }
-    catch (const tf2::TransformException& e)
-    {
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: no transform from '%s' to '%s' (%s); keeping the last valid target",
-                             topic.c_str(), msg->header.frame_id.c_str(), root_frame_.c_str(), e.what());
-      return;
-    }
-    target = toEigen(transformed.point);
-  }
   std::lock_guard<std::mutex> lock(mutex_);
   // As the motion control (which refuses the same target): no further than
   // input_checks.max_target_distance from the effector at the last joint state.
@@ -486,7 +465,7 @@ void CollisionAvoidanceNodelet::targetCallback(int effector, const geometry_msgs
   targets_[static_cast<std::size_t>(effector)].position = target;
 }
 
-void CollisionAvoidanceNodelet::clearTargetCallback(int effector)
+void CollisionAvoidanceNodelet::clearTarget(int effector)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   targets_[static_cast<std::size_t>(effector)].active = false;

@@ -40,18 +40,16 @@
 #include <self_collision_avoidance/ros/input_checks.h>
 #include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
 #include <boost/function.hpp>
-#include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
-#include <std_msgs/Empty.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -77,8 +75,8 @@ private:
   void onInit() override;
 
   void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
-  void targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg);
-  void clearTargetCallback(int effector, const std_msgs::Empty::ConstPtr& msg);
+  void acceptTarget(int effector, const Eigen::Vector3d& target);  // in the root frame, checked
+  void clearTarget(int effector);
   void jointCenterCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
@@ -124,6 +122,9 @@ private:
   LockstepTrigger trigger_;
   sensor_msgs::JointStateConstPtr last_command_;  // lockstep: re-sent on a re-published joint state
   geometry_msgs::TwistStampedConstPtr last_walk_;
+
+  // Last: destroyed first, so that no target callback runs on a half-destroyed nodelet.
+  std::unique_ptr<TargetListener> target_listener_;
 };
 
 void MotionControlNodelet::onInit()
@@ -183,22 +184,6 @@ void MotionControlNodelet::onInit()
       names::kJointStates, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
                                   [this](const sensor_msgs::JointState::ConstPtr& m) { jointStateCallback(m); }),
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
-  // Targets may wait up to tf_timeout for their transform: on the multi-threaded queue, so that
-  // the waiting never delays the control cycle (the other callbacks and the timers share the
-  // nodelet's single-threaded queue and run one at a time).
-  ros::NodeHandle& mt_nh = getMTNodeHandle();
-  for (int e = 0; e < controller_->effectorCount(); ++e)
-  {
-    const std::string& name = controller_->effector(e).name;
-    subscribers_.push_back(mt_nh.subscribe<geometry_msgs::PointStamped>(
-        name + "/" + names::kTargetSuffix, 1,
-        boost::function<void(const geometry_msgs::PointStamped::ConstPtr&)>(
-            [this, e](const geometry_msgs::PointStamped::ConstPtr& m) { targetCallback(e, m); })));
-    subscribers_.push_back(mt_nh.subscribe<std_msgs::Empty>(
-        name + "/" + names::kClearTargetSuffix, 1,
-        boost::function<void(const std_msgs::Empty::ConstPtr&)>(
-            [this, e](const std_msgs::Empty::ConstPtr& m) { clearTargetCallback(e, m); })));
-  }
   subscribers_.push_back(nh.subscribe<sensor_msgs::JointState>(
       names::kJointCenter, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
                                   [this](const sensor_msgs::JointState::ConstPtr& m) { jointCenterCallback(m); })));
@@ -212,6 +197,18 @@ void MotionControlNodelet::onInit()
       boost::function<void(const std_msgs::Bool::ConstPtr&)>([this](const std_msgs::Bool::ConstPtr& m) {
         emergencyStopCallback(m);
       })));
+  // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
+  // holds up the control cycle (include/self_collision_avoidance/ros/target_listener.h).
+  std::vector<std::string> effectors;
+  for (int e = 0; e < controller_->effectorCount(); ++e)
+    effectors.push_back(controller_->effector(e).name);
+  target_listener_ = std::make_unique<TargetListener>(
+      nh, effectors, root_frame_, *tf_buffer_, config_.tf_timeout, checks_,
+      [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
+      [this](const std::string& topic, const std::string& reason) {
+        NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), reason.c_str());
+      },
+      [this](int e) { clearTarget(e); });
 
   // ros::Timer (not WallTimer): runs on simulated time too. Lockstep: no timer, the trigger.
   // Cycling on joint states, the timer only has to notice that they stopped: twice per
@@ -288,41 +285,15 @@ void MotionControlNodelet::lockstepAction(LockstepTrigger::Action action)
   controlCycle(stamp, true);
 }
 
-void MotionControlNodelet::targetCallback(int effector, const geometry_msgs::PointStamped::ConstPtr& msg)
+void MotionControlNodelet::acceptTarget(int effector, const Eigen::Vector3d& target)
 {
-  const std::string topic = controller_->effector(effector).name + "/" + names::kTargetSuffix;
-  std::string error;
-  if (!checkTargetMsg(*msg, checks_, ros::Time::now().toSec(), error))
-  {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (root frame '%s'); keeping the last valid target", topic.c_str(),
-                           error.c_str(), root_frame_.c_str());
-    return;
-  }
-  Eigen::Vector3d target = toEigen(msg->point);
-  if (msg->header.frame_id != root_frame_)
-  {
-    geometry_msgs::PointStamped transformed;
-    try
-    {
-      tf_buffer_->transform(*msg, transformed, root_frame_, ros::Duration(config_.tf_timeout));
-    }
-    catch (const tf2::TransformException& e)
-    {
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: no transform from '%s' to '%s' at %.3f (%s); keeping the last valid "
-                             "target",
-                             topic.c_str(), msg->header.frame_id.c_str(), root_frame_.c_str(),
-                             msg->header.stamp.toSec(), e.what());
-      return;
-    }
-    target = toEigen(transformed.point);
-  }
   std::lock_guard<std::mutex> lock(mutex_);
   EffectorInput& in = input_.effectors[static_cast<std::size_t>(effector)];
   in.has_target = true;
   in.target = target;
 }
 
-void MotionControlNodelet::clearTargetCallback(int effector, const std_msgs::Empty::ConstPtr&)
+void MotionControlNodelet::clearTarget(int effector)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   input_.effectors[static_cast<std::size_t>(effector)].has_target = false;

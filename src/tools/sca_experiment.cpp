@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -45,6 +46,7 @@ namespace sca = self_collision_avoidance;
 namespace
 {
 constexpr double kSameTarget = 1e-9;   // m: the avoidance reports the target this experiment sent
+constexpr double kRepublishPeriod = 1.0;  // s, wall clock: a target not yet taken is sent again
 constexpr std::uint32_t kQueue = 1000;  // messages per subscription (a few wall-clock ms of lockstep)
 
 struct Case
@@ -311,14 +313,17 @@ private:
     if (scored)
       *scored = sca::TargetRun(run_config_, target);
     geometry_msgs::PointStamped msg;
-    msg.header.stamp = ros::Time::now();
+    // Stamp zero ("now", the latest transform): the target is in the root frame, and this
+    // process's clock may lag the simulated time (it reads /clock behind a queue of joint states;
+    // a lagging stamp was refused as stale and the run waited for ever).
+    msg.header.stamp = ros::Time(0);
     msg.header.frame_id = model_.linkName(model_.rootLink());
     msg.point.x = target.x();
     msg.point.y = target.y();
     msg.point.z = target.z();
     armGate(effector, true, target);
     target_pubs_[effector].publish(msg);
-    waitFor(run, effector);
+    waitFor(run, effector, [&] { target_pubs_[effector].publish(msg); });
     return run.outcome() == sca::TargetOutcome::Reached || run.outcome() == sca::TargetOutcome::Walked;
   }
 
@@ -328,7 +333,7 @@ private:
     sca::TargetRunConfig config = run_config_;
     config.time_limit = time_limit;
     sca::TargetRun run(config, Eigen::Vector3d::Zero());
-    waitFor(run, effector);
+    waitFor(run, effector, [&] { clear_pubs_[effector].publish(std_msgs::Empty()); });
   }
 
   // The run is fed only from the joint states from the cycle on which the avoidance reports the
@@ -362,8 +367,10 @@ private:
     }
   }
 
-  // Feeds `run` from the joint-state callback until it finishes.
-  void waitFor(sca::TargetRun& run, int effector)
+  // Feeds `run` from the joint-state callback until it finishes. Until the avoidance reports the
+  // new target (the gate), `publish` sends it again every kRepublishPeriod (wall clock), as an
+  // operator would: a message can be lost (queues of one) or refused.
+  void waitFor(sca::TargetRun& run, int effector, const std::function<void()>& publish)
   {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -372,11 +379,28 @@ private:
     }
     long seen = -1;
     ros::WallTime last_progress = ros::WallTime::now();
+    ros::WallTime published = last_progress;
+    const ros::WallTime first_published = last_progress;
     for (bool done = false; ros::ok() && !done;)
     {
       ros::WallDuration(0.001).sleep();
       std::lock_guard<std::mutex> lock(mutex_);
       done = run.finished();
+      const ros::WallTime now = ros::WallTime::now();
+      if (gate_pending_ && (now - published).toSec() > kRepublishPeriod)
+      {
+        if ((now - first_published).toSec() > stall_timeout_)
+        {
+          // Not the pipeline stopping (that is the joint-state check below): it never took this
+          // target (or its drop). The target fails; the experiment goes on.
+          gate_pending_ = false;
+          run.abort("the avoidance did not report the " + std::string(gate_want_target_ ? "target" : "drop") +
+                    " within " + std::to_string(stall_timeout_) + " s (wall clock)");
+          break;
+        }
+        publish();
+        published = now;
+      }
       if (samples_ != seen)
       {
         seen = samples_;

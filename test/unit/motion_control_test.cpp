@@ -646,6 +646,82 @@ TEST_F(MotionControlTest, WalksToATargetBeyondReachThenReachesIt)
   EXPECT_LT(error, 1e-4);
 }
 
+// The stall trigger closes the paper's dead band: a target a little (less than walking.threshold)
+// beyond the farthest point the hand reaches without walking. The farthest point is found by the
+// controller itself, with walking off, reaching for a point 1 m ahead.
+class StallTriggerTest : public MotionControlTest
+{
+protected:
+  // The point 30 mm (horizontally) beyond the farthest point the left hand reaches forward
+  // without walking; starts the controller again with walking as configured.
+  Eigen::Vector3d justBeyondReach()
+  {
+    const Eigen::VectorXd rest = input_.q;
+    const bool walking = h_.config.walking.enabled;
+    h_.config.walking.enabled = false;
+    makeController();
+    const Eigen::Vector3d ahead = reachablePoint(left_, -1.2, -0.6) + Eigen::Vector3d(1.0, 0.0, 0.0);
+    setTarget(left_, ahead);
+    run(15.0);
+    const Eigen::Vector3d farthest = effectorPosition(input_.q, left_);
+    Eigen::Vector3d direction = ahead - farthest;
+    direction.z() = 0.0;
+    h_.config.walking.enabled = walking;
+    makeController();
+    input_.q = rest;
+    return farthest + kBeyond * direction.normalized();
+  }
+
+  // Runs until the effector has settled or `seconds` passed; whether it walked.
+  bool runAndWatchWalking(double seconds)
+  {
+    bool walked = false;
+    const int steps = static_cast<int>(std::lround(seconds / input_.dt));
+    for (int k = 0; k < steps; ++k)
+      walked = cycle().walking || walked;
+    return walked;
+  }
+
+  static constexpr double kBeyond = 0.03;  // m, inside the paper's dead band (walking.threshold)
+};
+
+TEST_F(StallTriggerTest, TargetInTheDeadBandIsReachedByWalking)
+{
+  ASSERT_LT(kBeyond, h_.config.walking.threshold) << "the case must lie in the dead band";
+  const Eigen::Vector3d target = justBeyondReach();
+  setTarget(left_, target);
+  const bool walked = runAndWatchWalking(30.0);
+  const double error = (effectorPosition(input_.q, left_) - target).norm();
+  std::printf("dead band target: walked %d, walk_x %.3f m, error %.3g m\n", walked, input_.q[dof("walk_x")], error);
+  EXPECT_TRUE(walked);
+  EXPECT_LT(error, 1e-4);
+}
+
+TEST_F(StallTriggerTest, PaperRuleAloneLeavesTheDeadBandShort)
+{
+  // The same target with the stall trigger made unreachable (stall_time beyond the run): the
+  // hand stays short, which is what the trigger is for.
+  h_.config.walking.stall_time = 1e6;
+  const Eigen::Vector3d target = justBeyondReach();
+  setTarget(left_, target);
+  EXPECT_FALSE(runAndWatchWalking(10.0));
+  EXPECT_GT((effectorPosition(input_.q, left_) - target).norm(), 0.5 * kBeyond);
+}
+
+TEST_F(StallTriggerTest, NoStallWalkWhileTheAvoidanceHoldsTheHand)
+{
+  // A task interval displacing the commanded target (Section III.C) by more than
+  // stall_threshold: the hand stalls short of it, but walking would undo the avoidance.
+  const Eigen::Vector3d target = justBeyondReach();
+  TaskInterval& interval = input_.effectors[left_].interval;
+  interval.lower = Eigen::Vector3d(-0.02, -0.02, -0.02);
+  interval.upper = Eigen::Vector3d(0.02, 0.02, 0.02);
+  interval.displacement = Eigen::Vector3d(0.0, 0.0, -0.01);
+  ASSERT_GT(interval.displacement.norm(), h_.config.walking.stall_threshold);
+  setTarget(left_, target);
+  EXPECT_FALSE(runAndWatchWalking(10.0));
+}
+
 TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
 {
   const Eigen::Vector3d start = effectorPosition(input_.q, left_);

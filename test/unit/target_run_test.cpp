@@ -198,6 +198,22 @@ TEST(TargetRun, NotFinishedWhileStillMoving)
   EXPECT_FALSE(r.finished());
 }
 
+TEST(TargetRun, AbortFailsAnUnfinishedRunWithTheReasonAndKeepsAFinishedOne)
+{
+  TargetRun unfinished = run([](double t, TargetRunSample& s) { s.effector = approach(kTarget, t); }, 0.5);
+  ASSERT_FALSE(unfinished.finished());
+  unfinished.abort("never taken");
+  EXPECT_TRUE(unfinished.finished());
+  EXPECT_EQ(unfinished.outcome(), TargetOutcome::Failed);
+  EXPECT_EQ(unfinished.reason(), "never taken");
+
+  TargetRun reached = run([](double t, TargetRunSample& s) { s.effector = approach(kTarget, t); });
+  ASSERT_EQ(reached.outcome(), TargetOutcome::Reached);
+  reached.abort("too late");
+  EXPECT_EQ(reached.outcome(), TargetOutcome::Reached);
+  EXPECT_TRUE(reached.reason().empty());
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
