@@ -250,6 +250,9 @@ collision_avoidance:
 motion_control:
   control_rate: 1000.0         # Hz, control cycle of the MotionControlNodelet (dt = 1/rate)
   joint_state_timeout: 0.05    # s, joint states older than this: hold the last command
+  guard_timeout: 0.05          # s, the newest avoidance output (task_intervals, joint_center) computed
+                               # from a joint state older than this, or none yet: hold the last
+                               # command (no motion without a working guard; ~require_guard)
   tf_timeout: 0.05             # s, how long a target waits for its tf transform
   marker_rate: 10.0            # Hz, target markers (yellow spheres, namespace targets)
   marker_scale: 0.05           # m, diameter of a target marker

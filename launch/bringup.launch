@@ -16,6 +16,7 @@
   <arg name="control_rate" default="" doc="Hz, control cycle of the motion control and step of the simulator; empty: the config's motion_control.control_rate and simulation.rate (1000 Hz)"/>
   <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
 
+  <arg name="bond" default="true" doc="false: the loaders keep no bond with the manager, so a nodelet unloaded (and loaded again) through the manager's unload_nodelet / load_nodelet services does not end the launch (test/integration/faults.test)"/>
   <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="cycle_on_joint_state" default="false" doc="true: the motion control cycles on each joint state instead of on its timer (real time)"/>
 
@@ -34,8 +35,9 @@
   <!-- "load CLASS MANAGER" into the manager, or "standalone CLASS" in a process of its own. -->
   <arg name="mode" value="$(eval 'standalone' if standalone else 'load')"/>
   <!-- Lockstep: no bond between loader and manager (bond heartbeats time out on a simulated clock
-       that runs faster than the wall clock); the manager is required, so losing it still ends all. -->
-  <arg name="into" value="$(eval ('' if standalone else manager) + (' --no-bond' if lockstep and not standalone else ''))"/>
+       that runs faster than the wall clock); the manager is required, so losing it still ends all.
+       bond:=false: no bond either (nodelets unloaded and reloaded at run time). -->
+  <arg name="into" value="$(eval ('' if standalone else manager) + (' --no-bond' if (lockstep or not bond) and not standalone else ''))"/>
   <node pkg="nodelet" type="nodelet" name="self_distance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/SelfDistanceNodelet $(arg into)"/>
   <node pkg="nodelet" type="nodelet" name="collision_avoidance" output="screen" required="true"

@@ -213,6 +213,16 @@ public:
   // while inside the yellow zone enters Recovery. `message` says what happened.
   bool resetEmergencyStop(bool force, const std::string& reason, std::string& message);
 
+  // Latches the stop without a cycle, e.g. a stop that was latched before a restart of the
+  // nodelet (issue 8: a latched stop survives the restart until it is reset). `reason` is the
+  // reason recorded then; the new one says that it was restored. Outputs hold as for any stop;
+  // the next step() updates the distance a reset is judged by.
+  void restoreEmergencyStop(const std::string& reason);
+  // The reason to record so that restoreEmergencyStop() can restore the stop after a restart:
+  // the stop reason without the prefix restoreEmergencyStop() added (so restarts do not pile
+  // it up); empty when not stopped.
+  std::string persistentStopReason() const;
+
   // Run-time parameters (dynamic_reconfigure); validated, throws ConfigError and keeps the old
   // ones when invalid. Filter states are kept so nothing jumps.
   void setParams(const CollisionAvoidanceParams& params);

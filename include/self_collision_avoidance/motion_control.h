@@ -118,6 +118,8 @@ struct MotionControlConfig
 {
   double control_rate = 1000.0;            // Hz, the nodelet's control timer (dt = 1/rate)
   double joint_state_timeout = 0.05;       // s, older joint states: the nodelet holds
+  double guard_timeout = 0.05;             // s, avoidance outputs from an older joint state (or
+                                           // none yet): the nodelet holds (hold_monitor.h)
   double tf_timeout = 0.05;                // s, wait for the transform of a target
   double marker_rate = 10.0;               // Hz, target markers
   double marker_scale = 0.05;              // m, target marker diameter

@@ -508,6 +508,28 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   out.mode = mode();
 }
 
+namespace
+{
+constexpr const char* kRestoredPrefix = "restored after a restart: ";
+}  // namespace
+
+void CollisionAvoidance::restoreEmergencyStop(const std::string& reason)
+{
+  stopped_ = true;
+  recovery_ = false;
+  stop_reason_ = kRestoredPrefix + (reason.empty() ? std::string("emergency stop (no reason recorded)") : reason);
+  if (stop_reason_.size() >= kReasonCapacity)
+    stop_reason_.resize(kReasonCapacity - 1);  // step() copies it without allocating
+}
+
+std::string CollisionAvoidance::persistentStopReason() const
+{
+  if (!stopped_)
+    return std::string();
+  const std::string prefix = kRestoredPrefix;
+  return stop_reason_.compare(0, prefix.size(), prefix) == 0 ? stop_reason_.substr(prefix.size()) : stop_reason_;
+}
+
 bool CollisionAvoidance::resetEmergencyStop(bool force, const std::string& reason,
                                             std::string& message)
 {

@@ -97,6 +97,7 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
   MotionControlConfig config;
   config.control_rate = requirePositive(node, "control_rate", path);
   config.joint_state_timeout = requirePositive(node, "joint_state_timeout", path);
+  config.guard_timeout = requirePositive(node, "guard_timeout", path);
   config.tf_timeout = requireNonNegative(node, "tf_timeout", path);
   config.marker_rate = requirePositive(node, "marker_rate", path);
   config.marker_scale = requirePositive(node, "marker_scale", path);

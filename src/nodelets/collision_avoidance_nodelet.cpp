@@ -19,6 +19,9 @@
 // Services:
 //   reset_emergency_stop       ResetEmergencyStop (force, reason): logged; refused while inside
 //                              the red zone unless forced
+// A latched stop survives a restart of the nodelet (issue 8): its reason is kept in the private
+// parameter ~latched_stop from the moment it latches until it is reset; a nodelet that starts
+// and finds it starts stopped (and publishes emergency_stop true) until reset_emergency_stop.
 // Diagnostics (diagnostic_updater): zone, mode, min distance, the reason of a stop.
 // Parameters: robot_description, sca_config (robot YAML, sections collision_avoidance, zones,
 // motion_control); a private parameter named like a collision_avoidance entry (enabled, pairs,
@@ -69,6 +72,10 @@ class CollisionAvoidanceNodelet : public nodelet::Nodelet
 private:
   using ReconfigureServer = dynamic_reconfigure::Server<CollisionAvoidanceConfig>;
 
+public:
+  ~CollisionAvoidanceNodelet() override;
+
+private:
   void onInit() override;
   void readPrivateOverrides(const ros::NodeHandle& pnh, CollisionAvoidanceParams& params) const;
   void selfDistanceCallback(const SelfDistance::ConstPtr& msg);
@@ -82,6 +89,9 @@ private:
   void publishOutputs(const ros::Time& stamp);
   void publishMarkers(const ros::Time& stamp);
   void publishEmergencyStop(bool stopped);  // with mutex_ held (or before any callback)
+  // ~latched_stop: restored at start-up, written when the stop latches, deleted on its reset.
+  void restoreLatchedStop(const ros::NodeHandle& pnh);
+  void recordLatchedStop();  // with mutex_ held
 
   std::shared_ptr<const KinematicModel> model_;
   RobotConfig robot_;
@@ -145,6 +155,17 @@ void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
   pnh.getParam("marker_rate", params.marker_rate);
 }
 
+CollisionAvoidanceNodelet::~CollisionAvoidanceNodelet()
+{
+  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Each shutdown waits for its callback in flight, so none runs while the members it uses are
+  // destroyed (members go in reverse order of declaration, the state before the handles).
+  for (ros::Subscriber& s : subscribers_)
+    s.shutdown();
+  reset_service_.shutdown();
+  reconfigure_server_.reset();
+}
+
 void CollisionAvoidanceNodelet::onInit()
 {
   ros::NodeHandle& nh = getNodeHandle();
@@ -186,7 +207,8 @@ void CollisionAvoidanceNodelet::onInit()
   emergency_stop_pub_ = nh.advertise<std_msgs::Bool>(names::kEmergencyStop, 1, true);  // latched
   state_pub_ = nh.advertise<AvoidanceState>(names::kAvoidanceState, 10);
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
-  publishEmergencyStop(false);
+  restoreLatchedStop(pnh);
+  publishEmergencyStop(avoidance_->stopped());
   reset_service_ = nh.advertiseService(
       names::kResetEmergencyStop,
       boost::function<bool(ResetEmergencyStop::Request&, ResetEmergencyStop::Response&)>(
@@ -324,7 +346,10 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     const bool stopped = out_.emergency_stop;
     const bool stop_changed = stopped != was_stopped;
     if (stopped && !was_stopped)
+    {
       NODELET_ERROR("%s", out_.reason.c_str());
+      recordLatchedStop();
+    }
     if (avoidance_->params().enabled == false && out_.zone == Zone::Red)
       NODELET_WARN_THROTTLE(1.0, "avoidance disabled: red zone entered (%.4f m), no stop", out_.min_distance);
     // The stop goes out in the same cycle, before the other outputs.
@@ -333,6 +358,23 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     publishOutputs(msg->header.stamp);
   }
   diagnostics_->update();
+}
+
+void CollisionAvoidanceNodelet::restoreLatchedStop(const ros::NodeHandle& pnh)
+{
+  std::string reason;
+  if (!pnh.getParam(names::kLatchedStopParam, reason))
+    return;
+  avoidance_->restoreEmergencyStop(reason);
+  NODELET_ERROR("emergency stop re-latched at start-up: %s says a stop latched before this start was never reset "
+                "(%s); every DOF holds until %s",
+                pnh.resolveName(names::kLatchedStopParam).c_str(), avoidance_->stopReason().c_str(),
+                names::kResetEmergencyStop);
+}
+
+void CollisionAvoidanceNodelet::recordLatchedStop()
+{
+  getPrivateNodeHandle().setParam(names::kLatchedStopParam, avoidance_->persistentStopReason());
 }
 
 void CollisionAvoidanceNodelet::publishEmergencyStop(bool stopped)
@@ -503,7 +545,10 @@ bool CollisionAvoidanceNodelet::resetCallback(ResetEmergencyStop::Request& reque
   else
     NODELET_ERROR("%s: %s", names::kResetEmergencyStop, response.message.c_str());
   if (was_stopped && !avoidance_->stopped())
+  {
+    getPrivateNodeHandle().deleteParam(names::kLatchedStopParam);
     publishEmergencyStop(false);
+  }
   return true;
 }
 

@@ -86,6 +86,12 @@ private:
 
 KinematicSimNodelet::~KinematicSimNodelet()
 {
+  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Each shutdown waits for its callback in flight, so none runs while the members it uses are
+  // destroyed (members go in reverse order of declaration, the state before the handles).
+  timer_.stop();
+  command_sub_.shutdown();
+  emergency_stop_sub_.shutdown();
   running_ = false;
   command_arrived_.notify_all();
   if (lockstep_thread_.joinable())

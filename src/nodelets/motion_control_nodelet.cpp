@@ -32,7 +32,17 @@
 // to command is the computation alone); the timer then only holds the last command when the
 // joint states stop. True expects joint states at the control rate (dt = 1 / control_rate
 // either way); the timer then runs at twice per motion_control.joint_state_timeout.
+// Private ~require_guard (bool, default true): the control holds (the last command, zero
+// velocity) while the newest avoidance output (task_intervals and joint_center) was computed
+// from a joint state older than motion_control.guard_timeout, and before any arrived: it must
+// not move without a working self-collision guard (include/self_collision_avoidance/
+// hold_monitor.h). False is for testing the motion control alone (test/integration/
+// motion_control.test), without the avoidance nodelets.
+// Diagnostics (diagnostic_updater, on a ros::Timer): ERROR while holding for stale joint states
+// or a stale guard (naming which, with its age), WARN on an emergency stop, else OK with the
+// mode (tracking, walking, holding).
 #include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/hold_monitor.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/motion_control.h>
@@ -43,6 +53,7 @@
 #include <self_collision_avoidance/ros/topic_names.h>
 
 #include <boost/function.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nodelet/nodelet.h>
@@ -73,6 +84,9 @@ constexpr double kCommandedMarkerRatio = 0.6;  // commanded-target sphere vs tar
 
 class MotionControlNodelet : public nodelet::Nodelet
 {
+public:
+  ~MotionControlNodelet() override;
+
 private:
   void onInit() override;
 
@@ -90,6 +104,9 @@ private:
   void lockstepAction(LockstepTrigger::Action action);
   void markerCallback(const ros::TimerEvent& event);
   void reportRefusals(const MotionControlOutput& out);
+  // Logs entering and leaving a hold (mutex_ held).
+  void reportHold(const HoldState& hold);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   std::shared_ptr<const KinematicModel> model_;
   std::string root_frame_;
@@ -104,6 +121,8 @@ private:
   std::vector<ros::Subscriber> subscribers_;
   ros::Timer control_timer_;
   ros::Timer marker_timer_;
+  ros::Timer diagnostic_timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   bool cycle_on_joint_state_ = false;
 
   // Each subscription's callbacks run one at a time, so each map has one user.
@@ -115,16 +134,28 @@ private:
   std::mutex mutex_;  // guards everything below
   std::unique_ptr<MotionController> controller_;
   MotionControlInput input_;
-  bool have_joint_state_ = false;
-  ros::Time joint_state_time_;   // when it arrived
-  ros::Time joint_state_stamp_;  // its header stamp
-  bool was_stale_ = false;
+  std::unique_ptr<HoldMonitor> monitor_;  // joint states and guard: hold or move
+  ros::Time joint_state_stamp_;  // the header stamp of the last valid joint state
   bool was_stopped_ = false;
+  MotionControlStatus last_status_ = MotionControlStatus::NoState;  // of the last cycle
+  bool last_walking_ = false;
   bool lockstep_ = false;
   LockstepTrigger trigger_;
   sensor_msgs::JointStateConstPtr last_command_;  // lockstep: re-sent on a re-published joint state
   geometry_msgs::TwistStampedConstPtr last_walk_;
 };
+
+MotionControlNodelet::~MotionControlNodelet()
+{
+  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Each shutdown waits for its callback in flight, so none runs while the members it uses are
+  // destroyed (members go in reverse order of declaration, the state before the handles).
+  control_timer_.stop();
+  marker_timer_.stop();
+  diagnostic_timer_.stop();
+  for (ros::Subscriber& s : subscribers_)
+    s.shutdown();
+}
 
 void MotionControlNodelet::onInit()
 {
@@ -161,6 +192,9 @@ void MotionControlNodelet::onInit()
     throw;
   }
   pnh.param("lockstep", lockstep_, false);
+  bool require_guard = true;
+  pnh.param("require_guard", require_guard, true);
+  monitor_ = std::make_unique<HoldMonitor>(config_.joint_state_timeout, config_.guard_timeout, require_guard);
   root_frame_ = model_->linkName(model_->rootLink());
   input_ = controller_->makeInput();
   input_.dt = 1.0 / config_.control_rate;
@@ -226,10 +260,22 @@ void MotionControlNodelet::onInit()
   }
   marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
                                  [this](const ros::TimerEvent& ev) { markerCallback(ev); });
-  NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s, %s",
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  diagnostics_->setHardwareID(root_frame_);
+  diagnostics_->add("motion control",
+                    boost::function<void(diagnostic_updater::DiagnosticStatusWrapper&)>(
+                        [this](diagnostic_updater::DiagnosticStatusWrapper& status) { diagnose(status); }));
+  // ros::Timer: follows simulated time (the updater itself limits to its ~diagnostic_period).
+  diagnostic_timer_ = nh.createTimer(ros::Duration(diagnostics_->getPeriod()),
+                                     [this](const ros::TimerEvent&) { diagnostics_->update(); });
+  if (!require_guard)
+    NODELET_WARN("MotionControlNodelet: ~require_guard false: moving without the self-collision guard (for testing "
+                 "the motion control alone)");
+  NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s, %s, guard %s",
                model_->dofCount(), controller_->effectorCount(), config_.control_rate, root_frame_.c_str(),
                config_.walking.enabled ? "enabled" : "disabled",
-               lockstep_ ? "lockstep (one cycle per joint state and its avoidance outputs)" : "timer");
+               lockstep_ ? "lockstep (one cycle per joint state and its avoidance outputs)" : "timer",
+               require_guard ? "required" : "NOT required");
 }
 
 void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
@@ -266,9 +312,8 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
       }
     }
     input_.q = joint_state_q_;
-    have_joint_state_ = true;
     // Lockstep: simulated time is the stamp (this process's clock may lag a step behind).
-    joint_state_time_ = lockstep_ ? msg->header.stamp : ros::Time::now();
+    monitor_->jointStateArrived((lockstep_ ? msg->header.stamp : ros::Time::now()).toSec());
     joint_state_stamp_ = msg->header.stamp;
   }
   if (lockstep_)
@@ -342,6 +387,7 @@ void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::Co
   {
     std::lock_guard<std::mutex> lock(mutex_);
     input_.joint_center = joint_center_q_;
+    monitor_->guardOutputArrived(GuardOutput::JointCenter, msg->header.stamp.toSec());
     if (lockstep_)
       action = trigger_.jointCenter(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
@@ -375,6 +421,7 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
       // last valid one; the refusal is reported by the control cycle.
       input_.effectors[static_cast<std::size_t>(e)].interval = interval;
     }
+    monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec());
     if (lockstep_)
       action = trigger_.taskIntervals(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
@@ -409,6 +456,59 @@ void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
   NODELET_ERROR_THROTTLE(1.0, "refused:%s keeping the last valid values", what.c_str());
 }
 
+void MotionControlNodelet::reportHold(const HoldState& hold)
+{
+  if (!hold.changed())
+    return;
+  if (hold.cause == HoldCause::JointStates)
+    NODELET_ERROR("%s: no joint state for %.3f s (joint_state_timeout %.3f s): holding the last command",
+                  names::kJointStates, hold.age, hold.timeout);
+  else if (hold.cause == HoldCause::Guard && std::isinf(hold.age))
+    NODELET_INFO("waiting for the first avoidance output (%s, %s) before moving (no motion without the "
+                 "self-collision guard; the diagnostics say ERROR until it comes)",
+                 names::kTaskIntervals, names::kJointCenter);
+  else if (hold.cause == HoldCause::Guard)
+    NODELET_ERROR("guard stale: the newest avoidance output (%s, %s) is %.3f s old (guard_timeout %.3f s): holding "
+                  "the last command (no motion without a working self-collision guard)",
+                  names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
+  if (hold.previous == HoldCause::JointStates && hold.cause != HoldCause::JointStates)
+    NODELET_INFO("%s: joint states back%s", names::kJointStates,
+                 hold.cause == HoldCause::None ? ", resuming from the measured state" : "");
+  else if (hold.previous == HoldCause::Guard && hold.cause == HoldCause::None)
+    NODELET_INFO("guard up (%s, %s): moving from the measured state", names::kTaskIntervals, names::kJointCenter);
+}
+
+void MotionControlNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = (lockstep_ && !joint_state_stamp_.isZero() ? joint_state_stamp_ : ros::Time::now()).toSec();
+  // The state the control cycle last acted on; before any cycle (no joint state yet) the
+  // decision at this moment.
+  const HoldState hold = monitor_->haveJointState() ? monitor_->state() : monitor_->evaluate(now);
+  const char* mode = last_status_ == MotionControlStatus::Ok ? (last_walking_ ? "walking" : "tracking")
+                     : last_status_ == MotionControlStatus::EmergencyStop ? "emergency stop"
+                                                                           : "holding";
+  if (hold.cause == HoldCause::JointStates)
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                    "holding: joint states stale (%s: none for %.3f s, joint_state_timeout %.3f s)",
+                    names::kJointStates, hold.age, hold.timeout);
+  else if (hold.cause == HoldCause::Guard)
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                    "holding: guard stale (avoidance output %s, %s %.3f s old, guard_timeout %.3f s)",
+                    names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
+  else if (last_status_ == MotionControlStatus::EmergencyStop)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "emergency stop: every DOF holds");
+  else
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s", mode);
+  status.add("mode", mode);
+  status.add("hold cause", holdCauseName(hold.cause));
+  status.add("guard required", monitor_->requireGuard());
+  status.add("guard age (s)", monitor_->guardAge(now));
+  status.add("guard_timeout (s)", monitor_->guardTimeout());
+  status.add("joint_state_timeout (s)", monitor_->jointStateTimeout());
+  status.add("emergency stop", input_.emergency_stop);
+}
+
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
 {
   controlCycle(ros::Time::now(), false);
@@ -421,18 +521,13 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
   ros::Time stamp = now;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!have_joint_state_)
+    if (!monitor_->haveJointState())
       return;  // nothing to command from yet
-    const double age = (now - joint_state_time_).toSec();
-    const bool stale = age > config_.joint_state_timeout;
-    if (cycle_on_joint_state_ && !on_joint_state && !stale)
+    const HoldState& hold = monitor_->update(now.toSec());
+    reportHold(hold);
+    const bool stale = hold.cause != HoldCause::None;
+    if (cycle_on_joint_state_ && !on_joint_state && hold.cause != HoldCause::JointStates)
       return;  // the joint-state callback runs the cycle; the timer only holds
-    if (stale && !was_stale_)
-      NODELET_ERROR("%s: no joint state for %.3f s (timeout %.3f s): holding the last command", names::kJointStates,
-                    age, config_.joint_state_timeout);
-    else if (!stale && was_stale_)
-      NODELET_INFO("%s: joint states back, resuming from the measured state", names::kJointStates);
-    was_stale_ = stale;
     if (input_.emergency_stop != was_stopped_)
     {
       if (input_.emergency_stop)
@@ -442,6 +537,8 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
       was_stopped_ = input_.emergency_stop;
     }
     const MotionControlOutput& out = stale ? controller_->hold() : controller_->step(input_);
+    last_status_ = out.status;
+    last_walking_ = out.walking;
     // A command computed from a joint state carries that state's stamp (latency from measurement
     // to command can be read off the messages); a hold carries the current time.
     if (!stale && !joint_state_stamp_.isZero())

@@ -73,6 +73,9 @@ NodeletParams parseParams(const YAML::Node& root, double marker_rate_override)
 
 class SelfDistanceNodelet : public nodelet::Nodelet
 {
+public:
+  ~SelfDistanceNodelet() override;
+
 private:
   void onInit() override;
   void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
@@ -112,6 +115,16 @@ private:
   double cycle_time_max_ = 0.0;  // s
   std::string last_refusal_;
 };
+
+SelfDistanceNodelet::~SelfDistanceNodelet()
+{
+  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Each shutdown waits for its callback in flight, so none runs while the members it uses are
+  // destroyed (members go in reverse order of declaration, the state before the handles).
+  timer_.stop();
+  joint_state_sub_.shutdown();
+  check_service_.shutdown();
+}
 
 void SelfDistanceNodelet::onInit()
 {

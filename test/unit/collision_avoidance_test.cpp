@@ -486,6 +486,47 @@ TEST_F(AvoidanceTest, PlainResetOutsideTheRedZone)
   EXPECT_TRUE(out.emergency_stop);
 }
 
+// A stop latched before a restart (issue 8): a new instance restored from the recorded reason
+// starts stopped (outputs held, outside the red zone too) until reset; the recorded reason does
+// not pile up over restarts.
+TEST_F(AvoidanceTest, RestoredStopLatchesUntilReset)
+{
+  evaluate(robot.rest_posture);
+  std::string recorded;
+  {
+    sca::CollisionAvoidance before(model, robot, params);
+    sca::AvoidanceOutput out = before.makeOutput();
+    EXPECT_TRUE(before.persistentStopReason().empty());
+    syntheticPair(0.5 * params.zones.red_zone, Eigen::Vector3d::UnitY());
+    before.step(state, result, targets, dt, out);
+    ASSERT_TRUE(out.emergency_stop);
+    recorded = before.persistentStopReason();
+    EXPECT_EQ(recorded, before.stopReason());
+  }
+  sca::CollisionAvoidance after(model, robot, params);
+  sca::AvoidanceOutput out = after.makeOutput();
+  const Eigen::VectorXd center_before = out.joint_center;
+  after.restoreEmergencyStop(recorded);
+  EXPECT_TRUE(after.stopped());
+  EXPECT_EQ(after.mode(), sca::AvoidanceMode::Stopped);
+  EXPECT_NE(after.stopReason().find("restart"), std::string::npos) << after.stopReason();
+  EXPECT_NE(after.stopReason().find(recorded), std::string::npos) << after.stopReason();
+  EXPECT_EQ(after.persistentStopReason(), recorded);  // a second restart records the same
+  // Far outside the red zone: still stopped, outputs held.
+  syntheticPair(params.zones.yellow_zone + 0.01, Eigen::Vector3d::UnitY());
+  for (int i = 0; i < 10; ++i)
+    after.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Stopped);
+  EXPECT_EQ(out.joint_center, center_before);
+  std::string message;
+  EXPECT_TRUE(after.resetEmergencyStop(false, "operator", message)) << message;
+  EXPECT_TRUE(after.persistentStopReason().empty());
+  after.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.emergency_stop);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Normal);
+}
+
 // enabled: false (comparison experiments): no force, no interval, no stop; the zone is reported.
 TEST_F(AvoidanceTest, DisabledReportsButNeitherPushesNorStops)
 {

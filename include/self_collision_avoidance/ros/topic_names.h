@@ -31,6 +31,10 @@ constexpr char kConfigParam[] = "sca_config";  // the robot YAML (config/<robot>
 // Private, optional (bringup.launch control_rate:=): overrides motion_control.control_rate in the
 // MotionControlNodelet and simulation.rate in the KinematicSimNodelet (Hz).
 constexpr char kControlRateParam[] = "control_rate";
+// Private parameter of the collision avoidance nodelet: the reason of a latched emergency stop
+// not reset yet (absent: none). Written when the stop latches, deleted on its reset; a restarted
+// nodelet that finds it starts latched (issue 8).
+constexpr char kLatchedStopParam[] = "latched_stop";
 
 }  // namespace names
 }  // namespace self_collision_avoidance

@@ -1,0 +1,128 @@
+// The hold decision of the motion control (hold_monitor.h, issue 8): joint states stale by
+// arrival, the guard (avoidance outputs) stale by the stamp of the joint state they were
+// computed from, or missing; recovery when they come back; ~require_guard false ignores it.
+#include <self_collision_avoidance/hold_monitor.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace self_collision_avoidance
+{
+namespace
+{
+constexpr double kJointStateTimeout = 0.05;
+constexpr double kGuardTimeout = 0.05;
+
+void arriveBoth(HoldMonitor& monitor, double stamp)
+{
+  monitor.guardOutputArrived(GuardOutput::TaskIntervals, stamp);
+  monitor.guardOutputArrived(GuardOutput::JointCenter, stamp);
+}
+
+TEST(HoldMonitor, HoldsWithoutJointStates)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  EXPECT_FALSE(monitor.haveJointState());
+  const HoldState& s = monitor.update(1.0);
+  EXPECT_EQ(s.cause, HoldCause::JointStates);
+  EXPECT_TRUE(std::isinf(s.age));
+}
+
+TEST(HoldMonitor, HoldsBeforeAnyAvoidanceOutput)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  monitor.jointStateArrived(1.0);
+  EXPECT_EQ(monitor.update(1.001).cause, HoldCause::Guard);
+  EXPECT_TRUE(std::isinf(monitor.state().age));
+  // One of the two outputs is not enough.
+  monitor.guardOutputArrived(GuardOutput::TaskIntervals, 1.0);
+  EXPECT_EQ(monitor.update(1.001).cause, HoldCause::Guard);
+  monitor.guardOutputArrived(GuardOutput::JointCenter, 1.0);
+  const HoldState& s = monitor.update(1.001);
+  EXPECT_EQ(s.cause, HoldCause::None);
+  EXPECT_EQ(s.previous, HoldCause::Guard);
+  EXPECT_TRUE(s.changed());
+}
+
+TEST(HoldMonitor, GuardStaleByTheStampOfItsJointState)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  monitor.jointStateArrived(2.0);
+  arriveBoth(monitor, 2.0);
+  EXPECT_EQ(monitor.update(2.0 + 0.5 * kGuardTimeout).cause, HoldCause::None);
+  EXPECT_FALSE(monitor.state().changed());
+  // Joint states go on, the avoidance outputs stop: the guard goes stale after its timeout.
+  monitor.jointStateArrived(2.0 + 2.0 * kGuardTimeout);
+  const HoldState& s = monitor.update(2.0 + 2.0 * kGuardTimeout);
+  EXPECT_EQ(s.cause, HoldCause::Guard);
+  EXPECT_TRUE(s.changed());
+  EXPECT_NEAR(s.age, 2.0 * kGuardTimeout, 1e-12);
+  EXPECT_DOUBLE_EQ(s.timeout, kGuardTimeout);
+  // The older of the two outputs counts.
+  monitor.guardOutputArrived(GuardOutput::TaskIntervals, 2.0 + 2.0 * kGuardTimeout);
+  EXPECT_EQ(monitor.update(2.0 + 2.0 * kGuardTimeout).cause, HoldCause::Guard);
+  EXPECT_FALSE(monitor.state().changed());
+  monitor.guardOutputArrived(GuardOutput::JointCenter, 2.0 + 2.0 * kGuardTimeout);
+  EXPECT_EQ(monitor.update(2.0 + 2.0 * kGuardTimeout).cause, HoldCause::None);
+  EXPECT_TRUE(monitor.state().changed());
+  // An output older than one seen before does not rejuvenate the guard.
+  monitor.guardOutputArrived(GuardOutput::JointCenter, 1.0);
+  EXPECT_NEAR(monitor.guardAge(2.0 + 2.0 * kGuardTimeout), 0.0, 1e-12);
+}
+
+TEST(HoldMonitor, JointStatesComeFirst)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  monitor.jointStateArrived(3.0);
+  arriveBoth(monitor, 3.0);
+  const HoldState& s = monitor.update(3.0 + 3.0 * kJointStateTimeout);
+  EXPECT_EQ(s.cause, HoldCause::JointStates);
+  EXPECT_NEAR(s.age, 3.0 * kJointStateTimeout, 1e-12);
+  EXPECT_DOUBLE_EQ(s.timeout, kJointStateTimeout);
+  // At the timeout exactly: not yet stale.
+  EXPECT_EQ(monitor.update(3.0 + kJointStateTimeout).cause, HoldCause::None);
+}
+
+TEST(HoldMonitor, GuardNotRequired)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, false);
+  EXPECT_FALSE(monitor.requireGuard());
+  monitor.jointStateArrived(1.0);
+  EXPECT_EQ(monitor.update(1.0).cause, HoldCause::None);
+  // Joint states still count.
+  EXPECT_EQ(monitor.update(1.0 + 2.0 * kJointStateTimeout).cause, HoldCause::JointStates);
+}
+
+TEST(HoldMonitor, EvaluateDoesNotRemember)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  monitor.jointStateArrived(1.0);
+  arriveBoth(monitor, 1.0);
+  EXPECT_EQ(monitor.update(1.0).cause, HoldCause::None);
+  EXPECT_EQ(monitor.evaluate(2.0).cause, HoldCause::JointStates);
+  EXPECT_EQ(monitor.state().cause, HoldCause::None);
+  EXPECT_TRUE(monitor.update(2.0).changed());
+}
+
+TEST(HoldMonitor, ResetForgetsArrivals)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  monitor.jointStateArrived(1.0);
+  arriveBoth(monitor, 1.0);
+  EXPECT_EQ(monitor.update(1.0).cause, HoldCause::None);
+  monitor.reset();
+  EXPECT_FALSE(monitor.haveJointState());
+  EXPECT_EQ(monitor.update(1.0).cause, HoldCause::JointStates);
+  monitor.jointStateArrived(1.0);
+  EXPECT_EQ(monitor.update(1.0).cause, HoldCause::Guard);
+}
+
+}  // namespace
+}  // namespace self_collision_avoidance
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
