@@ -249,6 +249,27 @@ class FaultsBase(unittest.TestCase):
         self.fail(f"{what}: no motion control diagnostics at level {level} with {words} within {WAIT} s; "
                   f"seen: {[(s.level, s.message) for _, s in seen[-5:]]}")
 
+    def assert_first_command_from_measured(self, loaded, since):
+        """The first command after `loaded` starts from the measured state it was computed from
+        (its stamp): within one control period at the velocity limits of it."""
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline and not self.rec.commands_since(loaded):
+            time.sleep(0.05)
+        commands = self.rec.commands_since(loaded)
+        self.assertTrue(commands, "no joint_command after the reload")
+        stamp, _, first = commands[0]
+        measured = [s for s in self.rec.states_since(since) if abs(s[0] - stamp) < 1e-6]
+        self.assertTrue(measured, f"no joint state stamped {stamp} (the first command's)")
+        rest = rospy.get_param(helpers.CONFIG + "/rest_posture", {})
+        moved_from_rest = max([abs(measured[0][2][n] - v) for n, v in rest.items() if n in measured[0][2]] + [0.0])
+        for name, limit in self.limits.items():
+            if name in first and name in measured[0][2]:
+                self.assertLessEqual(abs(first[name] - measured[0][2][name]),
+                                     limit * self.control_period * (1 + RATE_SLACK) + STILL,
+                                     f"first command after the reload jumps in {name}")
+        rospy.loginfo("faults: first command after the reload within one step of the measured state "
+                      "(the arm was up to %.3f rad from the rest posture)", moved_from_rest)
+
 
 class NodeletFaultsTest(FaultsBase):
     """a-c: nodelets unloaded and loaded again in the running bringup (faults.test)."""
@@ -277,27 +298,6 @@ class NodeletFaultsTest(FaultsBase):
         self.assert_first_command_from_measured(loaded, unloaded[0])
         self.reach("left_arm", self.left, "after the motion_control restart")
         self.assert_steps_within_limits(unloaded[0], "motion_control restart")
-
-    def assert_first_command_from_measured(self, loaded, since):
-        """The first command after `loaded` starts from the measured state it was computed from
-        (its stamp): within one control period at the velocity limits of it."""
-        deadline = time.monotonic() + WAIT
-        while time.monotonic() < deadline and not self.rec.commands_since(loaded):
-            time.sleep(0.05)
-        commands = self.rec.commands_since(loaded)
-        self.assertTrue(commands, "no joint_command after the reload")
-        stamp, _, first = commands[0]
-        measured = [s for s in self.rec.states_since(since) if abs(s[0] - stamp) < 1e-6]
-        self.assertTrue(measured, f"no joint state stamped {stamp} (the first command's)")
-        rest = rospy.get_param(helpers.CONFIG + "/rest_posture", {})
-        moved_from_rest = max([abs(measured[0][2][n] - v) for n, v in rest.items() if n in measured[0][2]] + [0.0])
-        for name, limit in self.limits.items():
-            if name in first and name in measured[0][2]:
-                self.assertLessEqual(abs(first[name] - measured[0][2][name]),
-                                     limit * self.control_period * (1 + RATE_SLACK) + STILL,
-                                     f"first command after the reload jumps in {name}")
-        rospy.loginfo("faults: first command after the reload within one step of the measured state "
-                      "(the arm was up to %.3f rad from the rest posture)", moved_from_rest)
 
     # --- b. the guard (self distance) restarted -----------------------------------------------
     def test_b_guard_restart(self):
