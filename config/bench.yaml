@@ -2,6 +2,7 @@
 # scripts/bench and launch/bench.launch. Units: s.
 warmup: 5.0               # s from the probe's start to the measurement window (start-up, first targets)
 duration: 60.0            # s, the measurement window (scripts/bench --duration overrides)
+repeat: false             # true: a new window starts when one ends, until stopped (scripts/soak)
 # A control deadline is missed when no joint_command arrives for more than this many control
 # periods (motion_control.control_rate); a gap of g periods counts round(g) - 1 missed periods.
 deadline_tolerance: 1.5

@@ -6,6 +6,7 @@
   <arg name="manager" default="sca_manager"/>
   <arg name="duration" default="60.0" doc="s of measurement after the warm-up"/>
   <arg name="warmup" default="5.0" doc="s before the measurement starts"/>
+  <arg name="repeat" default="false" doc="true: one window after another until stopped, a report each"/>
   <arg name="report_file" default="" doc="where the report (YAML) is written; empty: only on ~report"/>
   <arg name="cpu_nodes" default="[$(arg manager)]" doc="nodes whose processes' CPU is measured"/>
   <arg name="move_targets" default="true" doc="cycle the targets of config/demo_cases.yaml"/>
@@ -18,6 +19,7 @@
     <rosparam command="load" file="$(find self_collision_avoidance)/config/bench.yaml"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="warmup" value="$(arg warmup)"/>
+    <param name="repeat" value="$(arg repeat)"/>
     <param name="report_file" value="$(arg report_file)"/>
     <param name="stage_topics" value="$(arg stage_topics)"/>
     <param if="$(arg move_targets)" name="targets_file"

@@ -24,10 +24,13 @@
 // While measuring it moves the targets: every ~target_period seconds the next case of
 // ~targets_file (config/demo_cases.yaml format: effector, target) goes out on
 // <effector>/target in frame ~target_frame.
+// With ~repeat (scripts/soak) a new window starts as soon as one ends, its figures from zero,
+// until the nodelet is stopped; every report carries its window_index (0, 1, ...).
 //
-// Publishes: ~report (std_msgs/String, latched): the report, YAML; also written to ~report_file
-// if that is set. Parameters (defaults in config/bench.yaml): warmup, duration,
-// deadline_tolerance, cpu_nodes, targets_file, target_period, target_frame, report_file; the
+// Publishes: ~report (std_msgs/String, latched): the report of the last window, YAML; also
+// written to ~report_file if that is set. Parameters (defaults in config/bench.yaml): warmup,
+// duration, deadline_tolerance, repeat, cpu_nodes, targets_file, target_period, target_frame,
+// report_file; the
 // control period from sca_config/motion_control/control_rate, the simulator's from
 // sca_config/simulation/rate.
 #include <self_collision_avoidance/latency_stats.h>
@@ -156,12 +159,15 @@ private:
   void tick(const ros::WallTimerEvent& event);
   void startWindow();
   void finishWindow();
+  void resetStats();
   void publishNextTarget();
   double cpuSeconds() const;
   template <class M>
   void record(const char* topic, const boost::shared_ptr<const M>& msg, TopicStats& stats, const ros::Time& now);
 
   bool stage_topics_ = false;
+  bool repeat_ = false;
+  long window_index_ = 0;
   double warmup_ = 0.0;
   double duration_ = 0.0;
   double tolerance_ = 0.0;
@@ -221,6 +227,8 @@ void LatencyProbeNodelet::onInit()
       throw ConfigError(pnh.resolveName("duration") + ": must be > 0");
     if (!(tolerance_ > 1.0))
       throw ConfigError(pnh.resolveName("deadline_tolerance") + ": must be > 1 (control periods)");
+    if (!pnh.getParam("repeat", repeat_))
+      throw ConfigError(pnh.resolveName("repeat") + ": missing or not a bool (defaults: config/bench.yaml)");
     double control_rate = 0.0, sim_rate = 0.0;
     const std::string control_param = std::string(names::kConfigParam) + "/motion_control/control_rate";
     const std::string sim_param = std::string(names::kConfigParam) + "/simulation/rate";
@@ -256,9 +264,7 @@ void LatencyProbeNodelet::onInit()
               nh.advertise<geometry_msgs::PointStamped>(t.effector + "/" + names::kTargetSuffix, 1, true);
       }
     }
-    sim_steps_ = std::make_unique<PeriodMonitor>(sim_period_, tolerance_);
-    command_arrivals_ = std::make_unique<PeriodMonitor>(control_period_, tolerance_);
-    command_stamps_ = std::make_unique<PeriodMonitor>(sim_period_, tolerance_);
+    resetStats();
   }
   catch (const std::exception& e)
   {
@@ -365,7 +371,28 @@ void LatencyProbeNodelet::tick(const ros::WallTimerEvent&)
   if (phase == Phase::Warmup && elapsed >= warmup_)
     startWindow();
   else if (phase == Phase::Measuring && (now - window_start_).toSec() >= duration_)
+  {
     finishWindow();
+    if (repeat_)
+    {
+      resetStats();
+      startWindow();
+    }
+  }
+}
+
+void LatencyProbeNodelet::resetStats()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (TopicStats* t : { &joint_states_, &self_distance_, &joint_center_, &joint_command_ })
+  {
+    t->received = 0;
+    t->zero_copy = 0;
+    t->latency_us.clear();  // keeps its capacity: a repeated window allocates nothing new
+  }
+  sim_steps_ = std::make_unique<PeriodMonitor>(sim_period_, tolerance_);
+  command_arrivals_ = std::make_unique<PeriodMonitor>(control_period_, tolerance_);
+  command_stamps_ = std::make_unique<PeriodMonitor>(sim_period_, tolerance_);
 }
 
 void LatencyProbeNodelet::startWindow()
@@ -397,6 +424,7 @@ void LatencyProbeNodelet::finishWindow()
     const double wall = (ros::WallTime::now() - window_start_).toSec();
     const double cpu = cpuSeconds() - window_cpu_start_;
     out << YAML::BeginMap;
+    out << YAML::Key << "window_index" << YAML::Value << window_index_++;
     out << YAML::Key << "window_s" << YAML::Value << wall;
     out << YAML::Key << "control_period_us" << YAML::Value << 1e6 * control_period_;
     out << YAML::Key << "deadline_tolerance" << YAML::Value << tolerance_;
