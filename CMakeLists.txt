@@ -12,7 +12,10 @@ add_compile_options(-Wall -Wextra)
 
 option(SCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(SCA_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -O1 and line tables only (-g1), after the build type's flags so they win: the sanitizers'
+  # recommended optimisation level and enough for symbolised reports; meant to shorten the
+  # instrumented build, which scripts/sanitize does from scratch in CI.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
