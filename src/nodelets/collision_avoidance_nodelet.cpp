@@ -225,7 +225,10 @@ void CollisionAvoidanceNodelet::onInit()
 
   // Run-time reconfiguration, starting from the validated values.
   reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
-  CollisionAvoidanceConfig initial;
+  // From the generated defaults, not default-constructed: the constructor leaves members (the
+  // groups' state flags) uninitialized, and copying them is undefined behaviour (UBSan: "load of
+  // value 208, which is not a valid value for type 'bool'", found by scripts/sanitize).
+  CollisionAvoidanceConfig initial = CollisionAvoidanceConfig::__getDefault__();
   initial.enabled = params.enabled;
   initial.pairs = params.pairs == PairSelection::All ? "all" : "smallest";
   initial.warning_zone = params.zones.warning_zone;
