@@ -261,6 +261,9 @@ motion_control:
     max_effector_speed: 0.5    # m/s, bound on the trajectory and on the task velocity
     tracking_gain: 20.0        # 1/s, feedback of (trajectory - actual position)
   joint_limit_gain: 50.0       # 1/s, a DOF nears a position limit at most this times its distance
+  command_lead: 3.0           # control periods at the velocity limit: a step starts from the last
+                              # command, at most this far ahead of the joint state (which lags the
+                              # command by the loop's latency; motion_control.h, step 1); 0: from the joint state
   damping: 0.05                # lambda of J# = W^-1 J^T (J W^-1 J^T + lambda^2 I)^-1
   ik_weights:                  # W of J# per DOF: a larger weight moves that DOF less
     default: 1.0

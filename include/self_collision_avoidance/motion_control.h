@@ -9,7 +9,18 @@
 //     velocity); a non-finite target, task interval or joint center keeps the last valid one,
 //     as does a target further than input_checks.max_target_distance from the effector's
 //     position at the measured q (a new target waits while q is refused).
-//     The measured q is clamped into the URDF limits (q_ref) before anything uses it.
+//     The measured q is clamped into the URDF limits before anything uses it. The step starts
+//     from q_ref: after a step that commanded motion, the last command, but never further than
+//     command_lead control periods at the velocity limit from the measurement (per DOF: q_ref =
+//     q + clamp(q_cmd,last - q, +-command_lead * velocity limit * dt)); else the measurement.
+//     A joint state is a cycle or two behind the last command (the loop's latency: the servo
+//     had not received it, or not reported it yet). Stepping from it would send a position
+//     already sent, again, while the trajectory moves on: the hand fell behind by a step per
+//     late joint state, and with the nodelets in separate processes the lag grew past the
+//     50 mm that starts walking in the reachable crossing of Fig. 6. Joints that do not follow
+//     (blocked, a hold) keep the command within the lead of where they are: no run-away, and
+//     no jump when the lead is used up. Every command is within (1 + command_lead) velocity
+//     steps of the measurement it was computed from; command_lead 0: within one.
 //  2. Trajectory (Section IV, "low pass filtering the difference between the target and the
 //     actual position"): per effector with a target, a trajectory point x_traj follows the
 //     commanded target x_c = commandedTarget(target, interval) (Section III.C) through a first-
@@ -141,6 +152,8 @@ struct MotionControlConfig
   double max_effector_speed = 0.5;         // m/s, bound on trajectory and task velocity
   double tracking_gain = 20.0;             // 1/s, feedback of trajectory - actual position
   double joint_limit_gain = 50.0;          // 1/s, approach to a position limit (see step 4)
+  double command_lead = 3.0;               // control periods at the velocity limit: how far the
+                                           // step may start ahead of the measurement (step 1)
   double damping = 0.05;                   // lambda of J# (m per unit weighted joint motion)
   Eigen::VectorXd ik_weights;              // per DOF, > 0: W of J# (larger: moves less)
   double nullspace_gain = 4.0;             // 1/s: xi = -nullspace_gain W_c (q - q~)
@@ -350,6 +363,7 @@ private:
   std::vector<EffectorState> state_;
   Eigen::VectorXd joint_center_;
   bool have_command_ = false;
+  bool continue_from_command_ = false;  // the last step commanded motion (step 1)
   bool stopped_ = false;
   bool walking_ = false;
   Eigen::VectorXd hold_q_;

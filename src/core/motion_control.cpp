@@ -114,6 +114,7 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
                       formatNumber(config.tracking_gain));
 
   config.joint_limit_gain = requirePositive(node, "joint_limit_gain", path);
+  config.command_lead = requireNonNegative(node, "command_lead", path);
   config.damping = requireNonNegative(node, "damping", path);
   config.ik_weights = parseDofMap(node, "ik_weights", path, model, false);
   config.nullspace_gain = requireNonNegative(node, "nullspace_gain", path);
@@ -387,6 +388,7 @@ void MotionController::reset()
   for (EffectorState& s : state_)
     s = EffectorState();
   have_command_ = false;
+  continue_from_command_ = false;
   stopped_ = false;
   walking_ = false;
   out_.status = MotionControlStatus::NoState;
@@ -410,6 +412,7 @@ void MotionController::restartMotion()
 const MotionControlOutput& MotionController::hold()
 {
   restartMotion();
+  continue_from_command_ = false;
   out_.walking = false;
   out_.walk_velocity.setZero();
   out_.qdot_cmd.setZero();
@@ -489,8 +492,19 @@ const MotionControlOutput& MotionController::step(const MotionControlInput& inpu
   if (q_ok)
   {
     q_ref_ = input.q.cwiseMax(lower_).cwiseMin(upper_);
+    // From the last command, within command_lead steps of the measurement (header, step 1).
+    if (continue_from_command_ && dt_ok)
+    {
+      for (int i = 0; i < n_; ++i)
+      {
+        const double lead = config_.command_lead * velocity_limit_[i] * input.dt;
+        const double ahead = jointDifference(out_.q_cmd[i], q_ref_[i], continuous_[static_cast<std::size_t>(i)]);
+        q_ref_[i] = std::min(std::max(q_ref_[i] + std::min(std::max(ahead, -lead), lead), lower_[i]), upper_[i]);
+      }
+    }
     model_->forwardKinematics(q_ref_, kin_);
   }
+  continue_from_command_ = false;  // set again by a step that commands motion
   acceptInputs(input, q_ok);
 
   if (!q_ok)
@@ -545,6 +559,7 @@ const MotionControlOutput& MotionController::step(const MotionControlInput& inpu
 
   solve(input.dt);
   have_command_ = true;
+  continue_from_command_ = true;
   out_.status = MotionControlStatus::Ok;
   return out_;
 }

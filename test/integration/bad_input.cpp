@@ -257,8 +257,12 @@ private:
     if (q)
     {
       const Eigen::VectorXd q_ref = q->cwiseMax(lower_).cwiseMin(upper_);
-      if (((position - q_ref).cwiseAbs().array() > vmax_.array() * period * (1 + 1e-6) + 1e-12).any())
-        violation("joint_command jumps: more than velocity limit x period from the joint state it was computed at");
+      // A step starts at most command_lead velocity steps ahead of its measurement
+      // (include/self_collision_avoidance/motion_control.h, step 1), then moves one.
+      const double steps = 1.0 + control_.command_lead;
+      if (((position - q_ref).cwiseAbs().array() > vmax_.array() * steps * period * (1 + 1e-6) + 1e-12).any())
+        violation("joint_command jumps: more than (1 + command_lead) x velocity limit x period from the joint "
+                  "state it was computed at");
     }
     else if (!velocity.isZero(0.0))
     {

@@ -139,6 +139,9 @@ class FaultsBase(unittest.TestCase):
         cls.command_timeout = rospy.get_param(helpers.CONFIG + "/simulation/command_timeout")
         cls.guard_timeout = rospy.get_param(helpers.CONFIG + "/motion_control/guard_timeout")
         cls.control_period = 1.0 / rospy.get_param(helpers.CONFIG + "/motion_control/control_rate")
+        # A command starts at most command_lead velocity steps ahead of its joint state
+        # (include/self_collision_avoidance/motion_control.h, step 1), then moves one.
+        cls.command_steps = 1.0 + rospy.get_param(helpers.CONFIG + "/motion_control/command_lead")
         cls.left = LEFT_TARGET
         cls.right = [LEFT_TARGET[0], -LEFT_TARGET[1], LEFT_TARGET[2]]  # its mirror image
         cls.clear_pubs = {e: rospy.Publisher(f"{e}/clear_target", Empty, queue_size=1, latch=True)
@@ -251,7 +254,8 @@ class FaultsBase(unittest.TestCase):
 
     def assert_first_command_from_measured(self, loaded, since):
         """The first command after `loaded` starts from the measured state it was computed from
-        (its stamp): within one control period at the velocity limits of it."""
+        (its stamp): within 1 + command_lead control periods at the velocity limits of it (a fresh
+        controller's very first step: one; the first one recorded may be a later one)."""
         deadline = time.monotonic() + WAIT
         while time.monotonic() < deadline and not self.rec.commands_since(loaded):
             time.sleep(0.05)
@@ -265,9 +269,9 @@ class FaultsBase(unittest.TestCase):
         for name, limit in self.limits.items():
             if name in first and name in measured[0][2]:
                 self.assertLessEqual(abs(first[name] - measured[0][2][name]),
-                                     limit * self.control_period * (1 + RATE_SLACK) + STILL,
+                                     limit * self.command_steps * self.control_period * (1 + RATE_SLACK) + STILL,
                                      f"first command after the reload jumps in {name}")
-        rospy.loginfo("faults: first command after the reload within one step of the measured state "
+        rospy.loginfo("faults: first command after the reload within its lead of the measured state "
                       "(the arm was up to %.3f rad from the rest posture)", moved_from_rest)
 
 

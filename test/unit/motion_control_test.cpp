@@ -344,6 +344,8 @@ TEST_F(MotionControlTest, LimitsHoldUnderRandomAndNonFiniteInputs)
     return normal;
   };
   int ok_cycles = 0;
+  bool have_previous = false;  // the last cycle commanded motion (status Ok)
+  Eigen::VectorXd previous = input_.q;
   for (int k = 0; k < 20000; ++k)
   {
     // Every few hundred cycles new random inputs: targets near and far, intervals, joint
@@ -387,10 +389,22 @@ TEST_F(MotionControlTest, LimitsHoldUnderRandomAndNonFiniteInputs)
       ASSERT_LE(std::abs(out.qdot_cmd[i]), vmax[i] * (1 + 1e-12)) << h_.model->dofs()[i].name << " cycle " << k;
       if (out.status == MotionControlStatus::Ok)
       {
-        ASSERT_LE(std::abs(out.q_cmd[i] - q_ref[i]), vmax[i] * in.dt * (1 + 1e-9) + 1e-15)
+        // One velocity step from where the step starts, which is within command_lead steps of
+        // the measurement (header, step 1).
+        ASSERT_LE(std::abs(out.q_cmd[i] - q_ref[i]),
+                  (1.0 + h_.config.command_lead) * vmax[i] * in.dt * (1 + 1e-9) + 1e-15)
             << h_.model->dofs()[i].name << " cycle " << k;
+        if (have_previous)
+        {
+          ASSERT_LE(std::abs(out.q_cmd[i] - previous[i]), vmax[i] * in.dt * (1 + 1e-9) + 1e-15 +
+                                                            std::max(0.0, std::abs(q_ref[i] - previous[i]) -
+                                                                              h_.config.command_lead * vmax[i] * in.dt))
+              << h_.model->dofs()[i].name << " cycle " << k << ": the command jumps";
+        }
       }
     }
+    have_previous = out.status == MotionControlStatus::Ok;
+    previous = out.q_cmd;
     if (out.status == MotionControlStatus::Ok)
     {
       ++ok_cycles;
@@ -466,7 +480,9 @@ TEST_F(MotionControlTest, TargetFarFromTheEffectorIsRefusedAndTheCommandNeverJum
     EXPECT_TRUE(out.q_cmd.allFinite());
     EXPECT_TRUE(((out.q_cmd - last).cwiseAbs().array() <= vmax.array() * input_.dt * (1 + 1e-9) + 1e-15).all());
     if (expect_refused)
+    {
       EXPECT_NE(out.refused & expect_refused, 0u);
+    }
     last = out.q_cmd;
     return out;
   };
@@ -739,6 +755,55 @@ TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
   EXPECT_LT(max_deviation, h_.config.walking.threshold);
 }
 
+// A loop with latency: each joint state reports the command of two cycles before (the servo had
+// not yet received the last one). Stepping from that measurement sends a position already sent,
+// again: the hand moves at half speed, far behind its trajectory, and the lag starts walking.
+// Starting from the last command within command_lead steps of the measurement (header, step 1)
+// tracks as the perfect plant does, and no command is more than 1 + command_lead velocity steps
+// from the measurement it was computed from.
+TEST_F(MotionControlTest, LoopLatencyDoesNotSlowTheHandOrStartWalking)
+{
+  const Eigen::Vector3d target = reachablePoint(left_, -1.6, -0.2);
+  const Eigen::VectorXd vmax = h_.model->velocityLimits();
+  auto run_with_latency = [&](double lead, bool& walked, double& max_lead) {
+    MotionControlConfig config = h_.config;
+    config.command_lead = lead;
+    MotionController controller(h_.model, h_.robot, config);
+    MotionControlInput input = controller.makeInput();
+    input.effectors[static_cast<std::size_t>(left_)].has_target = true;
+    input.effectors[static_cast<std::size_t>(left_)].target = target;
+    Eigen::VectorXd sent_before = input.q, sent_last = input.q;
+    double max_deviation = 0.0;
+    walked = false;
+    max_lead = 0.0;  // in velocity steps
+    for (int k = 0; k < 4000; ++k)
+    {
+      input.q = sent_before;  // two cycles behind
+      const MotionControlOutput& out = controller.step(input);
+      walked = walked || out.walking;
+      max_deviation = std::max(max_deviation, out.effectors[static_cast<std::size_t>(left_)].walk_deviation);
+      for (int i = 0; i < vmax.size(); ++i)
+        max_lead = std::max(max_lead, std::abs(out.q_cmd[i] - input.q[i]) / (vmax[i] * input.dt));
+      sent_before = sent_last;
+      sent_last = out.q_cmd;
+    }
+    return max_deviation;
+  };
+  bool walked_measured = false, walked_lead = false;
+  double lead_measured = 0.0, lead_lead = 0.0;
+  const double from_measurement = run_with_latency(0.0, walked_measured, lead_measured);
+  const double from_command = run_with_latency(h_.config.command_lead, walked_lead, lead_lead);
+  std::printf("two-cycle latency: max walk deviation %.4f m stepping from the measurement, %.4f m with "
+              "command_lead %.1f (command at most %.2f / %.2f velocity steps from the measurement)\n",
+              from_measurement, from_command, h_.config.command_lead, lead_measured, lead_lead);
+  EXPECT_GE(h_.config.command_lead, 2.0);  // covers the two cycles of this loop
+  EXPECT_TRUE(walked_measured);             // what the lead is for
+  EXPECT_FALSE(walked_lead);
+  EXPECT_LT(from_command, 0.5 * h_.config.walking.threshold);
+  EXPECT_LE(lead_measured, 1.0 + 1e-9);
+  EXPECT_LE(lead_lead, 1.0 + h_.config.command_lead + 1e-9);
+}
+
 TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
 {
 #if !SCA_COUNT_ALLOCATIONS
@@ -801,6 +866,10 @@ TEST(MotionControlConfigTest, ErrorsNameTheEntry)
             std::string::npos);
   EXPECT_NE(message([](YAML::Node& n) { n["trajectory"]["tracking_gain"] = 2000.0; })
                 .find("motion_control.trajectory.tracking_gain: must be < control_rate"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["command_lead"] = -1.0; }).find("motion_control.command_lead: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n.remove("command_lead"); }).find("motion_control.command_lead: missing"),
             std::string::npos);
   EXPECT_THROW(parseMotionControlConfig(YAML::Node(), *h.model, "motion_control"), ConfigError);
 }
