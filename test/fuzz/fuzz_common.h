@@ -70,7 +70,7 @@ inline double fuzzedDouble(FuzzedDataProvider& data, double lo, double hi)
 // The outputs of a control cycle: finite, inside the limits, within the velocity limits; after
 // a cycle that computed (Ok) from measured q, |q_cmd - clamp(q)| <= velocity limit x dt.
 inline void checkCommand(const KinematicModel& model, const MotionControlOutput& out, const Eigen::VectorXd& q,
-                         double dt)
+                         double dt, double command_lead)
 {
   if (out.status == MotionControlStatus::NoState)
     return;
@@ -84,8 +84,11 @@ inline void checkCommand(const KinematicModel& model, const MotionControlOutput&
     SCA_FUZZ_ASSERT(std::abs(out.qdot_cmd[i]) <= vmax[i] * (1 + 1e-9), "qdot_cmd within the velocity limit");
     if (out.status == MotionControlStatus::Ok)
     {
+      // One velocity step from where the step starts, at most command_lead steps ahead of the
+      // measurement (include/self_collision_avoidance/motion_control.h, step 1).
       const double q_ref = std::min(std::max(q[i], lower[i]), upper[i]);
-      SCA_FUZZ_ASSERT(std::abs(out.q_cmd[i] - q_ref) <= vmax[i] * dt * (1 + 1e-9) + 1e-12, "no command jump");
+      SCA_FUZZ_ASSERT(std::abs(out.q_cmd[i] - q_ref) <= (1.0 + command_lead) * vmax[i] * dt * (1 + 1e-9) + 1e-12,
+                      "no command jump");
     }
   }
 }

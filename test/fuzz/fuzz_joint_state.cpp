@@ -60,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* bytes, size_t size)
       SCA_FUZZ_ASSERT(!error.empty(), "a refusal says why");
       SCA_FUZZ_ASSERT(q.size() == before.size() && (q.array() == before.array()).all(), "refused: q unchanged");
     }
-    checkCommand(model, controller.step(input), input.q, input.dt);
+    checkCommand(model, controller.step(input), input.q, input.dt, controller.config().command_lead);
   }
   return 0;
 }

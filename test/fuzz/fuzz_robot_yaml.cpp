@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* bytes, size_t size)
     MotionController controller(h.model, robot, control);
     CollisionAvoidance avoidance(*h.model, robot, params);
     MotionControlInput input = controller.makeInput();
-    checkCommand(*h.model, controller.step(input), input.q, input.dt);
+    checkCommand(*h.model, controller.step(input), input.q, input.dt, controller.config().command_lead);
   }
   catch (const ConfigError&)
   {

@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* bytes, size_t size)
     for (int s = 0; s < steps; ++s)
     {
       const MotionControlOutput& out = controller.step(input);
-      checkCommand(*h.model, out, input.q, input.dt);
+      checkCommand(*h.model, out, input.q, input.dt, controller.config().command_lead);
       for (const EffectorOutput& o : out.effectors)
         SCA_FUZZ_ASSERT(!o.has_target || o.target.allFinite(), "target in use finite");
       if (out.status == MotionControlStatus::Ok)
