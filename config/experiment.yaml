@@ -11,6 +11,8 @@ interval_epsilon: 1.0e-4   # m: a task interval wider than this (|upper - lower|
 joint_limit_tolerance: 1.0e-3  # rad or m: a DOF this close to a position limit is at it (the proof
                                # an out_of_reach target is out of reach: a joint of the arm at its limit)
 stall_timeout: 30.0        # s, wall clock: no joint state for this long: the pipeline stopped, abort
+                           # (and a target the avoidance has not taken within this long fails)
+republish_period: 1.0      # s, wall clock: a target the avoidance has not reported yet is sent again
 sampling:
   workspace_samples: 4000  # random arm configurations whose wrist positions span the box
   workspace_margin: 0.25   # m added on every side: space beyond the arm's reach (walking)

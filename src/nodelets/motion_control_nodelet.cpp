@@ -299,16 +299,10 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // (A repeated stamp, LockstepTrigger's Resend, never gets here: answered above, before the
+    // checks that refuse it as a duplicate.)
     if (lockstep_)
-    {
       action = trigger_.jointState(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
-      if (action == LockstepTrigger::Action::Resend && last_command_)
-      {
-        joint_command_pub_.publish(last_command_);
-        walk_request_pub_.publish(last_walk_);
-        return;
-      }
-    }
     input_.q = joint_state_q_;
     // Lockstep: simulated time is the stamp (this process's clock may lag a step behind).
     monitor_->jointStateArrived((lockstep_ ? msg->header.stamp : ros::Time::now()).toSec());

@@ -46,7 +46,6 @@ namespace sca = self_collision_avoidance;
 namespace
 {
 constexpr double kSameTarget = 1e-9;   // m: the avoidance reports the target this experiment sent
-constexpr double kRepublishPeriod = 1.0;  // s, wall clock: a target not yet taken is sent again
 constexpr std::uint32_t kQueue = 1000;  // messages per subscription (a few wall-clock ms of lockstep)
 
 struct Case
@@ -94,6 +93,7 @@ public:
     rest_time_limit_ = sca::requirePositive(experiment, "rest_time_limit", "experiment");
     limit_tolerance_ = sca::requirePositive(experiment, "joint_limit_tolerance", "experiment");
     stall_timeout_ = sca::requirePositive(experiment, "stall_timeout", "experiment");
+    republish_period_ = sca::requirePositive(experiment, "republish_period", "experiment");
 
     const sca::MotionControlConfig control =
         sca::parseMotionControlConfig(robot.yaml["motion_control"], model_, "motion_control");
@@ -368,7 +368,7 @@ private:
   }
 
   // Feeds `run` from the joint-state callback until it finishes. Until the avoidance reports the
-  // new target (the gate), `publish` sends it again every kRepublishPeriod (wall clock), as an
+  // new target (the gate), `publish` sends it again every republish_period (wall clock), as an
   // operator would: a message can be lost (queues of one) or refused.
   void waitFor(sca::TargetRun& run, int effector, const std::function<void()>& publish)
   {
@@ -387,7 +387,7 @@ private:
       std::lock_guard<std::mutex> lock(mutex_);
       done = run.finished();
       const ros::WallTime now = ros::WallTime::now();
-      if (gate_pending_ && (now - published).toSec() > kRepublishPeriod)
+      if (gate_pending_ && (now - published).toSec() > republish_period_)
       {
         if ((now - first_published).toSec() > stall_timeout_)
         {
@@ -479,6 +479,7 @@ private:
   double rest_time_limit_ = 0.0;
   double limit_tolerance_ = 0.0;
   double stall_timeout_ = 0.0;
+  double republish_period_ = 0.0;
   std::vector<int> final_limits_;  // of the sample that finished the last run
   std::vector<std::vector<int>> effector_dofs_;
   double period_ = 0.0;  // s, of the joint states (simulation.rate)
