@@ -68,7 +68,8 @@ inline double fuzzedDouble(FuzzedDataProvider& data, double lo, double hi)
 }
 
 // The outputs of a control cycle: finite, inside the limits, within the velocity limits; after
-// a cycle that computed (Ok) from measured q, |q_cmd - clamp(q)| <= velocity limit x dt.
+// a cycle that computed (Ok) from measured q, |q_cmd - clamp(q)| <= (1 + command_lead) x velocity
+// limit x dt (the step starts at most command_lead steps ahead of the measurement).
 inline void checkCommand(const KinematicModel& model, const MotionControlOutput& out, const Eigen::VectorXd& q,
                          double dt, double command_lead)
 {
