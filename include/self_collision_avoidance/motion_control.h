@@ -59,8 +59,12 @@
 //     (walking DOFs: also walking.max_speed / max_yaw_rate). If the solution exceeds a velocity
 //     limit, the whole qdot is scaled down uniformly (keeps the effector's direction of motion);
 //     if it then leaves a position limit, the offending DOFs are locked at the bound of their
-//     interval, removed from J and the IK is solved again for the rest (at most dofCount()+1
-//     passes, which always ends feasible). A final clamp into the interval covers rounding.
+//     interval, removed from J and the IK is solved again for the rest. Once feasible, a locked
+//     DOF whose gradient of the damped least-squares task cost points back inside its interval
+//     (it was locked only because others violated with it) is released and the rest solved
+//     again, each DOF at most once per cycle: the locked set is then that of the constrained
+//     optimum, not of the order the violations came in (at most 3 dofCount() + 1 passes, which
+//     always ends feasible). A final clamp into the interval covers rounding.
 //  5. Second-order correction: eq. 3 is a velocity law, so a finite step through the nullspace
 //     moves a curved task by O(|qdot dt|^2). The effector positions at q_ref + qdot dt are
 //     predicted by forward kinematics and the residual against the linear prediction
@@ -385,6 +389,7 @@ private:
   Eigen::VectorXd qdot_locked_;
   Eigen::VectorXd vel_lo_, vel_hi_;  // admissible velocity interval per DOF
   std::vector<bool> locked_;
+  std::vector<bool> released_;  // released from a lock in this cycle (step 4: at most once)
   Eigen::VectorXd q_pred_;
   WeightedPseudoInverse solver_;
   MotionControlOutput out_;

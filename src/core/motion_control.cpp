@@ -357,6 +357,7 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
   vel_lo_ = Eigen::VectorXd::Zero(n_);
   vel_hi_ = Eigen::VectorXd::Zero(n_);
   locked_.assign(static_cast<std::size_t>(n_), false);
+  released_.assign(static_cast<std::size_t>(n_), false);
   q_pred_ = Eigen::VectorXd::Zero(n_);
   out_.q_cmd = joint_center_;
   out_.qdot_cmd = Eigen::VectorXd::Zero(n_);
@@ -710,10 +711,12 @@ void MotionController::solve(double dt)
     locked_[static_cast<std::size_t>(i)] = excluded;
     qdot_locked_[i] = 0.0;
   }
+  std::fill(released_.begin(), released_.end(), false);
   double scale = 1.0;
   int passes = 0;
-  // Each further pass locks at least one more DOF, so n + 1 passes always end feasible.
-  while (passes <= n_)
+  // A pass locks at least one more DOF or releases one that was never released before; a DOF is
+  // locked at most twice (before and after its release), so 3 n + 1 passes always end.
+  while (passes <= 3 * n_)
   {
     ++passes;
     J_masked_ = J_full_;
@@ -755,8 +758,41 @@ void MotionController::solve(double dt)
         violated = true;
       }
     }
-    if (!violated)
+    if (violated)
+      continue;
+    // Feasible. Release a DOF that was locked wrongly: locking every violator of a pass at once
+    // also locks DOFs that would have fitted once the others were fixed. The task is the damped
+    // least squares f = |J qdot - xdot|^2 + damping^2 qdot^T W qdot (the J# above), so a DOF
+    // held at its upper bound belongs there only if df/dqdot_i <= 0 (at its lower bound >= 0);
+    // else moving it back inside lowers f, and it is released (the one with the largest
+    // gradient, once per cycle) and the rest solved again. Without this the locked set depended
+    // on how many DOFs happened to violate together: an arm stretched toward a target out of
+    // reach, shoulder and elbow both at a limit, switched every few cycles between two locked
+    // sets and never settled (random target 4 of the experiment: +-0.004 rad for 30 s).
+    residual_.noalias() = J_full_ * qdot_;
+    residual_ -= xdot_;
+    const double damping2 = config_.damping * config_.damping;
+    int release = -1;
+    double release_gradient = 0.0;
+    for (int i = 0; i < n_; ++i)
+    {
+      const auto k = static_cast<std::size_t>(i);
+      if (!locked_[k] || released_[k] || (isWalkingDof(i) && !walking_))
+        continue;
+      const double gradient = J_full_.col(i).dot(residual_) + damping2 * config_.ik_weights[i] * qdot_[i];
+      const bool at_upper = qdot_locked_[i] >= vel_hi_[i];
+      const double wrong = at_upper ? gradient : -gradient;  // > 0: inside would be better
+      if (wrong > release_gradient)
+      {
+        release = i;
+        release_gradient = wrong;
+      }
+    }
+    if (release < 0)
       break;
+    locked_[static_cast<std::size_t>(release)] = false;
+    released_[static_cast<std::size_t>(release)] = true;
+    qdot_locked_[release] = 0.0;
   }
   out_.limit_passes = passes;
   out_.velocity_scale = scale;

@@ -4,6 +4,7 @@
 // and no heap allocation per cycle.
 #include "allocation_counter.h"
 #include <self_collision_avoidance/motion_control.h>
+#include <self_collision_avoidance/target_run.h>
 
 #include <gtest/gtest.h>
 
@@ -539,6 +540,16 @@ TEST_F(MotionControlTest, EmergencyStopHoldsEveryDofUntilReleased)
 // cannot help, so it does not start) and far in front with walking disabled.
 TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscillation)
 {
+  // Settled, as the experiment judges it (config/experiment.yaml, target_run): slower than
+  // settle_speed at the end of its time_limit. The last stretch toward the nearest point of a
+  // target far out of reach is slow by design: the Cartesian command is limited to the trajectory's
+  // max_speed along the line to the target, so the part of the error the arm can still remove gets
+  // a share max_speed |e_removable| / |e| (a time constant of about 3 s for the overhead case).
+  const TargetRunConfig judge =
+      parseTargetRunConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
+                           "target_run");
+  const int cycles = static_cast<int>(std::lround(judge.time_limit / input_.dt));
+  const int last_second = cycles - static_cast<int>(std::lround(1.0 / input_.dt));
   struct Case
   {
     Eigen::Vector3d offset;  // from the left shoulder
@@ -559,12 +570,14 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
     Eigen::Vector3d x_prev = effectorPosition(input_.q, left_);
     double speed = 0.0;
     bool walked = false;
+    bool walking = false;
     double joint_speed = 0.0;  // over the last second
-    for (int k = 0; k < 20000; ++k)
+    for (int k = 0; k < cycles; ++k)
     {
       const MotionControlOutput& out = cycle();
-      walked = out.walking || walked;
-      if (k >= 19000)
+      walking = out.walking;
+      walked = walking || walked;
+      if (k >= last_second)
         joint_speed = std::max(joint_speed, out.qdot_cmd.cwiseAbs().maxCoeff());
       const Eigen::Vector3d x = effectorPosition(input_.q, left_);
       const double distance = (x - target).norm();
@@ -574,20 +587,27 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
       x_prev = x;
     }
     std::printf("out of reach (%.1f %.1f %.1f): distance %.4f m from %.4f, final speed %.3g m/s, joints %.3g, max "
-                "step increase %.3g m\n",
-                c.offset.x(), c.offset.y(), c.offset.z(), previous, initial, speed, joint_speed, max_increase);
-    EXPECT_FALSE(walked);
+                "step increase %.3g m, walked %.4f m\n",
+                c.offset.x(), c.offset.y(), c.offset.z(), previous, initial, speed, joint_speed, max_increase,
+                std::hypot(input_.q[dof("walk_x")], input_.q[dof("walk_y")]));
     if (c.walking)
     {
+      // The paper's rule may walk on the way (a horizontal deviation above the threshold for the
+      // delay); walking must then have ended, with the hand closer horizontally than the threshold.
+      EXPECT_FALSE(walking);
       EXPECT_LT((target - effectorPosition(input_.q, left_)).head<2>().norm(), h_.config.walking.threshold)
           << "walking would have brought it closer";
     }
+    else
+    {
+      EXPECT_FALSE(walked);
+      EXPECT_EQ(input_.q[dof("walk_x")], 0.0);
+    }
     EXPECT_LT(max_increase, 1e-9) << "the distance to the target never grows";
-    EXPECT_LT(speed, 1e-4);
+    EXPECT_LT(speed, judge.settle_speed) << "not settled within the experiment's time limit";
     // Also in joint space: a period-2 chatter of the joints moves the wrist very little.
     EXPECT_LT(joint_speed, 1e-3) << "joints still moving (rad/s, m/s)";
     EXPECT_LT(previous, initial - 0.3);
-    EXPECT_NEAR(input_.q[dof("walk_x")], 0.0, 0.0);
     // First-order optimality: no DOF that can still move reduces the distance.
     const Eigen::Vector3d x = effectorPosition(input_.q, left_);
     const Eigen::Vector3d direction = (target - x).normalized();
@@ -597,7 +617,7 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
     {
       const Dof& d = h_.model->dofs()[i];
       // Walking DOFs only count when the robot walked (a horizontal deviation below the walking
-      // threshold is left to the arm, checked below).
+      // threshold is left to the arm, checked above).
       if (d.name.rfind("walk_", 0) == 0 && !walked)
         continue;
       const double rate = direction.dot(J.col(i));  // distance decrease per unit q_i increase
@@ -608,6 +628,46 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
       }
     }
   }
+}
+
+// Random target 4 of the experiment (random_targets --seed 1): up and out to the right, beyond
+// reach. Locking every DOF that violated its bound in one pass also locked DOFs that fitted once
+// the others were held; the locked set then switched between cycles and the arm never settled
+// (in the pipeline r_shoulder_pitch and r_elbow chattered at their limits, +-0.004 rad, for the
+// experiment's whole time limit; in this loop, before the fix, joints still moved at up to
+// 2.5 rad/s in the last second). The IK releases such DOFs (step 4), and the arm settles.
+TEST_F(MotionControlTest, ArmStretchedAgainstItsJointLimitsSettles)
+{
+  const TargetRunConfig judge =
+      parseTargetRunConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
+                           "target_run");
+  const int cycles = static_cast<int>(std::lround(judge.time_limit / input_.dt));
+  const int last_second = cycles - static_cast<int>(std::lround(1.0 / input_.dt));
+  setTarget(right_, Eigen::Vector3d(0.562, -0.381, 1.257));
+  double joint_speed = 0.0;  // over the last second, rad/s (m/s for the walking DOFs)
+  double speed = 0.0;
+  Eigen::Vector3d x_prev = effectorPosition(input_.q, right_);
+  for (int k = 0; k < cycles; ++k)
+  {
+    const MotionControlOutput& out = cycle();
+    if (k >= last_second)
+      joint_speed = std::max(joint_speed, out.qdot_cmd.cwiseAbs().maxCoeff());
+    const Eigen::Vector3d x = effectorPosition(input_.q, right_);
+    speed = (x - x_prev).norm() / input_.dt;
+    x_prev = x;
+  }
+  int at_limit = 0;
+  for (const char* name : {"r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw", "r_elbow"})
+  {
+    const Dof& d = h_.model->dofs()[dof(name)];
+    const double q = input_.q[dof(name)];
+    at_limit += (q <= d.lower + 1e-6 || q >= d.upper - 1e-6) ? 1 : 0;
+  }
+  std::printf("against the limits: %d arm joints at a limit, final speed %.3g m/s, joints %.3g rad/s\n", at_limit, speed,
+              joint_speed);
+  EXPECT_GE(at_limit, 1) << "the case this test is about: out of reach, the arm against a joint limit";
+  EXPECT_LT(speed, judge.settle_speed) << "not settled within the experiment's time limit";
+  EXPECT_LT(joint_speed, 1e-3) << "joints still moving (chatter at the limits)";
 }
 
 TEST_F(MotionControlTest, DoesNotWalkWhenDisabled)
