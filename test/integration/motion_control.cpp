@@ -532,8 +532,9 @@ TEST(MotionControl, EmergencyStopHoldsEveryJointUntilReleased)
   EXPECT_TRUE(h.waitUntil([&] { return reached(left, p); }, 20.0)) << "error " << (h.wrist(left) - p).norm();
 }
 
-// Out of reach (2 m above the shoulder): the wrist ends at the nearest point it can reach,
-// approaching it monotonically (no oscillation), and the motion dies out.
+// Out of reach (2 m above the shoulder): the wrist ends at the nearest point it can reach (the
+// walking DOFs included if it walked), approaching it monotonically (no oscillation), and the
+// motion dies out.
 TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
 {
   Harness& h = *harness;
@@ -575,8 +576,11 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   h.model().forwardKinematics(q, state);
   Eigen::MatrixXd J(3, h.model().dofCount());
   h.model().pointJacobian(state, h.config().effectors[left].link_index, x, J);
+  // The paper's rule may walk on the way up (the stretched arm swings toward the vertical slowly,
+  // and the hand can stay more than the threshold off horizontally for longer than the delay):
+  // then walking must have ended, with the wrist below the target within the threshold.
   const bool walked = h.walkMaxSpeed() > 0.0;
-  EXPECT_FALSE(walked) << "walking cannot bring a target 2 m up closer";
+  EXPECT_EQ(h.walkLastSpeed(), 0.0) << "still walking";
   EXPECT_LT((target - x).head<2>().norm(), h.control().walking.threshold) << "the wrist is not below the target";
   for (int i = 0; i < J.cols(); ++i)
   {
