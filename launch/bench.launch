@@ -13,6 +13,7 @@
   <arg name="manager" default="sca_manager"/>
   <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="realtime_priority" default="0" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO"/>
+  <arg name="cpu_affinity" default="" doc="empty: any CPU; a CPU list (taskset -c): the manager runs on those CPUs only"/>
   <arg name="cycle_on_joint_state" default="false" doc="the motion control cycles on each joint state"/>
   <arg name="stage_topics" default="false" doc="the probe also measures joint_states and self_distance (more load)"/>
 
@@ -23,6 +24,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
   </include>
   <include file="$(find self_collision_avoidance)/launch/include/latency_probe.launch">

@@ -19,6 +19,7 @@
   <arg name="bond" default="true" doc="false: the loaders keep no bond with the manager, so a nodelet unloaded (and loaded again) through the manager's unload_nodelet / load_nodelet services does not end the launch (test/integration/faults.test)"/>
   <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="realtime_priority" default="0" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO at this priority (chrt -f; needs root or an rtprio limit)"/>
+  <arg name="cpu_affinity" default="" doc="empty: any CPU; a CPU list (taskset -c, e.g. 1): the manager runs on those CPUs only"/>
   <arg name="cycle_on_joint_state" default="false" doc="true: the motion control cycles on each joint state instead of on its timer (real time)"/>
 
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
@@ -32,6 +33,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
   </include>
 
   <!-- "load CLASS MANAGER" into the manager, or "standalone CLASS" in a process of its own. -->

@@ -85,7 +85,8 @@ def main(out):
     # The pipeline runs of scripts/bench, in its order: (report name, column heading).
     modes = (("manager", "**one manager (bringup.launch)**"),
              ("manager_on_joint_state", "**one manager, cycle on joint state**"),
-             ("manager_realtime", "**one manager, cycle on joint state, SCHED_FIFO**"),
+             ("manager_pinned", "**one manager, cycle on joint state, pinned to one CPU**"),
+             ("manager_realtime", "**one manager, cycle on joint state, pinned, SCHED_FIFO**"),
              ("standalone", "**separate processes (TCPROS)**"))
     reports = {}
     for mode, _ in modes:
@@ -116,6 +117,10 @@ def main(out):
                                                  r["joint_command"]["control_periods"],
                                                  r["joint_command"]["deadline_miss_pct"]))
         both("  largest joint_command gap", lambda r: float(r["joint_command"]["largest_gap_us"]), 0, " µs")
+        stall = reports[columns[0][0]]["joint_command"].get("stall_tolerance", "n/a")
+        both("  of them in stalls (gaps > %s periods)" % stall,
+             lambda r: "%d in %d stalls" % (r["joint_command"]["deadline_missed_in_stalls"],
+                                            r["joint_command"]["stalls"]))
         both("joint states no command was computed from", lambda r: r["joint_command"]["joint_states_without_command"])
         both("commands computed again from the previous joint state", lambda r: r["joint_command"]["repeated_stamps"])
         both("CPU, % of one core (manager / sum of the 4 processes)", lambda r: float(r["cpu"]["pct_of_one_core"]), 1, " %")
@@ -133,9 +138,9 @@ def main(out):
     for row in rows:
         print("| %s |" % " | ".join(row))
     print()
-    # The summary line: the one-manager run as a robot would run it (SCHED_FIFO, cycle on joint
-    # state) where the machine allowed SCHED_FIFO, else the one-manager run of bringup's defaults.
-    summary = "manager_realtime" if "manager_realtime" in reports else "manager"
+    # The summary line: the one-manager run as a robot would run it (cycle on joint state, pinned,
+    # SCHED_FIFO) where the machine allowed SCHED_FIFO, else pinned, else bringup's defaults.
+    summary = next((m for m in ("manager_realtime", "manager_pinned", "manager") if m in reports), "manager")
     try:
         r = reports[summary]
         jc = r["joint_command"]

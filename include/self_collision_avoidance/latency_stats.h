@@ -28,17 +28,23 @@ LatencySummary summarizeLatencies(std::vector<double> samples);
 // of a periodic topic). A step of more than tolerance * period counts as missed periods:
 // round(step / period) - 1 of them, at least one. A step of zero counts as a repeat (the same
 // stamp twice: e.g. a command computed again from the joint state of the previous cycle).
+// A step of more than stall_tolerance * period is also a stall: stalls() counts them and
+// missedInStalls() the periods they missed, which tells a few long freezes of the process or
+// machine from many late cycles.
 class PeriodMonitor
 {
 public:
-  // period > 0, tolerance > 1 (else std::invalid_argument).
-  PeriodMonitor(double period, double tolerance);
+  // period > 0, tolerance > 1, stall_tolerance > tolerance (else std::invalid_argument).
+  PeriodMonitor(double period, double tolerance,
+                double stall_tolerance = std::numeric_limits<double>::infinity());
 
   void add(double time);
 
   long samples() const { return samples_; }
   long missed() const { return missed_; }
   long repeats() const { return repeats_; }
+  long stalls() const { return stalls_; }
+  long missedInStalls() const { return missed_in_stalls_; }
   double largestStep() const { return largest_step_; }
   // The periods the stream should have had from its first to its last element.
   double expectedPeriods() const;
@@ -48,9 +54,12 @@ public:
 private:
   double period_;
   double tolerance_;
+  double stall_tolerance_;
   long samples_ = 0;
   long missed_ = 0;
   long repeats_ = 0;
+  long stalls_ = 0;
+  long missed_in_stalls_ = 0;
   double first_ = 0.0;
   double last_ = 0.0;
   double largest_step_ = 0.0;

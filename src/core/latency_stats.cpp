@@ -28,12 +28,15 @@ LatencySummary summarizeLatencies(std::vector<double> samples)
   return summary;
 }
 
-PeriodMonitor::PeriodMonitor(double period, double tolerance) : period_(period), tolerance_(tolerance)
+PeriodMonitor::PeriodMonitor(double period, double tolerance, double stall_tolerance)
+  : period_(period), tolerance_(tolerance), stall_tolerance_(stall_tolerance)
 {
   if (!(period > 0.0) || !std::isfinite(period))
     throw std::invalid_argument("PeriodMonitor: period must be > 0");
   if (!(tolerance > 1.0) || !std::isfinite(tolerance))
     throw std::invalid_argument("PeriodMonitor: tolerance must be > 1");
+  if (!(stall_tolerance > tolerance))
+    throw std::invalid_argument("PeriodMonitor: stall_tolerance must be > tolerance");
 }
 
 void PeriodMonitor::add(double time)
@@ -47,7 +50,15 @@ void PeriodMonitor::add(double time)
     if (step == 0.0)
       ++repeats_;
     else if (step > tolerance_ * period_)
-      missed_ += std::max(1L, std::lround(step / period_) - 1);
+    {
+      const long missed = std::max(1L, std::lround(step / period_) - 1);
+      missed_ += missed;
+      if (step > stall_tolerance_ * period_)
+      {
+        ++stalls_;
+        missed_in_stalls_ += missed;
+      }
+    }
   }
   last_ = time;
   ++samples_;

@@ -13,7 +13,8 @@
 //   - missed control deadlines: a control period with no new joint_command. Detected on the
 //     arrival times of joint_command: a gap of more than ~deadline_tolerance control periods
 //     counts round(gap / period) - 1 missed periods (latency_stats.h, PeriodMonitor); as a
-//     percentage of the periods in the window. Also reported: joint states that no command was
+//     percentage of the periods in the window. Gaps longer than ~stall_tolerance periods are
+//     also counted apart (stalls, and the periods missed in them). Also reported: joint states that no command was
 //     computed from (gaps in the stamps of joint_command) and simulator steps missed (gaps in the
 //     stamps of joint_states).
 //   - CPU: user + system time of the processes of the nodes ~cpu_nodes (their PIDs asked from
@@ -29,7 +30,7 @@
 //
 // Publishes: ~report (std_msgs/String, latched): the report of the last window, YAML; also
 // written to ~report_file if that is set. Parameters (defaults in config/bench.yaml): warmup,
-// duration, deadline_tolerance, repeat, cpu_nodes, targets_file, target_period, target_frame,
+// duration, deadline_tolerance, stall_tolerance, repeat, cpu_nodes, targets_file, target_period, target_frame,
 // report_file; the
 // control period from sca_config/motion_control/control_rate, the simulator's from
 // sca_config/simulation/rate.
@@ -171,6 +172,7 @@ private:
   double warmup_ = 0.0;
   double duration_ = 0.0;
   double tolerance_ = 0.0;
+  double stall_tolerance_ = 0.0;
   double control_period_ = 0.0;
   double sim_period_ = 0.0;
   double target_period_ = 0.0;
@@ -222,11 +224,14 @@ void LatencyProbeNodelet::onInit()
     require("warmup", warmup_);
     require("duration", duration_);
     require("deadline_tolerance", tolerance_);
+    require("stall_tolerance", stall_tolerance_);
     require("target_period", target_period_);
     if (!(duration_ > 0.0))
       throw ConfigError(pnh.resolveName("duration") + ": must be > 0");
     if (!(tolerance_ > 1.0))
       throw ConfigError(pnh.resolveName("deadline_tolerance") + ": must be > 1 (control periods)");
+    if (!(stall_tolerance_ > tolerance_))
+      throw ConfigError(pnh.resolveName("stall_tolerance") + ": must be > deadline_tolerance (control periods)");
     if (!pnh.getParam("repeat", repeat_))
       throw ConfigError(pnh.resolveName("repeat") + ": missing or not a bool (defaults: config/bench.yaml)");
     double control_rate = 0.0, sim_rate = 0.0;
@@ -391,7 +396,7 @@ void LatencyProbeNodelet::resetStats()
     t->latency_us.clear();  // keeps its capacity: a repeated window allocates nothing new
   }
   sim_steps_ = std::make_unique<PeriodMonitor>(sim_period_, tolerance_);
-  command_arrivals_ = std::make_unique<PeriodMonitor>(control_period_, tolerance_);
+  command_arrivals_ = std::make_unique<PeriodMonitor>(control_period_, tolerance_, stall_tolerance_);
   command_stamps_ = std::make_unique<PeriodMonitor>(sim_period_, tolerance_);
 }
 
@@ -442,6 +447,9 @@ void LatencyProbeNodelet::finishWindow()
     out << YAML::Key << "deadline_miss_pct" << YAML::Value << command_arrivals_->missedPercent();
     out << YAML::Key << "control_periods" << YAML::Value << command_arrivals_->expectedPeriods();
     out << YAML::Key << "largest_gap_us" << YAML::Value << 1e6 * command_arrivals_->largestStep();
+    out << YAML::Key << "stall_tolerance" << YAML::Value << stall_tolerance_;
+    out << YAML::Key << "stalls" << YAML::Value << command_arrivals_->stalls();
+    out << YAML::Key << "deadline_missed_in_stalls" << YAML::Value << command_arrivals_->missedInStalls();
     out << YAML::Key << "joint_states_without_command" << YAML::Value << command_stamps_->missed();
     out << YAML::Key << "repeated_stamps" << YAML::Value << command_stamps_->repeats();
     out << YAML::EndMap;

@@ -9,6 +9,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace
@@ -56,11 +58,29 @@ TEST(LatencyProbe, InsideTheManagerSeesZeroCopy)
   expectMeasured(report, "joint_states");
   EXPECT_GE(report["joint_states"]["missed_steps"].as<long>(), 0);
   EXPECT_GE(report["joint_command"]["deadline_missed"].as<long>(), 0);
+  EXPECT_GE(report["joint_command"]["stalls"].as<long>(), 0);
+  EXPECT_LE(report["joint_command"]["deadline_missed_in_stalls"].as<long>(),
+            report["joint_command"]["deadline_missed"].as<long>());
   EXPECT_GT(report["joint_command"]["control_periods"].as<double>(), 0.0);
   const double cpu = report["cpu"]["pct_of_one_core"].as<double>();
   EXPECT_TRUE(std::isfinite(cpu));
   EXPECT_GT(cpu, 0.0);
-  EXPECT_EQ(report["cpu"]["pids"].size(), 1u);
+  ASSERT_EQ(report["cpu"]["pids"].size(), 1u);
+  // bringup.launch cpu_affinity:=0 (latency_probe.test): every thread of the manager on CPU 0.
+  const std::string task_dir = "/proc/" + report["cpu"]["pids"][0].as<std::string>() + "/task";
+  int threads = 0;
+  for (const auto& task : std::filesystem::directory_iterator(task_dir))
+  {
+    std::ifstream status(task.path() / "status");
+    std::string line, allowed;
+    while (std::getline(status, line))
+      if (line.rfind("Cpus_allowed_list:", 0) == 0)
+        allowed = line.substr(line.find(':') + 1);
+    allowed.erase(0, allowed.find_first_not_of(" \t"));
+    EXPECT_EQ(allowed, "0") << task.path();
+    ++threads;
+  }
+  EXPECT_GT(threads, 1) << "the manager's threads (" << task_dir << ")";
 }
 
 TEST(LatencyProbe, OutsideTheManagerSeesCopies)

@@ -92,8 +92,28 @@ TEST(PeriodMonitor, GapsCountTheSkippedPeriods)
   EXPECT_NEAR(m.missedPercent(), 100.0 * 6.0 / m.expectedPeriods(), 1e-9);
 }
 
+TEST(PeriodMonitor, LongGapsAreStallsCountedApart)
+{
+  PeriodMonitor m(0.001, 1.5, 10.0);
+  double t = 0.0;
+  m.add(t);
+  m.add(t += 0.003);  // two missed, not a stall
+  m.add(t += 0.009);  // eight missed, shorter than the stall tolerance
+  m.add(t += 0.031);  // thirty missed in a stall
+  m.add(t += 0.001);
+  EXPECT_EQ(m.missed(), 40);
+  EXPECT_EQ(m.stalls(), 1);
+  EXPECT_EQ(m.missedInStalls(), 30);
+  PeriodMonitor no_stalls(0.001, 1.5);  // by default no gap is a stall
+  no_stalls.add(0.0);
+  no_stalls.add(1.0);
+  EXPECT_EQ(no_stalls.missed(), 999);
+  EXPECT_EQ(no_stalls.stalls(), 0);
+}
+
 TEST(PeriodMonitor, RefusesBadArguments)
 {
+  EXPECT_THROW(PeriodMonitor(0.001, 1.5, 1.5), std::invalid_argument);
   EXPECT_THROW(PeriodMonitor(0.0, 1.5), std::invalid_argument);
   EXPECT_THROW(PeriodMonitor(0.001, 1.0), std::invalid_argument);
   EXPECT_THROW(PeriodMonitor(std::nan(""), 1.5), std::invalid_argument);
