@@ -5,6 +5,7 @@
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/target_run.h>
 
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -36,7 +37,6 @@ namespace self_collision_avoidance
 namespace
 {
 constexpr double kReachTolerance = 1e-3;  // m (issue 4: "reached within 1 mm")
-constexpr double kSettleSpeed = 1e-4;     // m/s (issue 4: "speed decays to < 1e-4 m/s")
 
 class Harness
 {
@@ -544,9 +544,15 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   const Eigen::Vector3d target = shoulder + Eigen::Vector3d(0.0, 0.0, 2.0);
   h.resetWalkRecord();
   h.publishTarget(left, target, "odom");
-  // Sample the distance every 20 ms for 25 s.
+  // Sample the distance every 20 ms for the experiment's time limit (config/experiment.yaml,
+  // target_run.time_limit): the last millimetres toward the nearest point of a target this far
+  // out of reach take a time constant of about 3 s (the unit test of the same name explains why),
+  // and a walk on the way delays them; 25 s were not always enough under the sanitizers.
+  const TargetRunConfig judge =
+      parseTargetRunConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
+                           "target_run");
   std::vector<double> distance;
-  const ros::Time end = ros::Time::now() + ros::Duration(25.0);
+  const ros::Time end = ros::Time::now() + ros::Duration(judge.time_limit);
   while (ros::ok() && ros::Time::now() < end)
   {
     distance.push_back((h.wrist(left) - target).norm());
@@ -565,7 +571,7 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   std::printf("out of reach: distance %.4f m (from %.4f), final speed %.3g m/s, max increase %.3g m\n",
               distance.back(), distance.front(), speed, max_increase);
   EXPECT_LT(max_increase, 1e-6) << "the distance to the target grew: oscillation";
-  EXPECT_LT(speed, kSettleSpeed);
+  EXPECT_LT(speed, judge.settle_speed) << "not settled within the experiment's time limit";
   EXPECT_LT(distance.back(), distance.front() - 0.3) << "it did reach up";
   // Nearest reachable point: no DOF that is free to move brings the wrist closer (first-order
   // optimality of the distance over the whole body, the walking DOFs included).
