@@ -38,6 +38,14 @@ struct Humanoid
   MotionControlConfig config;
 };
 
+// How the experiment judges a target run (config/experiment.yaml, target_run): the settle speed
+// and the time limit within which an arm must have settled.
+TargetRunConfig experimentJudge()
+{
+  return parseTargetRunConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
+                              "target_run");
+}
+
 Humanoid loadHumanoid()
 {
   Humanoid h;
@@ -536,8 +544,9 @@ TEST_F(MotionControlTest, EmergencyStopHoldsEveryDofUntilReleased)
 }
 
 // Section IV: a target out of reach ends at the nearest reachable point, approached
-// monotonically (no oscillation), and the motion dies out. Straight up (walking enabled: walking
-// cannot help, so it does not start) and far in front with walking disabled.
+// monotonically (no oscillation), and the motion dies out. Straight up (walking enabled: the
+// paper's rule may walk on the way, and walking must then have ended) and far in front with
+// walking disabled.
 TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscillation)
 {
   // Settled, as the experiment judges it (config/experiment.yaml, target_run): slower than
@@ -545,9 +554,7 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
   // target far out of reach is slow by design: the Cartesian command is limited to the trajectory's
   // max_speed along the line to the target, so the part of the error the arm can still remove gets
   // a share max_speed |e_removable| / |e| (a time constant of about 3 s for the overhead case).
-  const TargetRunConfig judge =
-      parseTargetRunConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
-                           "target_run");
+  const TargetRunConfig judge = experimentJudge();
   const int cycles = static_cast<int>(std::lround(judge.time_limit / input_.dt));
   const int last_second = cycles - static_cast<int>(std::lround(1.0 / input_.dt));
   struct Case
@@ -638,9 +645,7 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
 // 2.5 rad/s in the last second). The IK releases such DOFs (step 4), and the arm settles.
 TEST_F(MotionControlTest, ArmStretchedAgainstItsJointLimitsSettles)
 {
-  const TargetRunConfig judge =
-      parseTargetRunConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
-                           "target_run");
+  const TargetRunConfig judge = experimentJudge();
   const int cycles = static_cast<int>(std::lround(judge.time_limit / input_.dt));
   const int last_second = cycles - static_cast<int>(std::lround(1.0 / input_.dt));
   setTarget(right_, Eigen::Vector3d(0.562, -0.381, 1.257));
