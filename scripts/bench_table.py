@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The table of scripts/bench: reads OUT/benchmarks.json (Google Benchmark) and the probe
-reports OUT/report_{manager,manager_on_joint_state,manager_realtime,standalone}.yaml (LatencyProbeNodelet), prints one
+reports OUT/report_{manager,manager_on_joint_state,manager_realtime,standalone}.yaml (LatencyProbeNodelet) and
+OUT/timer_floor.yaml (timer_floor: the machine's own missed deadlines), prints one
 Markdown table of every figure, then the line
   latency_p99_us: X deadline_miss_pct: Y manager_cpu_pct: Z
 Usage: bench_table.py OUT"""
@@ -127,6 +128,19 @@ def main(out):
         both("zero-copy: received messages that are the published object",
              lambda r: ", ".join("%s %d/%d" % (t, r[t]["zero_copy"], r[t]["received"])
                                  for t in ("joint_center", "joint_command")))
+    floor_file = os.path.join(out, "timer_floor.yaml")
+    if os.path.exists(floor_file):
+        floor = yaml.safe_load(open(floor_file))
+        rows.append(("**timer floor: an empty %.0f Hz loop on the summary run's CPU and scheduling (timer_floor)**"
+                     % floor["rate_hz"], "**value**"))
+        rows.append(("missed deadlines (wake-up gap > %s periods)" % floor["deadline_tolerance"],
+                     "%d of %d (%.3f %%)" % (floor["deadline_missed"], floor["cycles"], floor["deadline_miss_pct"])))
+        rows.append(("  of them in stalls (gaps > %s periods)" % floor["stall_tolerance"],
+                     "%d in %d stalls" % (floor["deadline_missed_in_stalls"], floor["stalls"])))
+        rows.append(("  largest wake-up gap", fmt(float(floor["largest_gap_us"]), 0) + " µs"))
+        lateness = floor["lateness_us"]
+        rows.append(("wake-up lateness p50 / p99 / max", "%s / %s / %s µs" % tuple(
+            fmt(float(lateness[k]), 0) for k in ("p50", "p99", "max"))))
     width = max([len(r) for r in rows] + [2])
     rows = [tuple(r) + ("",) * (width - len(r)) for r in rows]
 

@@ -65,6 +65,21 @@ private:
   double largest_step_ = 0.0;
 };
 
+// The machine's own floor for a periodic thread (what cyclictest measures): a loop that sleeps
+// to absolute deadlines of the monotonic clock, `period` s apart, for `duration` s, and does
+// nothing else. Its wake-up times go through a PeriodMonitor with the tolerances of the
+// pipeline's joint commands, so its missed deadlines are those the machine itself (scheduler,
+// timers, hypervisor) misses with no work to do: a pipeline on the same CPU and priority does
+// not do better. The caller sets the thread's CPU and scheduling (taskset, chrt).
+struct TimerFloor
+{
+  PeriodMonitor wakeups;
+  LatencySummary lateness;  // s from each deadline to the wake-up
+};
+
+// period > 0, duration >= period; tolerances as for PeriodMonitor (else std::invalid_argument).
+TimerFloor measureTimerFloor(double period, double duration, double tolerance, double stall_tolerance);
+
 // CPU load as a percentage of one core: `cpu_seconds` of process time (user + system) over
 // `wall_seconds` (> 0) of wall time.
 double cpuPercent(double cpu_seconds, double wall_seconds);

@@ -1,8 +1,11 @@
 #include <self_collision_avoidance/latency_stats.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
+#include <utility>
 
 namespace self_collision_avoidance
 {
@@ -73,6 +76,32 @@ double PeriodMonitor::missedPercent() const
 {
   const double expected = expectedPeriods();
   return expected > 0.0 ? 100.0 * static_cast<double>(missed_) / expected : 0.0;
+}
+
+TimerFloor measureTimerFloor(double period, double duration, double tolerance, double stall_tolerance)
+{
+  TimerFloor floor{ PeriodMonitor(period, tolerance, stall_tolerance), LatencySummary() };
+  if (!(duration >= period) || !std::isfinite(duration))
+    throw std::invalid_argument("measureTimerFloor: duration must be >= period");
+  using Clock = std::chrono::steady_clock;
+  const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+  const long cycles = std::lround(duration / period);
+  std::vector<double> lateness;
+  lateness.reserve(static_cast<std::size_t>(cycles));
+  const Clock::time_point start = Clock::now();
+  Clock::time_point deadline = start;
+  for (long i = 0; i < cycles; ++i)
+  {
+    // Absolute deadlines (clock_nanosleep with TIMER_ABSTIME): a late wake-up does not shift
+    // the ones after it, as in the simulator and the motion control's timers.
+    deadline += step;
+    std::this_thread::sleep_until(deadline);
+    const Clock::time_point woken = Clock::now();
+    lateness.push_back(std::chrono::duration<double>(woken - deadline).count());
+    floor.wakeups.add(std::chrono::duration<double>(woken - start).count());
+  }
+  floor.lateness = summarizeLatencies(std::move(lateness));
+  return floor;
 }
 
 double cpuPercent(double cpu_seconds, double wall_seconds)

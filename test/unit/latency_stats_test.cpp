@@ -1,9 +1,10 @@
 // The statistics of the performance probe (latency_stats.h): nearest-rank percentiles, missed
-// periods of a periodic stream, CPU percentage.
+// periods of a periodic stream, CPU percentage, the timer floor.
 #include <self_collision_avoidance/latency_stats.h>
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -117,6 +118,32 @@ TEST(PeriodMonitor, RefusesBadArguments)
   EXPECT_THROW(PeriodMonitor(0.0, 1.5), std::invalid_argument);
   EXPECT_THROW(PeriodMonitor(0.001, 1.0), std::invalid_argument);
   EXPECT_THROW(PeriodMonitor(std::nan(""), 1.5), std::invalid_argument);
+}
+
+// The timer floor sleeps to every deadline (never wakes before one, so it cannot return early)
+// and counts one wake-up per period; how late it wakes is the machine's, not asserted.
+TEST(TimerFloor, WakesOncePerPeriodNeverBeforeTheDeadline)
+{
+  const double period = 0.001;
+  const auto start = std::chrono::steady_clock::now();
+  const TimerFloor floor = measureTimerFloor(period, 0.05, 1.5, 10.0);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(floor.wakeups.samples(), 50);
+  EXPECT_EQ(floor.lateness.count, 50u);
+  EXPECT_GE(elapsed, 50 * period);  // absolute deadlines: the last one is 50 periods after the start
+  EXPECT_GE(floor.lateness.p50, 0.0);
+  EXPECT_LE(floor.lateness.p50, floor.lateness.p99);
+  EXPECT_LE(floor.lateness.p99, floor.lateness.max);
+  EXPECT_LE(floor.wakeups.missed(), 50);
+  EXPECT_GE(floor.wakeups.largestStep(), 0.0);
+}
+
+TEST(TimerFloor, RefusesBadArguments)
+{
+  EXPECT_THROW(measureTimerFloor(0.0, 1.0, 1.5, 10.0), std::invalid_argument);
+  EXPECT_THROW(measureTimerFloor(0.001, 0.0005, 1.5, 10.0), std::invalid_argument);
+  EXPECT_THROW(measureTimerFloor(0.001, 1.0, 1.0, 10.0), std::invalid_argument);
+  EXPECT_THROW(measureTimerFloor(0.001, 1.0, 1.5, 1.5), std::invalid_argument);
 }
 
 TEST(CpuPercent, OfOneCore)
