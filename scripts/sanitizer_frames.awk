@@ -1,13 +1,28 @@
 # Used by scripts/sanitize: a sanitizer report's stacks on one line for the failure message of the
 # test that produced it (CI shows the summary lines, not the report files).
-# The first frames of each stack (allocator and interceptor frames left out):
-#   use: f0 (file:line) < f1 ...; freed by: ...; allocated by: ...
-/^(READ|WRITE) of size/ || /^[0-9a-f]+ is located/ { next }
+# The access, then the first frames of each stack (8 of the access, 4 of the others; allocator
+# and interceptor frames left out):
+#   at: f0 [file:line] < f1 ...; freed by: ...; allocated by: ...; T1 created by: ...
+# (a frame of a library without symbols is "? [lib+offset]").
+/^(READ|WRITE) of size/ { access = $1 " of " $4 " B by thread " $NF; next }
+/^[0-9a-f]+ is located/ { next }
 /freed by thread/ { label = "freed by"; n = 0; next }
 /previously allocated by thread/ { label = "allocated by"; n = 0; next }
+/^Thread T[0-9]+ .*created by/ { label = $2 " created by"; n = 0; next }
+# A frame without a function name (a library without symbols): its library and offset.
+/^ +#[0-9]+ 0x[0-9a-f]+ +\(/ {
+  if (label == "") label = "at"
+  if (n >= (label == "at" ? 8 : 4)) next
+  loc = $0
+  sub(/^[^(]*\(/, "", loc); sub(/\)$/, "", loc); sub(/.*\//, "", loc)
+  if (!(label in out)) { order[++count] = label; out[label] = "" }
+  out[label] = out[label] (n > 0 ? " < " : "") "? [" loc "]"
+  n++
+  next
+}
 /^ +#[0-9]+ 0x[0-9a-f]+ in / {
   if (label == "") label = "at"
-  if (n >= 5) next
+  if (n >= (label == "at" ? 8 : 4)) next
   line = $0
   sub(/^ +#[0-9]+ 0x[0-9a-f]+ in /, "", line)
   # "FUNC FILE:LINE:COL" or "FUNC (LIB+0xOFF)": keep the function and the file's base name
@@ -22,4 +37,7 @@
   next
 }
 /^$/ { }
-END { for (i = 1; i <= count; i++) printf "%s%s: %s", (i > 1 ? "; " : ""), order[i], out[order[i]] }
+END {
+  if (access != "") printf "%s; ", access
+  for (i = 1; i <= count; i++) printf "%s%s: %s", (i > 1 ? "; " : ""), order[i], out[order[i]]
+}
