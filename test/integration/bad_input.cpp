@@ -128,6 +128,11 @@ public:
   // Publishes the bad case (built from the current valid state) now.
   void publishBad(const BadCase& c)
   {
+    // Stamped and published with no valid state in between: else a valid state stamped later but
+    // published first (the valid timer runs on another thread, and building the bad message takes
+    // a self-distance computation here) gets this one refused for its stamp instead of for the
+    // field the case makes bad.
+    std::lock_guard<std::mutex> order(publish_order_mutex_);
     sensor_msgs::JointState js;
     ros::Time last;
     {
@@ -197,6 +202,7 @@ private:
 
   void publishValid()
   {
+    std::lock_guard<std::mutex> order(publish_order_mutex_);  // see publishBad
     sensor_msgs::JointState js;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -329,6 +335,7 @@ private:
   ros::Subscriber command_sub_, distance_sub_, state_sub_, intervals_sub_, rosout_sub_;
   ros::WallTimer timer_;
 
+  std::mutex publish_order_mutex_;  // stamp order = publish order (publishBad, publishValid); taken before mutex_
   std::mutex mutex_;
   Eigen::VectorXd q_;
   ros::Time last_valid_;
