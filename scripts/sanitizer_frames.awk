@@ -9,34 +9,34 @@
 /freed by thread/ { label = "freed by"; n = 0; next }
 /previously allocated by thread/ { label = "allocated by"; n = 0; next }
 /^Thread T[0-9]+ .*created by/ { label = $2 " created by"; n = 0; next }
+# One frame into the stack under `label`: its function (or "?") and location; the first frames
+# with no label yet are the access's.
+function add_frame(function_name, loc) {
+  if (label == "") label = "at"
+  if (n >= (label == "at" ? 8 : 4)) return
+  if (function_name ~ /^(__interceptor_|operator delete|operator new|__asan_|free$|malloc$)/) return
+  if (length(function_name) > 90) function_name = substr(function_name, 1, 87) "..."
+  if (!(label in out)) { order[++count] = label; out[label] = "" }
+  out[label] = out[label] (n > 0 ? " < " : "") function_name (loc != "" ? " [" loc "]" : "")
+  n++
+}
 # A frame without a function name (a library without symbols): its library and offset.
 /^ +#[0-9]+ 0x[0-9a-f]+ +\(/ {
-  if (label == "") label = "at"
-  if (n >= (label == "at" ? 8 : 4)) next
   loc = $0
   sub(/^[^(]*\(/, "", loc); sub(/\)$/, "", loc); sub(/.*\//, "", loc)
-  if (!(label in out)) { order[++count] = label; out[label] = "" }
-  out[label] = out[label] (n > 0 ? " < " : "") "? [" loc "]"
-  n++
+  add_frame("?", loc)
   next
 }
 /^ +#[0-9]+ 0x[0-9a-f]+ in / {
-  if (label == "") label = "at"
-  if (n >= (label == "at" ? 8 : 4)) next
   line = $0
   sub(/^ +#[0-9]+ 0x[0-9a-f]+ in /, "", line)
   # "FUNC FILE:LINE:COL" or "FUNC (LIB+0xOFF)": keep the function and the file's base name
   loc = ""
   if (match(line, / [^ ]+:[0-9]+(:[0-9]+)?$/)) { loc = substr(line, RSTART + 1); line = substr(line, 1, RSTART - 1); sub(/.*\//, "", loc) }
   else if (match(line, / \([^)]*\)$/)) { loc = substr(line, RSTART + 2, RLENGTH - 3); line = substr(line, 1, RSTART - 1); sub(/.*\//, "", loc) }
-  if (line ~ /^(__interceptor_|operator delete|operator new|__asan_|free$|malloc$)/) next
-  if (length(line) > 90) line = substr(line, 1, 87) "..."
-  if (!(label in out)) { order[++count] = label; out[label] = "" }
-  out[label] = out[label] (n > 0 ? " < " : "") line (loc != "" ? " [" loc "]" : "")
-  n++
+  add_frame(line, loc)
   next
 }
-/^$/ { }
 END {
   if (access != "") printf "%s; ", access
   for (i = 1; i <= count; i++) printf "%s%s: %s", (i > 1 ? "; " : ""), order[i], out[order[i]]

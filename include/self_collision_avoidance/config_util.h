@@ -42,4 +42,17 @@ Eigen::Vector3d requireVector3(const YAML::Node& node, const std::string& key,
 // The names of the keys of a map node, in file order.
 std::vector<std::string> mapKeys(const YAML::Node& node, const std::string& path);
 
+// A command-line value of the tools (src/tools): the whole of `text` a finite number in
+// [lo, hi]; else a ConfigError naming the option, e.g. "--rate: expected a number in [1, 1e+06],
+// got 'x'".
+double parseNumberArgument(const std::string& option, const std::string& text, double lo, double hi);
+// As parseNumberArgument, the number must be > 0 (no upper bound but finite).
+double parsePositiveArgument(const std::string& option, const std::string& text);
+
+// The tolerances of a PeriodMonitor (latency_stats.h) read from configuration: a deadline is
+// missed after more than deadline_tolerance control periods (> 1), a stall after more than
+// stall_tolerance (> deadline_tolerance); else a ConfigError that names the entry as given.
+void checkPeriodTolerances(double deadline_tolerance, const std::string& deadline_name, double stall_tolerance,
+                           const std::string& stall_name);
+
 }  // namespace self_collision_avoidance

@@ -2,6 +2,7 @@
 #include <self_collision_avoidance/config_util.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace self_collision_avoidance
@@ -160,6 +161,46 @@ std::vector<std::string> mapKeys(const YAML::Node& node, const std::string& path
     keys.push_back(entry.first.Scalar());
   }
   return keys;
+}
+
+namespace
+{
+// The whole of `text` as a finite number, else a ConfigError "<option>: expected <what>, got '<text>'".
+double parseFinite(const std::string& option, const std::string& text, const std::string& what)
+{
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value))
+    throw ConfigError(option + ": expected " + what + ", got '" + text + "'");
+  return value;
+}
+}  // namespace
+
+double parseNumberArgument(const std::string& option, const std::string& text, double lo, double hi)
+{
+  const std::string what = "a number in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+  const double value = parseFinite(option, text, what);
+  if (value < lo || value > hi)
+    throw ConfigError(option + ": expected " + what + ", got '" + text + "'");
+  return value;
+}
+
+double parsePositiveArgument(const std::string& option, const std::string& text)
+{
+  const double value = parseFinite(option, text, "a number > 0");
+  if (!(value > 0.0))
+    throw ConfigError(option + ": expected a number > 0, got '" + text + "'");
+  return value;
+}
+
+void checkPeriodTolerances(double deadline_tolerance, const std::string& deadline_name, double stall_tolerance,
+                           const std::string& stall_name)
+{
+  if (!(deadline_tolerance > 1.0) || !std::isfinite(deadline_tolerance))
+    fail(deadline_name, "must be > 1 (control periods), got " + formatNumber(deadline_tolerance));
+  if (!(stall_tolerance > deadline_tolerance))
+    fail(stall_name, "must be > deadline_tolerance " + formatNumber(deadline_tolerance) + " (control periods), got " +
+                         formatNumber(stall_tolerance));
 }
 
 }  // namespace self_collision_avoidance

@@ -204,11 +204,11 @@ void CollisionAvoidanceNodelet::onInit()
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
 
   // --- Advertise. ------------------------------------------------------------------------------
-  joint_center_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCenter, 1);
-  task_intervals_pub_ = nh.advertise<TaskIntervals>(names::kTaskIntervals, 1);
+  joint_center_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCenter, names::kRecordedQueueSize);
+  task_intervals_pub_ = nh.advertise<TaskIntervals>(names::kTaskIntervals, names::kRecordedQueueSize);
   emergency_stop_pub_ = nh.advertise<std_msgs::Bool>(names::kEmergencyStop, 1, true);  // latched
-  state_pub_ = nh.advertise<AvoidanceState>(names::kAvoidanceState, 10);
-  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
+  state_pub_ = nh.advertise<AvoidanceState>(names::kAvoidanceState, names::kRecordedQueueSize);
+  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
   restoreLatchedStop(pnh);
   publishEmergencyStop(avoidance_->stopped());
   reset_service_ = nh.advertiseService(

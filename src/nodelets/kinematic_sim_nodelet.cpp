@@ -132,7 +132,7 @@ void KinematicSimNodelet::onInit()
     throw std::runtime_error("lockstep without /use_sim_time");
   }
 
-  joint_states_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointStates, 1);
+  joint_states_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointStates, names::kRecordedQueueSize);
   command_sub_ = nh.subscribe<sensor_msgs::JointState>(
       names::kJointCommand, 1,
       boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(

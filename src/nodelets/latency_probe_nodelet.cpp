@@ -34,6 +34,7 @@
 // report_file; the
 // control period from sca_config/motion_control/control_rate, the simulator's from
 // sca_config/simulation/rate.
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/latency_stats.h>
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/ros/publish_registry.h>
@@ -228,10 +229,8 @@ void LatencyProbeNodelet::onInit()
     require("target_period", target_period_);
     if (!(duration_ > 0.0))
       throw ConfigError(pnh.resolveName("duration") + ": must be > 0");
-    if (!(tolerance_ > 1.0))
-      throw ConfigError(pnh.resolveName("deadline_tolerance") + ": must be > 1 (control periods)");
-    if (!(stall_tolerance_ > tolerance_))
-      throw ConfigError(pnh.resolveName("stall_tolerance") + ": must be > deadline_tolerance (control periods)");
+    checkPeriodTolerances(tolerance_, pnh.resolveName("deadline_tolerance"), stall_tolerance_,
+                          pnh.resolveName("stall_tolerance"));
     if (!pnh.getParam("repeat", repeat_))
       throw ConfigError(pnh.resolveName("repeat") + ": missing or not a bool (defaults: config/bench.yaml)");
     double control_rate = 0.0, sim_rate = 0.0;

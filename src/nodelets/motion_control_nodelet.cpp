@@ -210,9 +210,9 @@ void MotionControlNodelet::onInit()
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
 
   // --- Advertise. ------------------------------------------------------------------------------
-  joint_command_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCommand, 1);
-  walk_request_pub_ = nh.advertise<geometry_msgs::TwistStamped>(names::kWalkRequest, 1);
-  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
+  joint_command_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCommand, names::kRecordedQueueSize);
+  walk_request_pub_ = nh.advertise<geometry_msgs::TwistStamped>(names::kWalkRequest, names::kRecordedQueueSize);
+  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
 
   // --- Subscribe. ------------------------------------------------------------------------------
   subscribers_.push_back(nh.subscribe<sensor_msgs::JointState>(

@@ -162,8 +162,8 @@ void SelfDistanceNodelet::onInit()
   diagnostics_->add("self distance", this, &SelfDistanceNodelet::diagnose);
 
   // --- Advertise. ------------------------------------------------------------------------------
-  distance_pub_ = nh.advertise<SelfDistance>(names::kSelfDistance, 1);
-  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, 1);
+  distance_pub_ = nh.advertise<SelfDistance>(names::kSelfDistance, names::kRecordedQueueSize);
+  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
   check_service_ = nh.advertiseService(names::kCheckConfiguration, &SelfDistanceNodelet::checkConfiguration, this);
 
   // --- Subscribe. ------------------------------------------------------------------------------

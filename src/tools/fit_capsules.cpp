@@ -98,14 +98,17 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+// A number option's value; a bad one is a usage error (the tool prints its usage).
 double parseNumber(const std::string& flag, const std::string& text, double lo, double hi)
 {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
-    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
-                     text + "'");
-  return v;
+  try
+  {
+    return sca::parseNumberArgument(flag, text, lo, hi);
+  }
+  catch (const sca::ConfigError& e)
+  {
+    throw UsageError(e.what());
+  }
 }
 
 Options parseArguments(int argc, char** argv)

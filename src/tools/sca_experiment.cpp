@@ -14,6 +14,7 @@
 // expects and no random target failed.
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/kinematic_sim.h>
 #include <self_collision_avoidance/kinematics.h>
@@ -28,13 +29,15 @@
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <algorithm>
+#include <functional>
+#include <limits>
 #include <map>
 #include <memory>
-#include <functional>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -559,6 +562,11 @@ void printSummary(const std::vector<Result>& results, const std::string& csv, co
               by_class[sca::TargetOutcome::Failed].size(), red, 1000.0 * min_distance);
 }
 
+// Bounds of the command-line numbers: the largest --n (an int count of targets) and --seed (the
+// 32 bits of a std::mt19937 seed).
+constexpr double kMaxRandomCases = std::numeric_limits<int>::max();
+constexpr double kMaxSeed = std::numeric_limits<std::uint32_t>::max();
+
 void usage()
 {
   std::fprintf(stderr, "usage: sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT]\n");
@@ -584,10 +592,27 @@ int main(int argc, char** argv)
     };
     if (a == "--cases")
       cases_file = value();
-    else if (a == "--n")
-      n = std::stoi(value());
-    else if (a == "--seed")
-      seed = static_cast<unsigned>(std::stoul(value()));
+    else if (a == "--n" || a == "--seed")
+    {
+      // Whole numbers: --n 0 runs only the --cases; the seed is a std::mt19937 seed (32 bits).
+      const std::string text = value();
+      try
+      {
+        const double v = sca::parseNumberArgument(a, text, 0.0, a == "--n" ? kMaxRandomCases : kMaxSeed);
+        if (v != std::floor(v))
+          throw sca::ConfigError(a + ": expected a whole number, got '" + text + "'");
+        if (a == "--n")
+          n = static_cast<int>(v);
+        else
+          seed = static_cast<unsigned>(v);
+      }
+      catch (const sca::ConfigError& e)
+      {
+        std::fprintf(stderr, "sca_experiment: %s\n", e.what());
+        usage();
+        return 2;
+      }
+    }
     else if (a == "--csv")
       csv = value();
     else if (a == "--label")

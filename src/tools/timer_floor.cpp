@@ -30,14 +30,6 @@ int usage(const char* error)
   return 2;
 }
 
-double positive(const std::string& option, const char* text)
-{
-  char* end = nullptr;
-  const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(value > 0.0))
-    throw std::invalid_argument(option + " must be a number > 0, got '" + text + "'");
-  return value;
-}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -53,9 +45,9 @@ int main(int argc, char** argv)
       if (i + 1 >= argc)
         return usage((option + " needs a value").c_str());
       if (option == "--rate")
-        rate = positive(option, argv[++i]);
+        rate = sca::parsePositiveArgument(option, argv[++i]);
       else if (option == "--duration")
-        duration = positive(option, argv[++i]);
+        duration = sca::parsePositiveArgument(option, argv[++i]);
       else if (option == "--config")
         config = argv[++i];
       else
@@ -64,8 +56,10 @@ int main(int argc, char** argv)
     if (rate == 0.0 || duration == 0.0 || config.empty())
       return usage("--rate, --duration and --config are required");
     const YAML::Node bench = YAML::LoadFile(config);
-    const double tolerance = sca::requirePositive(bench, "deadline_tolerance", config);
-    const double stall_tolerance = sca::requirePositive(bench, "stall_tolerance", config);
+    const double tolerance = sca::requireDouble(bench, "deadline_tolerance", config);
+    const double stall_tolerance = sca::requireDouble(bench, "stall_tolerance", config);
+    sca::checkPeriodTolerances(tolerance, config + ": deadline_tolerance", stall_tolerance,
+                               config + ": stall_tolerance");
     const sca::TimerFloor floor = sca::measureTimerFloor(1.0 / rate, duration, tolerance, stall_tolerance);
     std::printf("rate_hz: %.1f\nduration_s: %.3f\ncycles: %ld\ndeadline_tolerance: %.3f\nstall_tolerance: %.3f\n", rate,
                 duration, floor.wakeups.samples(), tolerance, stall_tolerance);

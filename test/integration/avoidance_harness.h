@@ -224,17 +224,18 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     return states_seen_;
   }
-  // The avoidance_state of the cycle computed at the joint state stamped `stamp`, if received.
-  bool stateAt(const ros::Time& stamp, AvoidanceState& out)
+  // The avoidance_state messages received of the cycles computed at joint states stamped
+  // `stamp` or later, in the order received. Not necessarily one per joint state: every publisher
+  // and subscriber of the pipeline keeps only the freshest message (queue 1), so on a loaded
+  // machine a cycle may compute at a later joint state, or its message may be superseded.
+  std::vector<AvoidanceState> statesFrom(const ros::Time& stamp)
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<AvoidanceState> out;
     for (const AvoidanceState& s : recent_states_)
-      if (s.header.stamp == stamp)
-      {
-        out = s;
-        return true;
-      }
-    return false;
+      if (s.header.stamp >= stamp)
+        out.push_back(s);
+    return out;
   }
   bool emergencyStop()
   {

@@ -8,6 +8,7 @@
 #include <self_collision_avoidance/SelfDistance.h>
 #include <self_collision_avoidance/self_distance.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -184,17 +185,33 @@ TEST(RedZoneTest, StopLatchesResetRefusedForcedResetRecovers)
   EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", 0.004), 0.004);
   EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", red), red);
 
-  // Into the red zone: the cycle computed at the first red joint state stops.
+  // Into the red zone: the first cycle computed at a red joint state stops, and so does every
+  // later one. (The first red joint state itself may be skipped: the pipeline computes at the
+  // freshest joint state; every joint state from markedStamp() on is red.)
   sim.set(q_red);
-  AvoidanceState at_red;
+  std::vector<AvoidanceState> at_red;
   ASSERT_TRUE(harness.waitFor(
-      [&] { return !sim.markedStamp().isZero() && harness.stateAt(sim.markedStamp(), at_red); }, 10.0))
-      << "no avoidance_state for the red joint state";
-  EXPECT_TRUE(at_red.emergency_stop) << "not stopped in the cycle of the red joint state";
-  EXPECT_EQ(at_red.mode, AvoidanceState::STOPPED);
-  EXPECT_EQ(at_red.zone, SelfDistance::RED);
-  EXPECT_NE(at_red.reason.find("red zone"), std::string::npos) << at_red.reason;
+      [&] {
+        if (sim.markedStamp().isZero())
+          return false;
+        at_red = harness.statesFrom(sim.markedStamp());
+        return !at_red.empty();
+      },
+      10.0))
+      << "no avoidance_state for a red joint state";
+  const AvoidanceState first_red = at_red.front();
+  std::printf("[ red zone ] first avoidance_state at a red joint state: %.6f s after the first red one\n",
+              (first_red.header.stamp - sim.markedStamp()).toSec());
+  EXPECT_TRUE(first_red.emergency_stop) << "not stopped in the first cycle at a red joint state";
+  EXPECT_EQ(first_red.mode, AvoidanceState::STOPPED);
+  EXPECT_EQ(first_red.zone, SelfDistance::RED);
+  EXPECT_NE(first_red.reason.find("red zone"), std::string::npos) << first_red.reason;
   EXPECT_TRUE(harness.waitFor([&] { return harness.emergencyStop(); }, 2.0)) << "emergency_stop not latched";
+  const std::vector<AvoidanceState> red_states = harness.statesFrom(sim.markedStamp());
+  const auto not_stopped = std::count_if(red_states.begin(), red_states.end(), [](const AvoidanceState& s) {
+    return !s.emergency_stop || s.mode != AvoidanceState::STOPPED;
+  });
+  EXPECT_EQ(not_stopped, 0) << "of " << red_states.size() << " cycles at red joint states";
 
   // The joint commands hold: zero velocity, one position.
   ros::WallDuration(0.3).sleep();

@@ -262,8 +262,13 @@ class FaultsBase(unittest.TestCase):
         commands = self.rec.commands_since(loaded)
         self.assertTrue(commands, "no joint_command after the reload")
         stamp, _, first = commands[0]
-        measured = [s for s in self.rec.states_since(since) if abs(s[0] - stamp) < 1e-6]
-        self.assertTrue(measured, f"no joint state stamped {stamp} (the first command's)")
+        states = self.rec.states_since(since)
+        measured = [s for s in states if abs(s[0] - stamp) < 1e-6]
+        before = [s[0] for s in states if s[0] < stamp]
+        after = [s[0] for s in states if s[0] > stamp]
+        self.assertTrue(measured, f"no joint state stamped {stamp} (the first command's) among the {len(states)} "
+                        f"recorded; nearest {stamp - before[-1] if before else None} s before, "
+                        f"{after[0] - stamp if after else None} s after")
         rest = rospy.get_param(helpers.CONFIG + "/rest_posture", {})
         moved_from_rest = max([abs(measured[0][2][n] - v) for n, v in rest.items() if n in measured[0][2]] + [0.0])
         for name, limit in self.limits.items():

@@ -1,6 +1,7 @@
 // The robot-config loader (zones, capsule model, pairs, effectors, rest posture): the good test
 // config and the shipped humanoid load as specified, and every bad entry is refused with a
 // message that starts with the entry's path.
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/robot_config.h>
 
 #include <urdf_parser/urdf_parser.h>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <utility>
@@ -587,6 +589,21 @@ TEST(LoadYamlFile, ReportsAMissingFile)
   }
 }
 
+// The message of the ConfigError that `call` throws, or "no error".
+template <typename Call>
+std::string configErrorOf(Call&& call)
+{
+  try
+  {
+    call();
+  }
+  catch (const ConfigError& e)
+  {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(ConfigUtil, ReadsAndRefusesValues)
 {
   const YAML::Node node = YAML::Load("{x: 1.5, neg: -2, zero: 0, word: hello, flag: true, v: [1, 2, 3], nan: .nan}");
@@ -602,28 +619,48 @@ TEST(ConfigUtil, ReadsAndRefusesValues)
   EXPECT_EQ(requireVector3(node, "v", "gains"), Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(mapKeys(node, "gains"), (std::vector<std::string>{"x", "neg", "zero", "word", "flag", "v", "nan"}));
 
-  auto message = [&](auto&& call) -> std::string {
-    try
-    {
-      call();
-    }
-    catch (const ConfigError& e)
-    {
-      return e.what();
-    }
-    return "no error";
-  };
-  EXPECT_EQ(message([&] { requireDouble(node, "absent", "gains"); }), "gains.absent: missing");
-  EXPECT_EQ(message([&] { requirePositive(node, "zero", "gains"); }), "gains.zero: must be > 0, got 0");
-  EXPECT_EQ(message([&] { requireNonNegative(node, "neg", "gains"); }), "gains.neg: must be >= 0, got -2");
-  EXPECT_EQ(message([&] { requireDouble(node, "word", "gains"); }), "gains.word: must be a number, got 'hello'");
-  EXPECT_THAT(message([&] { requireDouble(node, "nan", "gains"); }), StartsWith("gains.nan: must be a finite number"));
-  EXPECT_THAT(message([&] { optionalDouble(node, "word", "gains", 1.0); }), StartsWith("gains.word: must be a number"));
-  EXPECT_THAT(message([&] { requireBool(node, "word", "gains"); }), StartsWith("gains.word: must be true or false"));
-  EXPECT_THAT(message([&] { requireString(node, "v", "gains"); }), StartsWith("gains.v: must be a string"));
-  EXPECT_THAT(message([&] { requireVector3(node, "x", "gains"); }), StartsWith("gains.x: must be a list of three numbers"));
-  EXPECT_THAT(message([&] { requireNode(node["x"], "y", "gains.x"); }), StartsWith("gains.x: must be a map"));
-  EXPECT_THAT(message([&] { mapKeys(node["v"], "gains.v"); }), StartsWith("gains.v: must be a map"));
+  EXPECT_EQ(configErrorOf([&] { requireDouble(node, "absent", "gains"); }), "gains.absent: missing");
+  EXPECT_EQ(configErrorOf([&] { requirePositive(node, "zero", "gains"); }), "gains.zero: must be > 0, got 0");
+  EXPECT_EQ(configErrorOf([&] { requireNonNegative(node, "neg", "gains"); }), "gains.neg: must be >= 0, got -2");
+  EXPECT_EQ(configErrorOf([&] { requireDouble(node, "word", "gains"); }), "gains.word: must be a number, got 'hello'");
+  EXPECT_THAT(configErrorOf([&] { requireDouble(node, "nan", "gains"); }), StartsWith("gains.nan: must be a finite number"));
+  EXPECT_THAT(configErrorOf([&] { optionalDouble(node, "word", "gains", 1.0); }), StartsWith("gains.word: must be a number"));
+  EXPECT_THAT(configErrorOf([&] { requireBool(node, "word", "gains"); }), StartsWith("gains.word: must be true or false"));
+  EXPECT_THAT(configErrorOf([&] { requireString(node, "v", "gains"); }), StartsWith("gains.v: must be a string"));
+  EXPECT_THAT(configErrorOf([&] { requireVector3(node, "x", "gains"); }), StartsWith("gains.x: must be a list of three numbers"));
+  EXPECT_THAT(configErrorOf([&] { requireNode(node["x"], "y", "gains.x"); }), StartsWith("gains.x: must be a map"));
+  EXPECT_THAT(configErrorOf([&] { mapKeys(node["v"], "gains.v"); }), StartsWith("gains.v: must be a map"));
+}
+
+TEST(ConfigUtil, CommandLineNumbersAndPeriodTolerances)
+{
+  EXPECT_DOUBLE_EQ(parseNumberArgument("--n", "120", 0, 1000), 120.0);
+  EXPECT_DOUBLE_EQ(parseNumberArgument("--n", "0", 0, 1000), 0.0);
+  EXPECT_DOUBLE_EQ(parseNumberArgument("--n", "1e3", 0, 1000), 1000.0);
+  EXPECT_DOUBLE_EQ(parsePositiveArgument("--rate", "1000.5"), 1000.5);
+  EXPECT_EQ(configErrorOf([&] { parseNumberArgument("--n", "1001", 0, 1000); }),
+            "--n: expected a number in [0, 1000], got '1001'");
+  EXPECT_EQ(configErrorOf([&] { parseNumberArgument("--n", "-1", 0, 1000); }), "--n: expected a number in [0, 1000], got '-1'");
+  // Trailing text, empty, non-finite: refused, never read as far as it goes.
+  for (const char* bad : { "12x", "", " ", "nan", "inf", "1e999", "0x" })
+  {
+    EXPECT_EQ(configErrorOf([&] { parseNumberArgument("--n", bad, 0, 1e9); }),
+              std::string("--n: expected a number in [0, 1000000000], got '") + bad + "'");
+    EXPECT_EQ(configErrorOf([&] { parsePositiveArgument("--rate", bad); }),
+              std::string("--rate: expected a number > 0, got '") + bad + "'");
+  }
+  EXPECT_EQ(configErrorOf([&] { parsePositiveArgument("--rate", "0"); }), "--rate: expected a number > 0, got '0'");
+  EXPECT_EQ(configErrorOf([&] { parsePositiveArgument("--rate", "-3"); }), "--rate: expected a number > 0, got '-3'");
+
+  EXPECT_EQ(configErrorOf([] { checkPeriodTolerances(1.5, "d", 10.0, "s"); }), "no error");
+  EXPECT_EQ(configErrorOf([] { checkPeriodTolerances(1.0, "/probe/deadline_tolerance", 10.0, "/probe/stall_tolerance"); }),
+            "/probe/deadline_tolerance: must be > 1 (control periods), got 1");
+  EXPECT_EQ(configErrorOf([] { checkPeriodTolerances(2.0, "/probe/deadline_tolerance", 2.0, "/probe/stall_tolerance"); }),
+            "/probe/stall_tolerance: must be > deadline_tolerance 2 (control periods), got 2");
+  EXPECT_THAT(configErrorOf([] { checkPeriodTolerances(std::numeric_limits<double>::infinity(), "d", 10.0, "s"); }),
+              StartsWith("d: must be > 1"));
+  EXPECT_THAT(configErrorOf([] { checkPeriodTolerances(1.5, "d", std::numeric_limits<double>::quiet_NaN(), "s"); }),
+              StartsWith("s: must be > deadline_tolerance"));
 }
 
 int main(int argc, char** argv)

@@ -2,10 +2,21 @@
 // resolve in the launch namespace). Units of the data are in the message definitions.
 #pragma once
 
+#include <cstdint>
+
 namespace self_collision_avoidance
 {
 namespace names
 {
+// Publisher queue sizes. A roscpp publisher's queue is the outgoing queue of each network
+// subscriber only (another process: rosbag, rostopic, a rostest node, plotting); a nodelet in the
+// same manager gets the message pointer itself and keeps the freshest (its subscriber queue, 1),
+// whatever this is. The data topics keep 1 s of the 1 kHz control cycle for a network subscriber
+// that falls behind, so that a recording loses no message unless it lags by more than that;
+// markers only ever matter as the latest.
+constexpr std::uint32_t kRecordedQueueSize = 1000;
+constexpr std::uint32_t kLatestOnlyQueueSize = 1;
+
 // Topics.
 constexpr char kJointStates[] = "joint_states";      // sensor_msgs/JointState: rad, m, rad/s
 constexpr char kJointCommand[] = "joint_command";    // sensor_msgs/JointState: position + velocity
