@@ -206,7 +206,8 @@ void CollisionAvoidanceNodelet::onInit()
   // --- Advertise. ------------------------------------------------------------------------------
   joint_center_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCenter, names::kRecordedQueueSize);
   task_intervals_pub_ = nh.advertise<TaskIntervals>(names::kTaskIntervals, names::kRecordedQueueSize);
-  emergency_stop_pub_ = nh.advertise<std_msgs::Bool>(names::kEmergencyStop, 1, true);  // latched
+  emergency_stop_pub_ = nh.advertise<std_msgs::Bool>(names::kEmergencyStop, names::kRecordedQueueSize,
+                                                     true);  // latched
   state_pub_ = nh.advertise<AvoidanceState>(names::kAvoidanceState, names::kRecordedQueueSize);
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
   restoreLatchedStop(pnh);
