@@ -46,6 +46,8 @@ std::vector<std::string> mapKeys(const YAML::Node& node, const std::string& path
 // [lo, hi]; else a ConfigError naming the option, e.g. "--rate: expected a number in [1, 1e+06],
 // got 'x'".
 double parseNumberArgument(const std::string& option, const std::string& text, double lo, double hi);
+// As parseNumberArgument, the number must also be whole (a count, a seed): "1.5" is refused.
+double parseWholeNumberArgument(const std::string& option, const std::string& text, double lo, double hi);
 // As parseNumberArgument, the number must be > 0 (no upper bound but finite).
 double parsePositiveArgument(const std::string& option, const std::string& text);
 

@@ -185,6 +185,15 @@ double parseNumberArgument(const std::string& option, const std::string& text, d
   return value;
 }
 
+double parseWholeNumberArgument(const std::string& option, const std::string& text, double lo, double hi)
+{
+  const double value = parseNumberArgument(option, text, lo, hi);
+  if (value != std::floor(value))
+    throw ConfigError(option + ": expected a whole number in [" + formatNumber(lo) + ", " + formatNumber(hi) +
+                      "], got '" + text + "'");
+  return value;
+}
+
 double parsePositiveArgument(const std::string& option, const std::string& text)
 {
   const double value = parseFinite(option, text, "a number > 0");

@@ -98,12 +98,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-// A number option's value; a bad one is a usage error (the tool prints its usage).
-double parseNumber(const std::string& flag, const std::string& text, double lo, double hi)
+// A number option's value (`whole`: a count or a seed); a bad one is a usage error (the tool
+// prints its usage).
+double parseNumber(const std::string& flag, const std::string& text, double lo, double hi, bool whole = false)
 {
   try
   {
-    return sca::parseNumberArgument(flag, text, lo, hi);
+    return whole ? sca::parseWholeNumberArgument(flag, text, lo, hi) : sca::parseNumberArgument(flag, text, lo, hi);
   }
   catch (const sca::ConfigError& e)
   {
@@ -149,13 +150,13 @@ Options parseArguments(int argc, char** argv)
     else if (a == "--template-urdf")
       o.template_urdf = value(i);
     else if (a == "--samples")
-      o.samples = static_cast<int>(parseNumber(a, value(i), 1, 1e7));
+      o.samples = static_cast<int>(parseNumber(a, value(i), 1, 1e7, true));
     else if (a == "--seed")
-      o.seed = static_cast<std::uint32_t>(parseNumber(a, value(i), 0, 4294967295.0));
+      o.seed = static_cast<std::uint32_t>(parseNumber(a, value(i), 0, 4294967295.0, true));
     else if (a == "--max-fine-trunk")
-      o.max_fine_trunk = static_cast<int>(parseNumber(a, value(i), 1, sca::kMaxFinePrimitives));
+      o.max_fine_trunk = static_cast<int>(parseNumber(a, value(i), 1, sca::kMaxFinePrimitives, true));
     else if (a == "--max-fine-limb")
-      o.max_fine_limb = static_cast<int>(parseNumber(a, value(i), 1, sca::kMaxFinePrimitives));
+      o.max_fine_limb = static_cast<int>(parseNumber(a, value(i), 1, sca::kMaxFinePrimitives, true));
     else if (a == "--fine-tolerance")
       o.fine_tolerance = parseNumber(a, value(i), 0, 10);
     else if (a == "--warn-ratio")

@@ -598,9 +598,7 @@ int main(int argc, char** argv)
       const std::string text = value();
       try
       {
-        const double v = sca::parseNumberArgument(a, text, 0.0, a == "--n" ? kMaxRandomCases : kMaxSeed);
-        if (v != std::floor(v))
-          throw sca::ConfigError(a + ": expected a whole number, got '" + text + "'");
+        const double v = sca::parseWholeNumberArgument(a, text, 0.0, a == "--n" ? kMaxRandomCases : kMaxSeed);
         if (a == "--n")
           n = static_cast<int>(v);
         else

@@ -44,10 +44,17 @@ int main(int argc, char** argv)
       const std::string option = argv[i];
       if (i + 1 >= argc)
         return usage((option + " needs a value").c_str());
-      if (option == "--rate")
-        rate = sca::parsePositiveArgument(option, argv[++i]);
-      else if (option == "--duration")
-        duration = sca::parsePositiveArgument(option, argv[++i]);
+      if (option == "--rate" || option == "--duration")
+      {
+        try
+        {
+          (option == "--rate" ? rate : duration) = sca::parsePositiveArgument(option, argv[++i]);
+        }
+        catch (const sca::ConfigError& e)
+        {
+          return usage(e.what());
+        }
+      }
       else if (option == "--config")
         config = argv[++i];
       else

@@ -638,6 +638,11 @@ TEST(ConfigUtil, CommandLineNumbersAndPeriodTolerances)
   EXPECT_DOUBLE_EQ(parseNumberArgument("--n", "0", 0, 1000), 0.0);
   EXPECT_DOUBLE_EQ(parseNumberArgument("--n", "1e3", 0, 1000), 1000.0);
   EXPECT_DOUBLE_EQ(parsePositiveArgument("--rate", "1000.5"), 1000.5);
+  EXPECT_DOUBLE_EQ(parseWholeNumberArgument("--seed", "4294967295", 0, 4294967295.0), 4294967295.0);
+  EXPECT_EQ(configErrorOf([&] { parseWholeNumberArgument("--samples", "1.5", 1, 1e7); }),
+            "--samples: expected a whole number in [1, 10000000], got '1.5'");
+  EXPECT_EQ(configErrorOf([&] { parseWholeNumberArgument("--samples", "0", 1, 1e7); }),
+            "--samples: expected a number in [1, 10000000], got '0'");
   EXPECT_EQ(configErrorOf([&] { parseNumberArgument("--n", "1001", 0, 1000); }),
             "--n: expected a number in [0, 1000], got '1001'");
   EXPECT_EQ(configErrorOf([&] { parseNumberArgument("--n", "-1", 0, 1000); }), "--n: expected a number in [0, 1000], got '-1'");
