@@ -590,27 +590,25 @@ int main(int argc, char** argv)
       }
       return argv[++i];
     };
-    if (a == "--cases")
-      cases_file = value();
-    else if (a == "--n" || a == "--seed")
-    {
-      // Whole numbers: --n 0 runs only the --cases; the seed is a std::mt19937 seed (32 bits).
-      const std::string text = value();
+    // A whole number in [0, max]; a bad one is a usage error, as a missing value.
+    auto whole = [&](double max) {
       try
       {
-        const double v = sca::parseWholeNumberArgument(a, text, 0.0, a == "--n" ? kMaxRandomCases : kMaxSeed);
-        if (a == "--n")
-          n = static_cast<int>(v);
-        else
-          seed = static_cast<unsigned>(v);
+        return sca::parseWholeNumberArgument(a, value(), 0.0, max);
       }
       catch (const sca::ConfigError& e)
       {
         std::fprintf(stderr, "sca_experiment: %s\n", e.what());
         usage();
-        return 2;
+        std::exit(2);
       }
-    }
+    };
+    if (a == "--cases")
+      cases_file = value();
+    else if (a == "--n")  // 0: only the --cases
+      n = static_cast<int>(whole(kMaxRandomCases));
+    else if (a == "--seed")
+      seed = static_cast<unsigned>(whole(kMaxSeed));
     else if (a == "--csv")
       csv = value();
     else if (a == "--label")

@@ -39,26 +39,26 @@ int main(int argc, char** argv)
   std::string config;
   try
   {
-    for (int i = 1; i < argc; ++i)
+    try
     {
-      const std::string option = argv[i];
-      if (i + 1 >= argc)
-        return usage((option + " needs a value").c_str());
-      if (option == "--rate" || option == "--duration")
+      for (int i = 1; i < argc; ++i)
       {
-        try
-        {
-          (option == "--rate" ? rate : duration) = sca::parsePositiveArgument(option, argv[++i]);
-        }
-        catch (const sca::ConfigError& e)
-        {
-          return usage(e.what());
-        }
+        const std::string option = argv[i];
+        if (i + 1 >= argc)
+          return usage((option + " needs a value").c_str());
+        if (option == "--rate")
+          rate = sca::parsePositiveArgument(option, argv[++i]);
+        else if (option == "--duration")
+          duration = sca::parsePositiveArgument(option, argv[++i]);
+        else if (option == "--config")
+          config = argv[++i];
+        else
+          return usage(("unknown option " + option).c_str());
       }
-      else if (option == "--config")
-        config = argv[++i];
-      else
-        return usage(("unknown option " + option).c_str());
+    }
+    catch (const sca::ConfigError& e)  // a bad number: a usage error, as a missing one
+    {
+      return usage(e.what());
     }
     if (rate == 0.0 || duration == 0.0 || config.empty())
       return usage("--rate, --duration and --config are required");

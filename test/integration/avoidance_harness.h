@@ -225,9 +225,9 @@ public:
     return states_seen_;
   }
   // The avoidance_state messages received of the cycles computed at joint states stamped
-  // `stamp` or later, in the order received. Not necessarily one per joint state: every publisher
-  // and subscriber of the pipeline keeps only the freshest message (queue 1), so on a loaded
-  // machine a cycle may compute at a later joint state, or its message may be superseded.
+  // `stamp` or later, in the order received. Not necessarily one per joint state: every nodelet
+  // subscribes with a queue of one (README "Using it"), so on a loaded machine a cycle computes
+  // at a later joint state and skips the ones between.
   std::vector<AvoidanceState> statesFrom(const ros::Time& stamp)
   {
     std::lock_guard<std::mutex> lock(mutex_);
