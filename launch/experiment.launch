@@ -1,7 +1,8 @@
 <launch>
   <!-- The pipeline for experiments (scripts/random_targets, scripts/demo, tests): bringup.launch
        and the experiment's parameters for sca_experiment. By default in lockstep (simulated time,
-       as fast as the pipeline computes); lockstep:=false runs in real time at the control rate. -->
+       as fast as the pipeline computes); lockstep:=false runs in real time at the control rate.
+       cores:=true: the parameters only, for the core mode of sca_experiment. -->
   <arg name="robot" default="humanoid"/>
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml"/>
@@ -11,8 +12,15 @@
   <arg name="record_dir" default="$(env HOME)/.ros"/>
   <arg name="standalone" default="false"/>
   <arg name="lockstep" default="true" doc="false: real time at the control rate"/>
+  <arg name="cores" default="false"
+       doc="true: no pipeline, only the robot parameters (the core mode of sca_experiment runs the cores itself)"/>
 
-  <include file="$(find self_collision_avoidance)/launch/bringup.launch">
+  <include if="$(arg cores)" file="$(find self_collision_avoidance)/launch/include/robot.launch">
+    <arg name="urdf" value="$(arg urdf)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="publish_tf" value="false"/>
+  </include>
+  <include unless="$(arg cores)" file="$(find self_collision_avoidance)/launch/bringup.launch">
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="avoidance" value="$(arg avoidance)"/>

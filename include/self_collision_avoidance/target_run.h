@@ -64,6 +64,20 @@ struct TargetRunSample
   bool at_joint_limit = false;  // a DOF of the effector's arm (moving it alone) is at a position limit
 };
 
+// The two avoidance flags of a sample, from what the avoidance reports (AvoidanceOutput or
+// msg/AvoidanceState and msg/TaskIntervals), so that a run is judged alike whichever it comes from:
+// a virtual force acted this cycle, or eq. 9 moved the joint center (yellow zone) ...
+inline bool avoidanceActive(double virtual_force_norm, double delta_q_norm)
+{
+  return virtual_force_norm > 0.0 || delta_q_norm > 0.0;
+}
+// ... and the effector's task interval is non-zero: its box diagonal |upper - lower| (m) is
+// larger than epsilon (config/experiment.yaml interval_epsilon).
+inline bool intervalNonZero(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper, double epsilon)
+{
+  return (upper - lower).norm() > epsilon;
+}
+
 class TargetRun
 {
 public:

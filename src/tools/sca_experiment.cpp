@@ -1,7 +1,8 @@
 // Drives effector targets through the running pipeline and classifies what the robot did with
 // each (paper Section V; issue 7): the engine of scripts/random_targets and scripts/demo.
 //
-//   sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT]
+//   sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT] [--time-limit S]
+//                  [--cores [--no-avoidance]]
 //
 // --cases: a YAML list of scripted cases (config/demo_cases.yaml) run first; --n: that many
 // random targets after them, one at a time for a random arm, drawn from the arm's workspace box
@@ -12,8 +13,13 @@
 // line "targets: N reached: A walked: B interval: C out_of_reach: O failed: F
 // red_zone_entries: R min_distance_mm: D". Exit status 0 when every scripted case behaved as it
 // expects and no random target failed.
+// --cores: the same cases, samples and judgement on the nodelets' cores in closed loop in this
+// process (closed_loop.h), without the pipeline; --no-avoidance (only with --cores) disables the
+// avoidance there. Each case starts from the rest posture. --time-limit: seconds instead of
+// target_run.time_limit.
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/closed_loop.h>
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/kinematic_sim.h>
@@ -235,12 +241,36 @@ public:
     return false;
   }
 
+  // --time-limit: instead of target_run.time_limit (config/experiment.yaml), e.g. to see how long
+  // a slow target takes to settle.
+  void setTimeLimit(double seconds) { run_config_.time_limit = seconds; }
+
+  // From now on the cases run on the cores in this process (CoreLoop), not through the pipeline.
+  // The nodelets' cores in closed loop (closed_loop.h), without the pipeline; every case starts
+  // from the rest posture (the pipeline returns the arm to rest between targets).
+  void useCores(bool avoidance_enabled)
+  {
+    sca::CollisionAvoidanceParams avoidance =
+        sca::parseCollisionAvoidanceParams(robot_.yaml, model_, robot_.config);
+    avoidance.enabled = avoidance_enabled;
+    cores_ = std::make_unique<sca::ClosedLoop>(
+        robot_.model, robot_.config,
+        sca::parseMotionControlConfig(robot_.yaml["motion_control"], model_, "motion_control"), avoidance,
+        sca::parseKinematicSimConfig(robot_.yaml["simulation"], "simulation"));
+    core_targets_.resize(robot_.config.effectors.size());
+  }
+
   Result runCase(const Case& c, int index, int count)
   {
-    if (c.via && !goTo(c.effector, *c.via, nullptr))
+    if (cores_)
+      cores_->reset();
+    if (c.via && !(cores_ ? goToOnCores(c.effector, *c.via, nullptr) : goTo(c.effector, *c.via, nullptr)))
       std::printf("[experiment] %s: the via point was not reached; scoring from where the arm is\n", c.name.c_str());
     sca::TargetRun run(run_config_, Eigen::Vector3d::Zero());
-    goTo(c.effector, c.target, &run);
+    if (cores_)
+      goToOnCores(c.effector, c.target, &run);
+    else
+      goTo(c.effector, c.target, &run);
     Result r{c, run.outcome(), run.reason(), run.error(), run.minDistance(), run.settleTime(), run.walkedDistance(),
              run.redZoneEntered(), false, limitNames()};
     r.as_expected = c.expect.empty() ? r.outcome != sca::TargetOutcome::Failed
@@ -253,6 +283,8 @@ public:
                 r.red_zone ? "  RED ZONE" : "", r.limits.empty() ? "" : ("  at limit: " + r.limits).c_str(),
                 r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
     std::fflush(stdout);
+    if (cores_)
+      return r;  // the next case starts from rest (CoreLoop::reset)
     // Back to rest for the next target (not scored).
     armGate(c.effector, false, Eigen::Vector3d::Zero());
     clear_pubs_[c.effector].publish(std_msgs::Empty());
@@ -300,17 +332,58 @@ private:
     return false;
   }
 
-  // The root-frame point of a base-frame target, with the base where it is now.
-  Eigen::Vector3d toRoot(const Eigen::Vector3d& base_target) const
+  // The root-frame point of a base-frame target, with the base at `base_pose` (root frame).
+  Eigen::Vector3d toRoot(const Eigen::Isometry3d& base_pose, const Eigen::Vector3d& base_target) const
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return last_base_pose_ * (base_at_rest_.inverse() * base_target);
+    return base_pose * (base_at_rest_.inverse() * base_target);
+  }
+
+  // The run of goTo on the cores: the same target, samples and judgement, one per control period.
+  bool goToOnCores(int effector, const Eigen::Vector3d& base_target, sca::TargetRun* scored)
+  {
+    const Eigen::Vector3d target = toRoot(cores_->linkPose(base_link_), base_target);
+    sca::TargetRun own(run_config_, target);
+    sca::TargetRun& run = scored ? *scored : own;
+    if (scored)
+      *scored = sca::TargetRun(run_config_, target);
+    const int link = robot_.config.effectors[static_cast<std::size_t>(effector)].link_index;
+    const std::vector<int>& arm = effector_dofs_[static_cast<std::size_t>(effector)];
+    for (std::size_t e = 0; e < core_targets_.size(); ++e)
+      core_targets_[e] = {static_cast<int>(e) == effector, target};
+    while (!run.finished())  // a run finishes by itself at its time limit
+    {
+      cores_->step(core_targets_);
+      const sca::AvoidanceOutput& a = cores_->avoidance();
+      const sca::TaskInterval& interval = a.intervals[static_cast<std::size_t>(effector)];
+      sca::TargetRunSample s;
+      s.time = cores_->time();
+      s.effector = cores_->state().link_poses[link].translation();
+      s.base.setZero();
+      for (std::size_t k = 0; k < walking_dofs_.size() && k < 3; ++k)
+        s.base[k] = cores_->q()[walking_dofs_[k]];
+      s.min_distance = a.min_distance;
+      s.zone = a.zone;
+      s.emergency_stop = a.emergency_stop;
+      s.avoidance_active = sca::avoidanceActive(a.virtual_force.norm(), a.delta_q_norm);
+      s.interval_active = sca::intervalNonZero(interval.lower, interval.upper, interval_epsilon_);
+      const std::vector<int> limits = sca::dofsAtLimit(model_, cores_->q(), arm, limit_tolerance_);
+      s.at_joint_limit = !limits.empty();
+      run.add(s);
+      if (run.finished())
+        final_limits_ = limits;
+    }
+    return run.outcome() == sca::TargetOutcome::Reached || run.outcome() == sca::TargetOutcome::Walked;
   }
 
   // Publishes the target and feeds `run` (or a run of its own) until it finishes.
   bool goTo(int effector, const Eigen::Vector3d& base_target, sca::TargetRun* scored)
   {
-    const Eigen::Vector3d target = toRoot(base_target);
+    Eigen::Isometry3d base_pose;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      base_pose = last_base_pose_;
+    }
+    const Eigen::Vector3d target = toRoot(base_pose, base_target);
     sca::TargetRun own(run_config_, target);
     sca::TargetRun& run = scored ? *scored : own;
     if (scored)
@@ -450,17 +523,18 @@ private:
     s.min_distance = avoidance ? avoidance->min_distance : std::numeric_limits<double>::infinity();
     s.zone = avoidance ? static_cast<sca::Zone>(avoidance->zone) : sca::Zone::Free;
     s.emergency_stop = emergency_stop_ || (avoidance && avoidance->emergency_stop);
-    const double force = avoidance ? std::hypot(avoidance->virtual_force.x, avoidance->virtual_force.y,
-                                                avoidance->virtual_force.z)
-                                   : 0.0;
-    s.avoidance_active = force > 0.0 || (avoidance && avoidance->delta_q_norm > 0.0);
+    s.avoidance_active =
+        avoidance && sca::avoidanceActive(std::hypot(avoidance->virtual_force.x, avoidance->virtual_force.y,
+                                                     avoidance->virtual_force.z),
+                                          avoidance->delta_q_norm);
     s.interval_active = false;
     const sca::TaskIntervalsConstPtr intervals = intervals_;
     if (intervals)
       for (const auto& i : intervals->intervals)
         if (i.effector == robot_.config.effectors[active_effector_].name)
-          s.interval_active = std::hypot(i.upper.x - i.lower.x, i.upper.y - i.lower.y, i.upper.z - i.lower.z) >
-                              interval_epsilon_;
+          s.interval_active = sca::intervalNonZero(Eigen::Vector3d(i.lower.x, i.lower.y, i.lower.z),
+                                                   Eigen::Vector3d(i.upper.x, i.upper.y, i.upper.z),
+                                                   interval_epsilon_);
     const std::vector<int> limits =
         sca::dofsAtLimit(model_, q_, effector_dofs_[static_cast<std::size_t>(active_effector_)], limit_tolerance_);
     s.at_joint_limit = !limits.empty();
@@ -507,6 +581,8 @@ private:
   mutable std::mutex mutex_;  // active_, active_effector_, last_base_pose_: main thread vs callbacks
   sca::TargetRun* active_ = nullptr;
   int active_effector_ = 0;
+  std::unique_ptr<sca::ClosedLoop> cores_;  // --cores
+  std::vector<sca::EffectorTarget> core_targets_;
 };
 
 void printSummary(const std::vector<Result>& results, const std::string& csv, const std::string& label)
@@ -569,7 +645,8 @@ constexpr double kMaxSeed = std::numeric_limits<std::uint32_t>::max();
 
 void usage()
 {
-  std::fprintf(stderr, "usage: sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT]\n");
+  std::fprintf(stderr, "usage: sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT] "
+                       "[--time-limit S] [--cores [--no-avoidance]]\n");
 }
 }  // namespace
 
@@ -577,6 +654,8 @@ int main(int argc, char** argv)
 {
   ros::init(argc, argv, "sca_experiment");
   std::string cases_file, csv, label = "run";
+  bool cores = false, avoidance = true;
+  double time_limit = 0.0;  // 0: config/experiment.yaml's
   int n = 0;
   unsigned seed = 1;
   for (int i = 1; i < argc; ++i)
@@ -613,6 +692,23 @@ int main(int argc, char** argv)
       csv = value();
     else if (a == "--label")
       label = value();
+    else if (a == "--cores")
+      cores = true;
+    else if (a == "--time-limit")
+    {
+      try
+      {
+        time_limit = sca::parsePositiveArgument(a, value());
+      }
+      catch (const sca::ConfigError& e)
+      {
+        std::fprintf(stderr, "sca_experiment: %s\n", e.what());
+        usage();
+        return 2;
+      }
+    }
+    else if (a == "--no-avoidance")  // the pipeline's is the launch argument avoidance:=false
+      avoidance = false;
     else
     {
       usage();
@@ -636,7 +732,13 @@ int main(int argc, char** argv)
       cases = experiment.loadCases(cases_file);
     for (const Case& c : experiment.randomCases(n, seed))
       cases.push_back(c);
-    if (!experiment.waitForPipeline(60.0))
+    if (!avoidance && !cores)
+      throw std::runtime_error("--no-avoidance needs --cores (the pipeline's switch is the launch argument avoidance)");
+    if (time_limit > 0.0)
+      experiment.setTimeLimit(time_limit);
+    if (cores)
+      experiment.useCores(avoidance);
+    else if (!experiment.waitForPipeline(60.0))
       throw std::runtime_error("the pipeline did not come up (joint_states, avoidance_state, target subscribers)");
     std::vector<Result> results;
     bool ok = true;
@@ -656,8 +758,9 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "sca_experiment: %s\n", e.what());
       ok = false;
     }
-    std::printf("[experiment] %ld joint states received, %ld gaps (joint states dropped on the way to this node)\n",
-                experiment.samples(), experiment.missedSamples());
+    if (!cores)
+      std::printf("[experiment] %ld joint states received, %ld gaps (joint states dropped on the way to this node)\n",
+                  experiment.samples(), experiment.missedSamples());
     printSummary(results, csv, label);
     return ok && results.size() == cases.size() ? 0 : 1;
   }

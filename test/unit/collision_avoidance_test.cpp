@@ -3,6 +3,7 @@
 // eq. 10 against the cost function H of eq. 4, the filters, the red-zone stop and its reset,
 // the `enabled` switch, the `all` option, the YAML errors and the absence of allocation.
 #include "allocation_counter.h"
+#include <self_collision_avoidance/closed_loop.h>
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
@@ -758,16 +759,13 @@ protected:
   Run run(const Eigen::Vector3d* start, const Eigen::Vector3d& target, double seconds,
           const sca::CollisionAvoidanceParams& p)
   {
-    const auto model_ptr = std::make_shared<const sca::KinematicModel>(model);
     const sca::MotionControlConfig mc_config =
         sca::parseMotionControlConfig(yaml["motion_control"], model, "motion_control");
-    sca::MotionController controller(model_ptr, robot, mc_config);
-    sca::CollisionAvoidance avoidance(model, robot, p);
-    sca::AvoidanceOutput out = avoidance.makeOutput();
-    sca::MotionControlInput input = controller.makeInput();
+    sca::ClosedLoop loop(std::make_shared<const sca::KinematicModel>(model), robot, mc_config, p,
+                         sca::parseKinematicSimConfig(yaml["simulation"], "simulation"));
+    EXPECT_DOUBLE_EQ(loop.period(), dt);
     const int e = effector("left_arm");
     const int link = robot.effectors[e].link_index;
-    Eigen::VectorXd q = robot.rest_posture;
     Run r;
     const int before = start ? 3000 : 0;
     const int cycles = before + static_cast<int>(seconds / dt);
@@ -777,22 +775,12 @@ protected:
       const bool main_phase = i >= before;
       targets[e].active = true;
       targets[e].position = main_phase ? target : *start;
-      evaluate(q);
-      avoidance.step(state, result, targets, dt, out);
-      input.q = q;
-      input.joint_center = out.joint_center;
-      input.emergency_stop = out.emergency_stop;
-      for (std::size_t k = 0; k < targets.size(); ++k)
-      {
-        input.effectors[k].has_target = targets[k].active;
-        input.effectors[k].target = targets[k].position;
-        input.effectors[k].interval = out.intervals[k];
-      }
-      q = controller.step(input).q_cmd;
-      wrist[i] = state.link_poses[link].translation();
+      loop.step(targets);
+      const sca::AvoidanceOutput& out = loop.avoidance();
+      wrist[i] = loop.state().link_poses[link].translation();
       if (main_phase)
       {
-        r.min_distance = std::min(r.min_distance, result.minimum.distance);
+        r.min_distance = std::min(r.min_distance, loop.distances().minimum.distance);
         if ((target - wrist[i]).norm() >= 1e-3)
           r.reach_time = -1.0;
         else if (r.reach_time < 0.0)
@@ -800,12 +788,12 @@ protected:
       }
       r.stopped = r.stopped || out.emergency_stop;
     }
-    r.final_distance = result.minimum.distance;
+    r.final_distance = loop.distances().minimum.distance;
     r.final_error = (target - wrist.back()).norm();
     r.final_speed = (wrist.back() - wrist[cycles - 1 - 500]).norm() / 0.5;
-    r.commanded_error = (out.commanded_targets[e] - wrist.back()).norm();
-    r.q = q;
-    r.interval = out.intervals[e];
+    r.commanded_error = (loop.avoidance().commanded_targets[e] - wrist.back()).norm();
+    r.q = loop.positions();
+    r.interval = loop.avoidance().intervals[e];
     return r;
   }
 };

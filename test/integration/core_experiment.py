@@ -1,0 +1,124 @@
+#!/usr/bin/env python3
+"""rostest of the experiment's core mode (sca_experiment --cores; issue 7), node of
+core_experiment.test.
+
+sca_experiment runs the cases on the nodelets' cores in closed loop in its own process. Checked
+through what it prints and writes, as a user reads them:
+- the paper's three scripted cases (config/demo_cases.yaml) behave as each expects: the Fig. 6
+  crossing reached, the Fig. 5(b) target held at its task interval, the Fig. 7 target walked to;
+  exit status 0, no red-zone entry;
+- with --no-avoidance the same cases show what the avoidance does: the Fig. 6 crossing passes
+  deeper into the yellow zone and the Fig. 5(b) target is reached through it;
+- seeded random targets give the one-line summary of issue 7 (counts that add up, a CSV row per
+  target), and the box they come from makes the humanoid both reach and walk;
+- --time-limit replaces config/experiment.yaml's: with 1 s the Fig. 5(b) target, which settles
+  after many seconds, fails for not settling;
+- --no-avoidance without --cores is refused (the pipeline's switch is a launch argument).
+"""
+import csv
+import os
+import re
+import subprocess
+import tempfile
+import unittest
+
+import rostest
+import yaml
+
+PKG = "self_collision_avoidance"
+SOURCE = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
+CASES = os.path.join(SOURCE, "config", "demo_cases.yaml")
+SUMMARY = re.compile(r"targets: (\d+) reached: (\d+) walked: (\d+) interval: (\d+) out_of_reach: (\d+) "
+                     r"failed: (\d+) red_zone_entries: (\d+) min_distance_mm: (-?[\d.]+)$")
+RANDOM_TARGETS = 20
+
+
+def run(*args):
+    """sca_experiment with `args` and a CSV: (exit status, summary fields, CSV rows by name, output)."""
+    with tempfile.NamedTemporaryFile(suffix=".csv", delete=False) as f:
+        path = f.name
+    try:
+        p = subprocess.run(["rosrun", PKG, "sca_experiment", "__name:=sca_experiment", "--csv", path] + list(args),
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=240)
+        lines = p.stdout.strip().splitlines()
+        match = SUMMARY.match(lines[-1]) if lines else None
+        fields = None
+        if match:
+            keys = ["targets", "reached", "walked", "interval", "out_of_reach", "failed", "red_zone_entries"]
+            fields = dict(zip(keys, (int(v) for v in match.groups()[:7])))
+            fields["min_distance_mm"] = float(match.group(8))
+        rows = {}
+        if os.path.getsize(path) > 0:
+            with open(path) as f:
+                rows = {r["name"]: r for r in csv.DictReader(f)}
+        return p.returncode, fields, rows, p.stdout
+    finally:
+        os.remove(path)
+
+
+class CoreExperimentTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        with open(CASES) as f:
+            cls.expect = {c["name"]: c["expect"] for c in yaml.safe_load(f)["cases"]}
+        cls.on = run("--cores", "--n", "0", "--cases", CASES, "--label", "avoidance=true")
+        cls.off = run("--cores", "--no-avoidance", "--n", "0", "--cases", CASES, "--label", "avoidance=false")
+
+    def test_scripted_cases_behave_as_the_paper_shows(self):
+        status, fields, rows, output = self.on
+        self.assertEqual(status, 0, output)
+        self.assertIsNotNone(fields, output)
+        self.assertEqual(fields["targets"], len(self.expect))
+        self.assertEqual(fields["failed"], 0)
+        self.assertEqual(fields["red_zone_entries"], 0)
+        self.assertEqual(sorted(rows), sorted(self.expect))
+        for name, row in rows.items():
+            self.assertIn(row["outcome"], self.expect[name], name)
+            self.assertEqual(row["red_zone"], "0", name)
+
+    def test_without_avoidance_the_arm_goes_through_the_yellow_zone(self):
+        status, fields, rows, output = self.off
+        self.assertIsNotNone(fields, output)
+        on_rows = self.on[2]
+        crossing, inside = "fig6_crossing", "fig5b_inside_yellow"
+        self.assertLess(float(rows[crossing]["min_distance_m"]), float(on_rows[crossing]["min_distance_m"]))
+        self.assertEqual(on_rows[inside]["outcome"], "interval")
+        self.assertEqual(rows[inside]["outcome"], "reached", output)
+
+    def test_random_targets_summary(self):
+        status, fields, rows, output = run("--cores", "--n", str(RANDOM_TARGETS), "--seed", "1")
+        self.assertIsNotNone(fields, output)
+        self.assertEqual(fields["targets"], RANDOM_TARGETS)
+        self.assertEqual(sum(fields[k] for k in ["reached", "walked", "interval", "out_of_reach", "failed"]),
+                         RANDOM_TARGETS)
+        self.assertEqual(len(rows), RANDOM_TARGETS)
+        self.assertGreater(fields["reached"], 0)
+        self.assertGreater(fields["walked"], 0)
+        self.assertEqual(status == 0, fields["failed"] == 0, output)
+
+    def test_time_limit_option(self):
+        inside = "fig5b_inside_yellow"
+        self.assertGreater(float(self.on[2][inside]["settle_time_s"]), 1.0)
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+            with open(CASES) as cases:
+                one = [c for c in yaml.safe_load(cases)["cases"] if c["name"] == inside]
+            yaml.safe_dump({"cases": one}, f)
+            path = f.name
+        try:
+            status, fields, rows, output = run("--cores", "--n", "0", "--cases", path, "--time-limit", "1")
+        finally:
+            os.remove(path)
+        self.assertNotEqual(status, 0, output)
+        self.assertEqual(rows[inside]["outcome"], "failed", output)
+        self.assertEqual(rows[inside]["reason"], "no settling within the time limit")
+        status, fields, rows, output = run("--cores", "--n", "0", "--time-limit", "0")
+        self.assertEqual(status, 2, output)
+
+    def test_no_avoidance_needs_the_cores(self):
+        status, fields, rows, output = run("--no-avoidance", "--n", "1")
+        self.assertNotEqual(status, 0)
+        self.assertIn("--no-avoidance needs --cores", output)
+
+
+if __name__ == "__main__":
+    rostest.rosrun(PKG, "core_experiment", CoreExperimentTest)
