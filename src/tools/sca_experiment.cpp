@@ -245,9 +245,9 @@ public:
   // a slow target takes to settle.
   void setTimeLimit(double seconds) { run_config_.time_limit = seconds; }
 
-  // From now on the cases run on the cores in this process (CoreLoop), not through the pipeline.
-  // The nodelets' cores in closed loop (closed_loop.h), without the pipeline; every case starts
-  // from the rest posture (the pipeline returns the arm to rest between targets).
+  // From now on the cases run on the nodelets' cores in closed loop in this process
+  // (closed_loop.h), not through the pipeline; every case starts from the rest posture (the
+  // pipeline returns the arm to rest between targets).
   void useCores(bool avoidance_enabled)
   {
     sca::CollisionAvoidanceParams avoidance =
@@ -284,7 +284,7 @@ public:
                 r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
     std::fflush(stdout);
     if (cores_)
-      return r;  // the next case starts from rest (CoreLoop::reset)
+      return r;  // the next case starts from rest (ClosedLoop::reset)
     // Back to rest for the next target (not scored).
     armGate(c.effector, false, Eigen::Vector3d::Zero());
     clear_pubs_[c.effector].publish(std_msgs::Empty());
