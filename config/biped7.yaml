@@ -246,11 +246,10 @@ collision_avoidance:
   # deep inside the body pulls the hand in no harder than one this far away, so the penetration
   # stays bounded (see above).
   approach_distance: 0.02
-  # all: the limit holds in every direction (the safe default; 120 random wrist targets, both
-  # arms, cores in closed loop at 1 kHz: no red-zone stop, minimum distance 26 mm); against: only
-  # against the displacement of eq. 10, across it the target pulls freely (faster along the body,
-  # so a crossing such as Fig. 6 is not held back long enough to trigger walking, but fast sweeps
-  # across the body can reach the red zone: 4 stops in the same 120 targets).
+  # all: the limit holds in every direction; against: only against the displacement of eq. 10;
+  # separate: against it and across it, each on its own (the humanoid's default, measured on the
+  # humanoid only: config/humanoid.yaml). biped7 keeps `all` and `pairs: smallest`, with which its
+  # rostests were measured; no random-target experiment was run on biped7 with the others.
   approach_limit: all
   # Hz, the rviz markers of the avoidance (task_intervals, virtual_force); 0: none.
   marker_rate: 10.0

@@ -1,5 +1,6 @@
 // Collision avoidance (paper Section III.B-C, eqs. 5-10): from the self-distance result, a
-// virtual force on the closest point pair inside the yellow zone shifts the joint center q~ of
+// virtual force on the closest point pair inside the yellow zone (the paper; `pairs: all`: on
+// every pair inside it, their forces summed) shifts the joint center q~ of
 // the motion control's nullspace criterion (eq. 4), and a task interval per effector lets the
 // effector deviate from its target where the joint center wants it (eq. 10). Inside the red zone
 // an emergency stop latches until it is reset.
@@ -10,6 +11,7 @@
 // One cycle (step), for the joint vector q the self distance was computed at:
 //
 //   p      the closest point vector of the smallest pair (A -> B, paper's p), d = |p|
+//            (`pairs: all`: dx, f and dq below for every pair with d < d_yz, summed)
 //   dx     = (d_yz / |p| - 1) p = (d_yz - d) n          (eq. 5; n the unit normal A -> B)
 //            written with n it stays finite at contact (|p| -> 0) and under penetration
 //            (d <= 0 counts as d = 0): |dx| <= d_yz always.
@@ -27,11 +29,14 @@
 //            the sign is the one that lowers H: H(q + J# x_disp) < H(q) (unit-tested). It is
 //            where the joint center wants the effector: the task-space part of dq.
 //   reach  inside the yellow zone the target may pull the effector by at most approach_distance:
-//            with o = target - x (x the effector), `approach_limit: all` (default): if
+//            with o = target - x (x the effector), `approach_limit: all`: if
 //            |o| > approach_distance, x_disp -= o (1 - approach_distance / |o|); `against`: only
 //            the part of o against u = x_disp / |x_disp| is limited, if -u.o > approach_distance,
-//            x_disp += (-u.o - approach_distance) u. In recovery x_disp -= o: the target is
-//            ignored, the effector follows the joint center alone.
+//            x_disp += (-u.o - approach_distance) u; `separate` (shipped default): that, and on
+//            its own the part across u, o_c = o - (u.o) u: if |o_c| > approach_distance,
+//            x_disp -= o_c (1 - approach_distance / |o_c|) (with x_disp = 0, as `all`). In
+//            recovery x_disp -= o: the target is ignored, the effector follows the joint center
+//            alone.
 //   box    lower = min(0, x_disp), upper = max(0, x_disp) per axis (Fig. 3); displacement and
 //            box low-pass filtered; commanded target = target + clip(x_disp, box)
 //            (commandedTarget(), task_interval.h).
@@ -60,15 +65,21 @@
 // postures that bring the hand closer to its target (seconds to tens of seconds), which is why
 // a target some posture can reach outside the yellow zone is reached in the end (forearm
 // against the body) and an unreachable one settles at a smaller penetration than the bound.
-// Measured (unit test ClosedLoopTest, 1 kHz, the motion control core): a wrist target inside
-// the thigh/pelvis settles at 47.7 mm (16 mm off target), minimum on the way 47 mm; avoidance
-// off reaches 0.2 mm. Over 120 random wrist targets (both arms, 5 s each, the same loop) the
-// smallest distance on the way was 26 mm and no run stopped (avoidance off: 90 of the 120 runs
-// entered the red zone; `approach_limit: against`: 4 stops). The price of the default: inside
-// the yellow zone the hand moves at most about approach_distance / tau_trajectory, so a long
-// passage along the body (the Fig. 6 crossing of the rostest) holds it back behind the motion
-// control's reference long enough to start walking (Section IV; 0.33 m there, the target is then
-// reached); `against` crosses without walking.
+// Measured (unit test ClosedLoopTest, 1 kHz, the motion control core, shipped config): a wrist
+// target inside the thigh/pelvis settles at 48.5 mm (17 mm off target), minimum on the way
+// 47.2 mm; avoidance off reaches 0.2 mm. (Session 5, with `pairs: smallest` and
+// `approach_limit: all`: over 120 random wrist targets, both arms, 5 s each, the same loop, the
+// smallest distance on the way was 26 mm and no run stopped; avoidance off: 90 of the 120 runs
+// entered the red zone; `approach_limit: against`: 4 stops.) With `all`, inside the yellow zone
+// the hand moves at most about approach_distance / tau_trajectory in any direction, and a deep
+// target's pull into the body, which eq. 10 cancels, takes most of that: a hand held off such a
+// target glides along the body toward it at a few mm/s, for minutes (the failed targets of the
+// experiment, README). `separate` keeps the bound against x_disp (the penetration bound above)
+// and gives the pull along the body its own approach_distance. `pairs: all` (shipped default,
+// beyond the paper) adds the forces of every pair inside the yellow zone, so that a second pair
+// closing in while the first is the smallest is pushed before it becomes the smallest (with
+// `smallest` its force would start then, behind the low-pass filters). The random-target
+// experiment in the core mode (README) gives for the four combinations the evidence for both.
 //
 // Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control
 // freezes); Recovery (after a reset inside the yellow zone: targets ignored, the virtual force
@@ -104,8 +115,17 @@ enum class ApproachLimit : std::uint8_t
 {
   All = 0,     // in every direction: the commanded target is at most approach_distance (plus
                // the displacement) from the effector
-  Against = 1  // only against the displacement of eq. 10; across it the target pulls freely
+  Against = 1,  // only against the displacement of eq. 10; across it the target pulls freely
+  Separate = 2  // against the displacement and across it, each by approach_distance on its own:
+                // the pull into the body no longer uses up the pull along it
 };
+
+// The YAML / dynamic_reconfigure spelling of the enums ("smallest", "all"; "all", "against",
+// "separate"), and back: false for an unknown name (the caller names the parameter).
+const char* pairSelectionName(PairSelection pairs);
+bool parsePairSelection(const std::string& name, PairSelection& pairs);
+const char* approachLimitName(ApproachLimit limit);
+bool parseApproachLimit(const std::string& name, ApproachLimit& limit);
 
 // Values equal the constants of msg/AvoidanceState.msg.
 enum class AvoidanceMode : std::uint8_t

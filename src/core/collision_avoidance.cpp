@@ -104,6 +104,47 @@ const char* avoidanceModeName(AvoidanceMode mode)
   return "unknown";
 }
 
+const char* pairSelectionName(PairSelection pairs)
+{
+  return pairs == PairSelection::All ? "all" : "smallest";
+}
+
+bool parsePairSelection(const std::string& name, PairSelection& pairs)
+{
+  for (const PairSelection value : {PairSelection::Smallest, PairSelection::All})
+    if (name == pairSelectionName(value))
+    {
+      pairs = value;
+      return true;
+    }
+  return false;
+}
+
+const char* approachLimitName(ApproachLimit limit)
+{
+  switch (limit)
+  {
+    case ApproachLimit::All:
+      return "all";
+    case ApproachLimit::Against:
+      return "against";
+    case ApproachLimit::Separate:
+      return "separate";
+  }
+  return "unknown";
+}
+
+bool parseApproachLimit(const std::string& name, ApproachLimit& limit)
+{
+  for (const ApproachLimit value : {ApproachLimit::All, ApproachLimit::Against, ApproachLimit::Separate})
+    if (name == approachLimitName(value))
+    {
+      limit = value;
+      return true;
+    }
+  return false;
+}
+
 CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                                                        const KinematicModel& model,
                                                        const RobotConfig& robot)
@@ -121,11 +162,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
   params.enabled = requireBool(section, "enabled", path);
 
   const std::string pairs = requireString(section, "pairs", path);
-  if (pairs == "smallest")
-    params.pairs = PairSelection::Smallest;
-  else if (pairs == "all")
-    params.pairs = PairSelection::All;
-  else
+  if (!parsePairSelection(pairs, params.pairs))
     fail(joinPath(path, "pairs"), "must be 'smallest' or 'all', got '" + pairs + "'");
 
   params.spring_constant = requirePositive(section, "spring_constant", path);
@@ -164,12 +201,9 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
   params.recovery_tolerance = requireNonNegative(section, "recovery_tolerance", path);
   params.approach_distance = requireNonNegative(section, "approach_distance", path);
   const std::string limit = requireString(section, "approach_limit", path);
-  if (limit == "all")
-    params.approach_limit = ApproachLimit::All;
-  else if (limit == "against")
-    params.approach_limit = ApproachLimit::Against;
-  else
-    fail(joinPath(path, "approach_limit"), "must be 'all' or 'against', got '" + limit + "'");
+  if (!parseApproachLimit(limit, params.approach_limit))
+    fail(joinPath(path, "approach_limit"),
+         "must be 'all', 'against' or 'separate', got '" + limit + "'");
   params.marker_rate = requireNonNegative(section, "marker_rate", path);
   validateCollisionAvoidanceParams(params, model, path);
   return params;
@@ -462,7 +496,8 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
                          .cwiseMin(params_.max_displacement);
       // Inside the yellow zone the target may pull the effector by at most approach_distance
       // (`approach_limit: all`; `against`: only its pull against this displacement is limited,
-      // across it the target pulls freely); in recovery not at all (the target is ignored).
+      // across it the target pulls freely; `separate`: against it and across it, each on its
+      // own); in recovery not at all (the target is ignored).
       // Without this a target deep inside the body would pull the arm through it whatever
       // eq. 10 says, since eq. 10's displacement is bounded by g d_yz.
       const Eigen::Vector3d offset =
@@ -484,9 +519,26 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
         if (length > 0.0)
         {
           const Eigen::Vector3d away = displacement / length;
-          const double against = -away.dot(offset);  // how far the target lies against it
-          if (against > reach)
-            displacement += (against - reach) * away;
+          const double along = away.dot(offset);
+          if (-along > reach)  // the target lies further than reach against the displacement
+            displacement += (-along - reach) * away;
+          if (params_.approach_limit == ApproachLimit::Separate)
+          {
+            // Across the displacement, i.e. along the body: its own limit, so that a hand
+            // held off a deep target can still glide toward it at approach_distance per
+            // trajectory time constant (with `all` the pull into the body uses it up).
+            const Eigen::Vector3d across = offset - along * away;
+            const double across_length = across.norm();
+            if (across_length > reach)
+              displacement -= across * (1.0 - reach / across_length);
+          }
+        }
+        else if (params_.approach_limit == ApproachLimit::Separate)
+        {
+          // No direction to split along: limit as `all` does.
+          const double offset_length = offset.norm();
+          if (offset_length > reach)
+            displacement -= offset * (1.0 - reach / offset_length);
         }
       }
     }

@@ -126,30 +126,17 @@ void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
 {
   pnh.getParam("enabled", params.enabled);
   std::string pairs;
-  if (pnh.getParam("pairs", pairs))
-  {
-    if (pairs == "smallest")
-      params.pairs = PairSelection::Smallest;
-    else if (pairs == "all")
-      params.pairs = PairSelection::All;
-    else
-      throw ConfigError(pnh.resolveName("pairs") + ": must be 'smallest' or 'all', got '" + pairs + "'");
-  }
+  if (pnh.getParam("pairs", pairs) && !parsePairSelection(pairs, params.pairs))
+    throw ConfigError(pnh.resolveName("pairs") + ": must be 'smallest' or 'all', got '" + pairs + "'");
   pnh.getParam("spring_constant", params.spring_constant);
   pnh.getParam("compliance_scale", params.compliance_scale);
   pnh.getParam("step_width", params.step_width);
   pnh.getParam("max_displacement", params.max_displacement);
   pnh.getParam("approach_distance", params.approach_distance);
   std::string limit;
-  if (pnh.getParam("approach_limit", limit))
-  {
-    if (limit == "all")
-      params.approach_limit = ApproachLimit::All;
-    else if (limit == "against")
-      params.approach_limit = ApproachLimit::Against;
-    else
-      throw ConfigError(pnh.resolveName("approach_limit") + ": must be 'all' or 'against', got '" + limit + "'");
-  }
+  if (pnh.getParam("approach_limit", limit) && !parseApproachLimit(limit, params.approach_limit))
+    throw ConfigError(pnh.resolveName("approach_limit") +
+                      ": must be 'all', 'against' or 'separate', got '" + limit + "'");
   pnh.getParam("joint_center_time_constant", params.joint_center_time_constant);
   pnh.getParam("interval_time_constant", params.interval_time_constant);
   pnh.getParam("recovery_tolerance", params.recovery_tolerance);
@@ -231,7 +218,7 @@ void CollisionAvoidanceNodelet::onInit()
   // value 208, which is not a valid value for type 'bool'", found by scripts/sanitize).
   CollisionAvoidanceConfig initial = CollisionAvoidanceConfig::__getDefault__();
   initial.enabled = params.enabled;
-  initial.pairs = params.pairs == PairSelection::All ? "all" : "smallest";
+  initial.pairs = pairSelectionName(params.pairs);
   initial.warning_zone = params.zones.warning_zone;
   initial.yellow_zone = params.zones.yellow_zone;
   initial.red_zone = params.zones.red_zone;
@@ -240,7 +227,7 @@ void CollisionAvoidanceNodelet::onInit()
   initial.step_width = params.step_width;
   initial.max_displacement = params.max_displacement;
   initial.approach_distance = params.approach_distance;
-  initial.approach_limit = params.approach_limit == ApproachLimit::Against ? "against" : "all";
+  initial.approach_limit = approachLimitName(params.approach_limit);
   initial.joint_center_time_constant = params.joint_center_time_constant;
   initial.interval_time_constant = params.interval_time_constant;
   initial.recovery_tolerance = params.recovery_tolerance;
@@ -270,7 +257,7 @@ void CollisionAvoidanceNodelet::onInit()
                "k %.1f, alpha %.3f, pairs %s, avoidance %s",
                model_->dofCount(), robot_.effectors.size(), params.zones.red_zone, params.zones.yellow_zone,
                params.spring_constant, params.step_width,
-               params.pairs == PairSelection::All ? "all" : "smallest",
+               pairSelectionName(params.pairs),
                params.enabled ? "enabled" : "DISABLED (no force, no interval, no red-zone stop)");
 }
 
@@ -542,7 +529,6 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
   const CollisionAvoidanceParams old = avoidance_->params();
   CollisionAvoidanceParams params = old;
   params.enabled = config.enabled;
-  params.pairs = config.pairs == "all" ? PairSelection::All : PairSelection::Smallest;
   params.zones.warning_zone = config.warning_zone;
   params.zones.yellow_zone = config.yellow_zone;
   params.zones.red_zone = config.red_zone;
@@ -551,12 +537,16 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
   params.step_width = config.step_width;
   params.max_displacement = config.max_displacement;
   params.approach_distance = config.approach_distance;
-  params.approach_limit = config.approach_limit == "against" ? ApproachLimit::Against : ApproachLimit::All;
   params.joint_center_time_constant = config.joint_center_time_constant;
   params.interval_time_constant = config.interval_time_constant;
   params.recovery_tolerance = config.recovery_tolerance;
   try
   {
+    if (!parsePairSelection(config.pairs, params.pairs))
+      throw ConfigError("pairs: must be 'smallest' or 'all', got '" + config.pairs + "'");
+    if (!parseApproachLimit(config.approach_limit, params.approach_limit))
+      throw ConfigError("approach_limit: must be 'all', 'against' or 'separate', got '" +
+                        config.approach_limit + "'");
     avoidance_->setParams(params);
     if (params.enabled != old.enabled)
       NODELET_WARN("collision avoidance %s", params.enabled ? "enabled" : "DISABLED (no force, no interval, no stop)");
@@ -566,7 +556,7 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
     // Refused: keep (and show) the old values.
     NODELET_ERROR("dynamic_reconfigure refused: %s; keeping the previous values", e.what());
     config.enabled = old.enabled;
-    config.pairs = old.pairs == PairSelection::All ? "all" : "smallest";
+    config.pairs = pairSelectionName(old.pairs);
     config.warning_zone = old.zones.warning_zone;
     config.yellow_zone = old.zones.yellow_zone;
     config.red_zone = old.zones.red_zone;
@@ -575,7 +565,7 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
     config.step_width = old.step_width;
     config.max_displacement = old.max_displacement;
     config.approach_distance = old.approach_distance;
-    config.approach_limit = old.approach_limit == ApproachLimit::Against ? "against" : "all";
+    config.approach_limit = approachLimitName(old.approach_limit);
     config.joint_center_time_constant = old.joint_center_time_constant;
     config.interval_time_constant = old.interval_time_constant;
     config.recovery_tolerance = old.recovery_tolerance;

@@ -199,12 +199,16 @@ TEST_F(AvoidanceTest, Eq9JointShiftOpensTheGap)
   const std::vector<Eigen::VectorXd> postures = yellowPostures(40);
   ASSERT_GE(postures.size(), 20u) << "not enough random postures inside the yellow zone";
   Eigen::MatrixXd ja(3, model.dofCount()), jb(3, model.dofCount());
+  // The force of the smallest pair alone (the paper's rule), so that dq is that pair's eq. 9
+  // (the sum over pairs, `pairs: all`, is AllPairsAddUp's).
+  sca::CollisionAvoidanceParams smallest = params;
+  smallest.pairs = sca::PairSelection::Smallest;
   int checked = 0;
   for (const Eigen::VectorXd& q : postures)
   {
     evaluate(q);
     const sca::PairDistance pair = result.minimum;
-    sca::CollisionAvoidance avoidance(model, robot, params);
+    sca::CollisionAvoidance avoidance(model, robot, smallest);
     sca::AvoidanceOutput out = avoidance.makeOutput();
     avoidance.step(state, result, targets, dt, out);
     ASSERT_EQ(out.pushing_pairs, 1);
@@ -571,9 +575,10 @@ TEST_F(AvoidanceTest, AllPairsAddUp)
   result.pairs.push_back(second);
   result.pairs.push_back(far);
 
-  sca::CollisionAvoidanceParams all = params;
+  sca::CollisionAvoidanceParams smallest = params, all = params;
+  smallest.pairs = sca::PairSelection::Smallest;
   all.pairs = sca::PairSelection::All;
-  sca::CollisionAvoidance smallest_avoidance(model, robot, params), all_avoidance(model, robot, all);
+  sca::CollisionAvoidance smallest_avoidance(model, robot, smallest), all_avoidance(model, robot, all);
   sca::AvoidanceOutput smallest_out = smallest_avoidance.makeOutput(), all_out = all_avoidance.makeOutput();
   smallest_avoidance.step(state, result, targets, dt, smallest_out);
   all_avoidance.step(state, result, targets, dt, all_out);
@@ -655,10 +660,11 @@ TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
 {
   const std::vector<Eigen::VectorXd> postures = yellowPostures(10);
   ASSERT_FALSE(postures.empty());
-  ASSERT_EQ(params.approach_limit, sca::ApproachLimit::All);  // the shipped default
-  for (const sca::ApproachLimit mode : {sca::ApproachLimit::All, sca::ApproachLimit::Against})
+  ASSERT_EQ(params.approach_limit, sca::ApproachLimit::Separate);  // the shipped default
+  for (const sca::ApproachLimit mode :
+       {sca::ApproachLimit::All, sca::ApproachLimit::Against, sca::ApproachLimit::Separate})
   {
-  SCOPED_TRACE(mode == sca::ApproachLimit::All ? "all" : "against");
+  SCOPED_TRACE(sca::approachLimitName(mode));
   sca::CollisionAvoidanceParams unfiltered = params;
   unfiltered.interval_time_constant = 0.0;
   unfiltered.approach_limit = mode;
@@ -700,12 +706,24 @@ TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
           EXPECT_LT((commanded - offset * std::min(1.0, reach / offset.norm())).norm(), 1e-9);
           (offset.norm() > reach ? limited : free)++;
         }
-        else
+        else if (mode == sca::ApproachLimit::Against)
         {
           // Against the displacement at most `reach`; across it the target's own offset.
           EXPECT_NEAR(-away.dot(commanded), std::min(-away.dot(offset), reach), 1e-9);
           EXPECT_NEAR(across.dot(commanded), across.dot(offset), 1e-9);
           (-away.dot(offset) > reach ? limited : free)++;
+        }
+        else
+        {
+          // Against the displacement at most `reach`, and across it, on its own, at most
+          // `reach`: the deep target's pull into the body leaves the pull along it whole.
+          const Eigen::Vector3d offset_across = offset - away.dot(offset) * away;
+          EXPECT_NEAR(-away.dot(commanded), std::min(-away.dot(offset), reach), 1e-9);
+          EXPECT_LT((commanded - away.dot(commanded) * away -
+                     offset_across * std::min(1.0, reach / offset_across.norm()))
+                        .norm(),
+                    1e-9);
+          (-away.dot(offset) > reach || offset_across.norm() > reach ? limited : free)++;
         }
       }
     }
@@ -863,7 +881,9 @@ TEST_F(ClosedLoopTest, FarTargetAcrossTheBodyDoesNotPloughThrough)
 TEST_F(AvoidanceTest, ShippedDefaultsAreSane)
 {
   EXPECT_TRUE(params.enabled);
-  EXPECT_EQ(params.pairs, sca::PairSelection::Smallest);  // the paper
+  // Beyond the paper (its rule is the smallest pair): every pair inside the yellow zone pushes
+  // (config/humanoid.yaml says why).
+  EXPECT_EQ(params.pairs, sca::PairSelection::All);
   EXPECT_LT(params.zones.red_zone, params.zones.yellow_zone);
   for (const char* walking : {"walk_x", "walk_y", "walk_yaw"})
     EXPECT_TRUE(params.locked[dof(walking)]) << walking;
