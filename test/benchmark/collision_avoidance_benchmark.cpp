@@ -81,9 +81,12 @@ void BM_AvoidanceStep(benchmark::State& bench)
     benchmark::DoNotOptimize(out.joint_center.data());
     benchmark::DoNotOptimize(out.intervals.data());
   }
-  if (out.pushing_pairs != 1 || out.emergency_stop)
+  if (out.pushing_pairs < 1 || out.emergency_stop)
     bench.SkipWithError("the benchmark posture is not inside the yellow zone");
   bench.counters["min_distance_mm"] = 1000.0 * fixture.result.minimum.distance;
+  // The shipped `pairs: all` pushes with every pair inside the yellow zone: each costs two point
+  // Jacobians (the paper's `smallest`: always one pair).
+  bench.counters["pushing_pairs"] = out.pushing_pairs;
 }
 BENCHMARK(BM_AvoidanceStep);
 
