@@ -24,6 +24,7 @@
 #include <dynamic_reconfigure/Config.h>
 #include <dynamic_reconfigure/DoubleParameter.h>
 #include <dynamic_reconfigure/Reconfigure.h>
+#include <dynamic_reconfigure/StrParameter.h>
 #include <geometry_msgs/PointStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -453,21 +454,35 @@ TEST(BadInput, EveryBadJointStateIsRefusedWithoutAJumpOrNaN)
   }
 }
 
-// dynamic_reconfigure of the avoidance: sets `name` to `value`; the doubles in force afterwards.
-std::map<std::string, double> reconfigure(const std::string& name, double value)
+// dynamic_reconfigure of the avoidance: sets the parameter `name` of one type (the Config field
+// `list`, e.g. doubles) to `value`; the parameters of that type in force afterwards (none: no service).
+template <typename Parameter>
+std::map<std::string, decltype(Parameter::value)> reconfigureParameter(
+    std::vector<Parameter> dynamic_reconfigure::Config::*list, const std::string& name,
+    const decltype(Parameter::value)& value)
 {
   dynamic_reconfigure::Reconfigure srv;
-  dynamic_reconfigure::DoubleParameter p;
+  Parameter p;
   p.name = name;
   p.value = value;
-  srv.request.config.doubles.push_back(p);
-  std::map<std::string, double> in_force;
+  (srv.request.config.*list).push_back(p);
+  std::map<std::string, decltype(Parameter::value)> in_force;
   if (!ros::service::waitForService("collision_avoidance/set_parameters", ros::Duration(10.0)) ||
       !ros::service::call("collision_avoidance/set_parameters", srv))
     return in_force;
-  for (const dynamic_reconfigure::DoubleParameter& d : srv.response.config.doubles)
-    in_force[d.name] = d.value;
+  for (const Parameter& q : srv.response.config.*list)
+    in_force[q.name] = q.value;
   return in_force;
+}
+
+std::map<std::string, double> reconfigure(const std::string& name, double value)
+{
+  return reconfigureParameter(&dynamic_reconfigure::Config::doubles, name, value);
+}
+
+std::map<std::string, std::string> reconfigureString(const std::string& name, const std::string& value)
+{
+  return reconfigureParameter(&dynamic_reconfigure::Config::strs, name, value);
 }
 
 TEST(BadInput, ReconfigureWithBadValuesIsRefusedAndTheOldValuesKept)
@@ -500,6 +515,31 @@ TEST(BadInput, ReconfigureWithBadValuesIsRefusedAndTheOldValuesKept)
   const long states = h.counts().states;
   EXPECT_TRUE(h.waitFor([&] { return h.counts().states > states + 50; }, 5.0));
   EXPECT_DOUBLE_EQ(reconfigure("yellow_zone", zones.yellow_zone)["yellow_zone"], zones.yellow_zone);
+}
+
+// The two enums (pairs, approach_limit) take every name the core knows and refuse any other,
+// keeping the value in force (dynamic_reconfigure itself does not check a string's enum).
+TEST(BadInput, ReconfigureEnumsTakeTheirNamesAndRefuseOthers)
+{
+  Harness& h = *harness;
+  const std::map<std::string, std::string> start = reconfigureString("approach_limit", "separate");
+  ASSERT_EQ(start.count("approach_limit"), 1u) << "no collision_avoidance/set_parameters";
+  ASSERT_EQ(start.at("approach_limit"), "separate");
+  for (const char* limit : {"all", "against", "separate"})
+    EXPECT_EQ(reconfigureString("approach_limit", limit)["approach_limit"], limit);
+  for (const char* pairs : {"smallest", "all"})
+    EXPECT_EQ(reconfigureString("pairs", pairs)["pairs"], pairs);
+  const std::map<std::string, std::string> good = reconfigureString("approach_limit", "against");
+  const std::size_t log_from = h.logSize();
+  EXPECT_EQ(reconfigureString("approach_limit", "sideways"), good);
+  EXPECT_EQ(reconfigureString("pairs", "largest"), good);
+  for (const char* message : {"approach_limit: must be 'all', 'against' or 'separate', got 'sideways'",
+                              "pairs: must be 'smallest' or 'all', got 'largest'"})
+    EXPECT_TRUE(h.waitFor([&] { return h.logged("collision_avoidance_nodelet.cpp", message, log_from); }, 2.0))
+        << "no message containing \"" << message << "\"";
+  // Back to the values of the start.
+  for (const char* name : {"approach_limit", "pairs"})
+    EXPECT_EQ(reconfigureString(name, start.at(name))[name], start.at(name)) << name;
 }
 
 }  // namespace
