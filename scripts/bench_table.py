@@ -77,7 +77,10 @@ def main(out):
         t = ns(name)
         if t is not None:
             rows.append((figure, fmt(t, 0) + " ns", fmt(ns(name, "real_time"), 0) + " ns", ""))
-    us_row("BM_AvoidanceStep (eqs. 5-10, one pair in the yellow zone)", "BM_AvoidanceStep")
+    pushing = bench.get("BM_AvoidanceStep", {}).get("pushing_pairs")
+    us_row("BM_AvoidanceStep (eqs. 5-10, %s in the yellow zone pushing)"
+           % ("? pairs" if pushing is None else "%d pair%s" % (pushing, "" if pushing == 1 else "s")),
+           "BM_AvoidanceStep")
     us_row("BM_ControlStep/0 (eqs. 1-4, both targets reachable)", "BM_ControlStep/0")
     us_row("BM_ControlStep/1 (walking)", "BM_ControlStep/1")
     us_row("BM_ForwardKinematics (every link)", "BM_ForwardKinematics")
