@@ -215,9 +215,19 @@ collision_avoidance:
   # false: no virtual force, no task interval and NO red-zone stop (the "avoidance off" runs of
   # the comparison experiments only); zone entries are still reported on avoidance_state.
   enabled: true
-  # smallest: only the smallest closest point vector p pushes (the paper); all: the forces of
-  # every pair inside the yellow zone add up.
-  pairs: smallest
+  # smallest: only the smallest closest point vector p pushes (the paper); all (the default,
+  # beyond the paper): the forces of every pair inside the yellow zone add up. With `smallest` a
+  # pair gets no force while another is the smallest: in one of 1000 random targets (seed 3,
+  # random_880) the smallest pair of a right hand reaching behind the head alternated between
+  # head-hand and torso-forearm, and head-hand went from 40 mm to the red zone in 0.33 s; with
+  # `all` the same target is reached, 33 mm from the body at the closest.
+  # Random-target experiment in the core mode (README "The paper's experiment"), failed targets /
+  # red-zone entries / minimum distance in mm, seeds 1 (N = 120), 2 and 3 (N = 1000 each):
+  #   smallest, approach_limit all (the defaults until 2026-12-20): 2/0/9.1  29/0/6.3   24/1/3.0
+  #   smallest, separate:                                            0/0/9.2  14/0/5.8   17/2/2.9
+  #   all, all:                                                      2/0/12.8 29/0/10.7  25/0/13.2
+  #   all, separate (the defaults):                                  0/0/12.5 11/0/10.2  14/0/12.0
+  pairs: all
   # k of eq. 6 (N/m): f = k dx, dx = (d_yz - d) n of eq. 5.
   spring_constant: 1000.0
   # C of eqs. 8-9, diagonal (N m/rad; N/m for the prismatic DOFs): dq = C^-1 J_p^T f. A joint
@@ -246,11 +256,15 @@ collision_avoidance:
   # deep inside the body pulls the hand in no harder than one this far away, so the penetration
   # stays bounded (see above).
   approach_distance: 0.02
-  # all: the limit holds in every direction; against: only against the displacement of eq. 10;
-  # separate: against it and across it, each on its own (the humanoid's default, measured on the
-  # humanoid only: config/humanoid.yaml). biped7 keeps `all` and `pairs: smallest`, with which its
-  # rostests were measured; no random-target experiment was run on biped7 with the others.
-  approach_limit: all
+  # all: the limit holds in every direction; against: only against the displacement of eq. 10,
+  # across it the target pulls freely (faster along the body, but fast sweeps across the body can
+  # reach the red zone: 4 stops in 120 random wrist targets, cores in closed loop at 1 kHz);
+  # separate (the default): against the displacement and across it, each by approach_distance on
+  # its own. With `all` a deep target's pull into the body, which eq. 10 cancels, uses up the
+  # limit, and a hand held off such a target glides along the body toward it at a few mm/s (most
+  # of the failed targets of the measurements above: not settled within 40 s); with `separate` it
+  # glides at up to approach_distance per trajectory time constant.
+  approach_limit: separate
   # Hz, the rviz markers of the avoidance (task_intervals, virtual_force); 0: none.
   marker_rate: 10.0
 

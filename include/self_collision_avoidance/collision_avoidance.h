@@ -78,8 +78,9 @@
 // and gives the pull along the body its own approach_distance. `pairs: all` (shipped default,
 // beyond the paper) adds the forces of every pair inside the yellow zone, so that a second pair
 // closing in while the first is the smallest is pushed before it becomes the smallest (with
-// `smallest` its force would start then, behind the low-pass filters). The random-target
-// experiment in the core mode (README) gives for the four combinations the evidence for both.
+// `smallest` it has no force until then, and when two pairs alternate as the smallest each
+// pushes only part of the time). The random-target experiment in the core mode (README) gives
+// the evidence for both, for the four combinations.
 //
 // Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control
 // freezes); Recovery (after a reset inside the yellow zone: targets ignored, the virtual force
