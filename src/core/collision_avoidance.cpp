@@ -42,6 +42,14 @@ double filterGain(double dt, double tau)
   return -std::expm1(-dt / tau);
 }
 
+// The part of `pull` beyond `reach`: what is taken off a pull of length |pull| to shorten it to
+// reach (zero if it is no longer). Returned by value, fixed size: no allocation in step().
+Eigen::Vector3d beyondReach(const Eigen::Vector3d& pull, double reach)
+{
+  const double length = pull.norm();
+  return length > reach ? Eigen::Vector3d(pull * (1.0 - reach / length)) : Eigen::Vector3d::Zero();
+}
+
 // Refuses keys the section does not know: a misspelt key would otherwise be ignored silently.
 void requireKnownKeys(const YAML::Node& node, const std::string& path,
                       const std::vector<std::string>& known)
@@ -509,9 +517,7 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
       }
       else if (params_.approach_limit == ApproachLimit::All)
       {
-        const double length = offset.norm();
-        if (length > reach)
-          displacement -= offset * (1.0 - reach / length);
+        displacement -= beyondReach(offset, reach);
       }
       else
       {
@@ -527,18 +533,12 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
             // Across the displacement, i.e. along the body: its own limit, so that a hand
             // held off a deep target can still glide toward it at approach_distance per
             // trajectory time constant (with `all` the pull into the body uses it up).
-            const Eigen::Vector3d across = offset - along * away;
-            const double across_length = across.norm();
-            if (across_length > reach)
-              displacement -= across * (1.0 - reach / across_length);
+            displacement -= beyondReach(offset - along * away, reach);
           }
         }
         else if (params_.approach_limit == ApproachLimit::Separate)
         {
-          // No direction to split along: limit as `all` does.
-          const double offset_length = offset.norm();
-          if (offset_length > reach)
-            displacement -= offset * (1.0 - reach / offset_length);
+          displacement -= beyondReach(offset, reach);  // no direction to split along: as `all`
         }
       }
     }
