@@ -43,10 +43,13 @@
        bond:=false: no bond either (nodelets unloaded and reloaded at run time). -->
   <arg name="into" value="$(eval ('' if standalone else manager) + (' --no-bond' if (lockstep or not bond) and not standalone else ''))"/>
   <node pkg="nodelet" type="nodelet" name="self_distance" output="screen" required="true"
-        args="$(arg mode) self_collision_avoidance/SelfDistanceNodelet $(arg into)"/>
+        args="$(arg mode) self_collision_avoidance/SelfDistanceNodelet $(arg into)">
+    <param name="lockstep" value="$(arg lockstep)"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="collision_avoidance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/CollisionAvoidanceNodelet $(arg into)">
     <param name="enabled" value="$(arg avoidance)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)">

@@ -11,6 +11,24 @@ import sys
 import xml.etree.ElementTree as ET
 
 
+# How much of a failing case's messages the summary shows: CI keeps only this summary, and a
+# gtest message's first line is just file:line.
+MAX_PROBLEMS = 3
+MAX_CHARS = 500  # per failure
+
+
+def describe(problems):
+    """The first failures of a test case, each on one line (cut at MAX_CHARS), joined with ' | '."""
+    parts = []
+    for problem in problems[:MAX_PROBLEMS]:
+        message = (problem.get("message") or problem.text or "").strip()
+        text = " / ".join(line.strip() for line in message.splitlines() if line.strip())
+        parts.append(text if len(text) <= MAX_CHARS else text[:MAX_CHARS] + "...")
+    if len(problems) > MAX_PROBLEMS:
+        parts.append(f"and {len(problems) - MAX_PROBLEMS} more")
+    return " | ".join(parts)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("results_dir", help="folder of catkin's test_results")
@@ -30,8 +48,7 @@ def main():
             problems = case.findall("failure") + case.findall("error")
             if problems:
                 suite_fail += 1
-                message = (problems[0].get("message") or problems[0].text or "").strip()
-                print(f"  FAIL {name}: {message.splitlines()[0] if message else ''}")
+                print(f"  FAIL {name}: {describe(problems)}")
             elif case.find("skipped") is not None or case.get("status") == "notrun":
                 suite_skip += 1
             else:

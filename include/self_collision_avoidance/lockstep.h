@@ -6,11 +6,15 @@
 // The protocol, per step k at simulated time t_k = start + k * period:
 //   simulator:      publishes /clock = t_k and joint_states stamped t_k (LockstepClock::now()),
 //                   then waits for the joint_command stamped t_k (LockstepClock::offer());
-//                   no such command within the wall-clock grace: it re-publishes the joint
-//                   states of t_k (a message lost, or a pipeline not up yet) and warns;
-//                   with the command: integrates over one period and advances (advance()).
+//                   no such command within the wall-clock grace: it re-publishes /clock and
+//                   the joint states of t_k (a message lost, or a pipeline not up yet) and
+//                   warns; with the command: integrates over one period and advances
+//                   (advance()).
 //   self distance,
-//   avoidance:      unchanged: one cycle per joint state, outputs stamped with its stamp.
+//   avoidance:      one cycle per joint state, outputs stamped with its stamp; an input that
+//                   repeats the stamp of their last cycle (the re-publish) is answered with
+//                   that cycle's outputs again (a repeated stamp is refused outside lockstep):
+//                   whichever message was lost, the re-publish completes the step.
 //   motion control: runs its control cycle (the same code as on its real-time timer) once the
 //                   joint state, the joint center and the task intervals of the same stamp have
 //                   arrived (LockstepTrigger), and stamps the command with it. A joint state of

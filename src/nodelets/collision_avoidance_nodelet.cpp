@@ -27,7 +27,11 @@
 // motion_control); a private parameter named like a collision_avoidance entry (enabled, pairs,
 // spring_constant, compliance_scale, step_width, max_displacement, approach_distance, approach_limit,
 // joint_center_time_constant, interval_time_constant, recovery_tolerance, marker_rate)
-// overrides it (e.g. ~enabled:=false for the comparison runs); dynamic_reconfigure
+// overrides it (e.g. ~enabled:=false for the comparison runs). Private ~lockstep (bool, default
+// false; lockstep.h): a self_distance message repeating the stamp of the last cycle (the
+// simulator re-publishing a step whose joint_command it did not get) is answered with that
+// cycle's joint_center, task_intervals and avoidance_state again, not refused as a repeated
+// stamp: the message lost may be one of them. dynamic_reconfigure
 // (config/CollisionAvoidance.cfg) on the private namespace, validated by the core: an invalid
 // set (e.g. red_zone >= yellow_zone) is refused and the previous values stay.
 #include <self_collision_avoidance/AvoidanceState.h>
@@ -116,6 +120,11 @@ private:
   bool have_cycle_ = false;
   ros::Time last_stamp_;
   ros::Time last_marker_time_;
+  bool lockstep_ = false;
+  // The outputs of the last cycle (lockstep: sent again for a re-published self_distance).
+  sensor_msgs::JointStateConstPtr last_center_;
+  TaskIntervalsConstPtr last_intervals_;
+  AvoidanceStateConstPtr last_state_;
 
   // Last: destroyed first, so that no target callback runs on a half-destroyed nodelet.
   std::unique_ptr<TargetListener> target_listener_;
@@ -169,6 +178,7 @@ void CollisionAvoidanceNodelet::onInit()
     robot_ = robot.config;
     params = parseCollisionAvoidanceParams(robot.yaml, *model_, robot_);
     readPrivateOverrides(pnh, params);
+    pnh.param("lockstep", lockstep_, false);
     validateCollisionAvoidanceParams(params, *model_, pnh.getNamespace());
     const YAML::Node motion = robot.yaml["motion_control"];
     if (motion.IsMap() && motion["tf_timeout"].IsScalar())
@@ -311,6 +321,14 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
   std::string error;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (lockstep_ && last_state_ && msg->header.stamp == last_state_->header.stamp)
+    {
+      // The lockstep protocol, not bad input: the same messages again, in the order of a cycle.
+      joint_center_pub_.publish(last_center_);
+      task_intervals_pub_.publish(last_intervals_);
+      state_pub_.publish(last_state_);
+      return;
+    }
     if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
     {
       NODELET_ERROR_THROTTLE(1.0, "%s refused: joint_state: %s (outputs held)", names::kSelfDistance,
@@ -385,6 +403,7 @@ void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
   const sensor_msgs::JointStateConstPtr published(center);
   publish_registry::notePublished(names::kJointCenter, published);  // zero-copy evidence (scripts/bench)
   joint_center_pub_.publish(published);
+  last_center_ = published;
 
   TaskIntervalsPtr intervals(new TaskIntervals);
   intervals->header.stamp = stamp;
@@ -400,7 +419,8 @@ void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
     m.upper = toVector3Msg(out_.intervals[e].upper);
     m.displacement = toVector3Msg(out_.intervals[e].displacement);
   }
-  task_intervals_pub_.publish(TaskIntervalsConstPtr(intervals));
+  last_intervals_ = intervals;
+  task_intervals_pub_.publish(last_intervals_);
 
   AvoidanceStatePtr state(new AvoidanceState);
   state->header.stamp = stamp;
@@ -418,7 +438,8 @@ void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
   state->emergency_stop = out_.emergency_stop;
   state->mode = static_cast<uint8_t>(out_.mode);
   state->reason = out_.reason;
-  state_pub_.publish(AvoidanceStateConstPtr(state));
+  last_state_ = state;
+  state_pub_.publish(last_state_);
 
   const double rate = avoidance_->params().marker_rate;
   if (rate > 0.0 && marker_pub_.getNumSubscribers() > 0 &&

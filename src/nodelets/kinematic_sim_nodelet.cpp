@@ -15,7 +15,7 @@
 // (/use_sim_time must be true) advances by one period only when the joint_command stamped with
 // the current step has arrived (include/self_collision_avoidance/lockstep.h); the robot runs as
 // fast as the pipeline computes. No such command within simulation.lockstep_grace (wall clock):
-// the joint states are re-published and a throttled warning names the step.
+// the joint states (and /clock) are re-published and a throttled warning names the step.
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/kinematic_sim.h>
 #include <self_collision_avoidance/lockstep.h>
@@ -225,6 +225,9 @@ void KinematicSimNodelet::lockstepLoop()
                      names::kJointCommand, now.toSec(), grace.count(), names::kJointStates, republished);
         last_warning = wall;
       }
+      // /clock too: a process whose clock subscription connected after the step's /clock
+      // (a pipeline starting up) has no time until it comes again.
+      clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
       publishJointStates(now);
       continue;
     }

@@ -16,7 +16,11 @@
 //   check_configuration   self_collision_avoidance/CheckConfiguration: the same computation on a
 //                         given joint state (the minimum distance, its pair, the zone)
 // Parameters: robot_description, sca_config (robot YAML: zones, segments, exclusions; section
-// self_distance); private ~marker_rate overrides self_distance.marker_rate.
+// self_distance); private ~marker_rate overrides self_distance.marker_rate. Private ~lockstep
+// (bool, default false; lockstep.h): a joint state repeating the stamp of the last one computed
+// (the simulator re-publishing a step whose joint_command it did not get) is answered with the
+// same self_distance message again, not refused as a repeated stamp: the message lost may be
+// this nodelet's output, and every stage must answer a re-publish for the step to complete.
 #include <self_collision_avoidance/CheckConfiguration.h>
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
@@ -108,6 +112,8 @@ private:
   ros::Time last_marker_time_;
   bool have_result_ = false;
   ros::Time result_stamp_;
+  bool lockstep_ = false;
+  SelfDistanceConstPtr last_published_;  // lockstep: sent again for a re-published joint state
   // Diagnostics since the last report.
   long cycles_ = 0;
   long refused_ = 0;
@@ -139,6 +145,7 @@ void SelfDistanceNodelet::onInit()
     config_ = robot.config;
     double marker_rate_override = 0.0;
     readRateOverride(pnh, "marker_rate", marker_rate_override);
+    pnh.param("lockstep", lockstep_, false);
     params_ = parseParams(robot.yaml, marker_rate_override);
     calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones);
   }
@@ -186,6 +193,11 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
   SelfDistancePtr out(new SelfDistance);
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (lockstep_ && last_published_ && msg->header.stamp == last_published_->header.stamp)
+    {
+      distance_pub_.publish(last_published_);  // the lockstep protocol, not bad input
+      return;
+    }
     std::string error;
     if (!readJointState(*joint_state_map_, *msg, config_.input_checks, ros::Time::now().toSec(), q_, error))
     {
@@ -212,6 +224,11 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
   out->joint_state.header = out->header;
   const SelfDistanceConstPtr published(out);
   publish_registry::notePublished(names::kSelfDistance, published);  // zero-copy evidence (scripts/bench)
+  if (lockstep_)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_published_ = published;
+  }
   distance_pub_.publish(published);
 }
 

@@ -37,7 +37,6 @@ import dynamic_reconfigure.client
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from nodelet.srv import NodeletList, NodeletLoad, NodeletUnload
 from self_collision_avoidance.msg import AvoidanceState
 from self_collision_avoidance.srv import ResetEmergencyStop
 from sensor_msgs.msg import JointState
@@ -46,12 +45,6 @@ from std_msgs.msg import Bool, Empty
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline_test_helpers as helpers  # noqa: E402
 
-MANAGER = "/sca_manager"
-TYPES = {
-    "self_distance": "SelfDistanceNodelet",
-    "collision_avoidance": "CollisionAvoidanceNodelet",
-    "motion_control": "MotionControlNodelet",
-}
 REACH_TOLERANCE = 0.01  # m
 REACH_TIMEOUT = 30.0  # s
 WAIT = 10.0  # s, generous bound of every "within" below
@@ -149,24 +142,15 @@ class FaultsBase(unittest.TestCase):
 
     @classmethod
     def connect_manager(cls):
-        rospy.wait_for_service(MANAGER + "/load_nodelet", timeout=60.0)
-        cls.load = rospy.ServiceProxy(MANAGER + "/load_nodelet", NodeletLoad)
-        cls.unload = rospy.ServiceProxy(MANAGER + "/unload_nodelet", NodeletUnload)
-        cls.list = rospy.ServiceProxy(MANAGER + "/list", NodeletList)
+        cls.nodelets = helpers.NodeletManager()
 
     def load_nodelet(self, name):
-        full = "/" + name
-        self.assertTrue(self.load(name=full, type=helpers.PKG + "/" + TYPES[name], remap_source_args=[],
-                                  remap_target_args=[], my_argv=[], bond_id="").success, f"load_nodelet {full}")
-        self.assertIn(full, self.list().nodelets)
+        self.nodelets.load(name)
 
     # --- helpers -----------------------------------------------------------------------------
     def restart(self, name, action):
         """Unloads /name from the manager, runs action(), loads it again (same name and type)."""
-        full = "/" + name
-        self.assertIn(full, self.list().nodelets)
-        self.assertTrue(self.unload(name=full).success, f"unload_nodelet {full}")
-        self.assertNotIn(full, self.list().nodelets)
+        self.nodelets.unload(name)
         action()
         loaded = time.monotonic()
         self.load_nodelet(name)
@@ -262,6 +246,11 @@ class FaultsBase(unittest.TestCase):
         commands = self.rec.commands_since(loaded)
         self.assertTrue(commands, "no joint_command after the reload")
         stamp, _, first = commands[0]
+        # The joint state and the command reach this node over two connections from two
+        # processes (the simulator, the manager): the command can arrive before the state it was
+        # computed from. Wait for the states to catch up with the command's stamp.
+        while time.monotonic() < deadline and not [s for s in self.rec.states_since(since) if s[0] >= stamp - 1e-6]:
+            time.sleep(0.05)
         states = self.rec.states_since(since)
         measured = [s for s in states if abs(s[0] - stamp) < 1e-6]
         before = [s[0] for s in states if s[0] < stamp]
@@ -401,10 +390,10 @@ class ManagerFaultTest(FaultsBase):
     def start_manager(self):
         """A nodelet manager process (as launch/include/manager.launch), the pipeline loaded into it."""
         log = os.path.join(helpers.artifact_dir("faults_manager"), f"manager_{time.monotonic():.0f}.log")
-        type(self).manager = helpers.Process(["rosrun", "nodelet", "nodelet", "manager", "__name:=" + MANAGER[1:]],
-                                             log=log)
+        type(self).manager = helpers.Process(
+            ["rosrun", "nodelet", "nodelet", "manager", "__name:=" + helpers.MANAGER[1:]], log=log)
         self.connect_manager()
-        for name in TYPES:
+        for name in helpers.PIPELINE:
             self.load_nodelet(name)
 
     def test_d_manager_killed(self):

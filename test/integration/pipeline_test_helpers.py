@@ -1,6 +1,7 @@
-"""Shared by the python integration tests (rviz_screenshot.py, plot_bag_test.py): the running
-pipeline seen from a test node, the paper's cases of config/demo_cases.yaml as targets, helper
-processes (roslaunch of an include, Xvfb) and the folder of the test artefacts."""
+"""Shared by the python integration tests (rviz_screenshot.py, plot_bag_test.py, faults.py,
+lockstep.py): the nodelet manager's services, the running pipeline seen from a test node, the
+paper's cases of config/demo_cases.yaml as targets, helper processes (roslaunch of an include,
+Xvfb) and the folder of the test artefacts."""
 import os
 import signal
 import subprocess
@@ -11,10 +12,20 @@ import rospy
 import tf2_ros
 import yaml
 from geometry_msgs.msg import PointStamped
+from nodelet.srv import NodeletList, NodeletLoad, NodeletUnload
 from self_collision_avoidance.msg import AvoidanceState
 
 PKG = "self_collision_avoidance"
 CONFIG = "/sca_config"  # the robot YAML on the parameter server (launch/include/robot.launch)
+MANAGER = "/sca_manager"  # launch/include/manager.launch
+# The nodelets by the names bringup.launch gives them; the pipeline is the first three.
+NODELET_TYPES = {
+    "self_distance": "SelfDistanceNodelet",
+    "collision_avoidance": "CollisionAvoidanceNodelet",
+    "motion_control": "MotionControlNodelet",
+    "kinematic_sim": "KinematicSimNodelet",
+}
+PIPELINE = ("self_distance", "collision_avoidance", "motion_control")
 
 
 def package_path(*parts):
@@ -111,6 +122,40 @@ def run_case(targets, name, tolerance, timeout):
     if "via" in case:
         targets.go(case["effector"], case["via"], tolerance, timeout)
     return targets.go(case["effector"], case["target"], tolerance, timeout)
+
+
+class NodeletManager:
+    """A running nodelet manager's load_nodelet, unload_nodelet and list services (faults.py,
+    lockstep.py). Each call raises AssertionError when the manager refuses it or its list
+    disagrees afterwards."""
+
+    def __init__(self, manager=MANAGER, timeout=60.0):
+        rospy.wait_for_service(manager + "/load_nodelet", timeout=timeout)
+        self._load = rospy.ServiceProxy(manager + "/load_nodelet", NodeletLoad)
+        self._unload = rospy.ServiceProxy(manager + "/unload_nodelet", NodeletUnload)
+        self._list = rospy.ServiceProxy(manager + "/list", NodeletList)
+
+    def nodelets(self):
+        return self._list().nodelets
+
+    def load(self, name):
+        """Loads /name (a key of NODELET_TYPES), without a bond; its parameters are whatever the
+        parameter server holds under /name."""
+        full = "/" + name
+        if not self._load(name=full, type=PKG + "/" + NODELET_TYPES[name], remap_source_args=[], remap_target_args=[],
+                          my_argv=[], bond_id="").success:
+            raise AssertionError(f"load_nodelet {full} refused")
+        if full not in self.nodelets():
+            raise AssertionError(f"load_nodelet {full}: not listed afterwards")
+
+    def unload(self, name):
+        full = "/" + name
+        if full not in self.nodelets():
+            raise AssertionError(f"unload_nodelet {full}: not loaded")
+        if not self._unload(name=full).success:
+            raise AssertionError(f"unload_nodelet {full} refused")
+        if full in self.nodelets():
+            raise AssertionError(f"unload_nodelet {full}: still listed afterwards")
 
 
 class Process:

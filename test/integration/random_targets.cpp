@@ -69,26 +69,11 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
     last = buffer;
   }
   const int status = pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "sca_experiment exit status " << status;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << "sca_experiment exit status " << status << "; its last line: " << last;
 
-  // The final line, in the format of issue 7.
-  int targets = -1, reached = -1, walked = -1, interval = -1, out_of_reach = -1, failed = -1, red = -1;
-  double min_distance_mm = -1.0;
-  const int fields = std::sscanf(last.c_str(),
-                                 "targets: %d reached: %d walked: %d interval: %d out_of_reach: %d failed: %d "
-                                 "red_zone_entries: %d min_distance_mm: %lf",
-                                 &targets, &reached, &walked, &interval, &out_of_reach, &failed, &red,
-                                 &min_distance_mm);
-  ASSERT_EQ(fields, 8) << "last line: " << last;
-  EXPECT_EQ(targets, g_n);
-  EXPECT_EQ(reached + walked + interval + out_of_reach + failed, targets);
-  EXPECT_EQ(failed, 0);
-  EXPECT_EQ(red, 0);
-  // The box covers the arm's reach and beyond: both direct reaching and walking must occur.
-  EXPECT_GT(reached, 0);
-  EXPECT_GT(walked, 0);
-
-  // Every row.
+  // Every row first: CI's summary shows the first few failures, and a row names the target and
+  // why it failed.
   std::ifstream in(csv);
   ASSERT_TRUE(in.good()) << csv;
   std::string line;
@@ -118,6 +103,23 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
     }
   }
   EXPECT_EQ(rows, g_n);
+
+  // The final line, in the format of issue 7.
+  int targets = -1, reached = -1, walked = -1, interval = -1, out_of_reach = -1, failed = -1, red = -1;
+  double min_distance_mm = -1.0;
+  const int fields = std::sscanf(last.c_str(),
+                                 "targets: %d reached: %d walked: %d interval: %d out_of_reach: %d failed: %d "
+                                 "red_zone_entries: %d min_distance_mm: %lf",
+                                 &targets, &reached, &walked, &interval, &out_of_reach, &failed, &red,
+                                 &min_distance_mm);
+  ASSERT_EQ(fields, 8) << "last line: " << last;
+  EXPECT_EQ(targets, g_n);
+  EXPECT_EQ(reached + walked + interval + out_of_reach + failed, targets);
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(red, 0);
+  // The box covers the arm's reach and beyond: both direct reaching and walking must occur.
+  EXPECT_GT(reached, 0);
+  EXPECT_GT(walked, 0);
   std::remove(csv.c_str());
 }
 }  // namespace
