@@ -13,6 +13,7 @@ joint_limit_tolerance: 1.0e-3  # rad or m: a DOF this close to a position limit 
 stall_timeout: 30.0        # s, wall clock: no joint state for this long: the pipeline stopped, abort
                            # (and a target the avoidance has not taken within this long fails)
 republish_period: 1.0      # s, wall clock: a target the avoidance has not reported yet is sent again
+trace_period: 0.01         # s, simulated time between the rows of sca_experiment --cores --trace
 sampling:
   workspace_samples: 4000  # random arm configurations whose wrist positions span the box
   workspace_margin: 0.25   # m added on every side: space beyond the arm's reach (walking)

@@ -2,7 +2,7 @@
 // each (paper Section V; issue 7): the engine of scripts/random_targets and scripts/demo.
 //
 //   sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT] [--time-limit S]
-//                  [--cores [--no-avoidance]]
+//                  [--cores [--no-avoidance] [--trace FILE]]
 //
 // --cases: a YAML list of scripted cases (config/demo_cases.yaml) run first; --n: that many
 // random targets after them, one at a time for a random arm, drawn from the arm's workspace box
@@ -16,7 +16,11 @@
 // --cores: the same cases, samples and judgement on the nodelets' cores in closed loop in this
 // process (closed_loop.h), without the pipeline; --no-avoidance (only with --cores) disables the
 // avoidance there. Each case starts from the rest posture. --time-limit: seconds instead of
-// target_run.time_limit.
+// target_run.time_limit. --trace (only with --cores): a CSV of every scored run, one row per
+// trace_period (config/experiment.yaml; whole control periods) and one for the sample that finished
+// the run: where the effector is, its commanded target and task interval, the closest pair, the
+// zone, the avoidance flags the run is judged by, the walking DOFs and every DOF at a limit; to
+// see why a target failed (e.g. one replayed alone with --n 0 --cases).
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/closed_loop.h>
@@ -40,6 +44,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <functional>
 #include <limits>
 #include <map>
@@ -103,6 +108,7 @@ public:
     limit_tolerance_ = sca::requirePositive(experiment, "joint_limit_tolerance", "experiment");
     stall_timeout_ = sca::requirePositive(experiment, "stall_timeout", "experiment");
     republish_period_ = sca::requirePositive(experiment, "republish_period", "experiment");
+    trace_period_ = sca::requirePositive(experiment, "trace_period", "experiment");
 
     const sca::MotionControlConfig control =
         sca::parseMotionControlConfig(robot.yaml["motion_control"], model_, "motion_control");
@@ -118,6 +124,8 @@ public:
         base_link_ = j.child_link;
     period_ = 1.0 / sca::parseKinematicSimConfig(robot.yaml["simulation"], "simulation").rate;
     run_config_.can_walk = !walking_dofs_.empty();
+    for (int d = 0; d < model_.dofCount(); ++d)
+      all_dofs_.push_back(d);
     // Per effector: the DOFs of its arm, i.e. those that move it and no other effector (the
     // body DOFs, shared by the arms, have small ranges and sit at a limit for reachable targets
     // too; the walking DOFs have no effective limit).
@@ -245,6 +253,18 @@ public:
   // a slow target takes to settle.
   void setTimeLimit(double seconds) { run_config_.time_limit = seconds; }
 
+  // --trace: from now on every scored run on the cores is written to `path` (useCores() first).
+  void setTrace(const std::string& path)
+  {
+    trace_.open(path);
+    if (!trace_)
+      throw std::runtime_error("cannot write the trace " + path);
+    trace_ << std::setprecision(10);
+    trace_ << "name,time_s,effector_x,effector_y,effector_z,error_m,commanded_x,commanded_y,commanded_z,"
+              "displacement_x,displacement_y,displacement_z,min_distance_m,zone,link_a,link_b,avoidance_active,"
+              "interval_active,base_x,base_y,base_yaw,dofs_at_limit\n";
+  }
+
   // From now on the cases run on the nodelets' cores in closed loop in this process
   // (closed_loop.h), not through the pipeline; every case starts from the rest posture (the
   // pipeline returns the arm to rest between targets).
@@ -258,6 +278,7 @@ public:
         sca::parseMotionControlConfig(robot_.yaml["motion_control"], model_, "motion_control"), avoidance,
         sca::parseKinematicSimConfig(robot_.yaml["simulation"], "simulation"));
     core_targets_.resize(robot_.config.effectors.size());
+    trace_every_ = std::max(1L, std::lround(trace_period_ / cores_->period()));
   }
 
   Result runCase(const Case& c, int index, int count)
@@ -267,6 +288,7 @@ public:
     if (c.via && !(cores_ ? goToOnCores(c.effector, *c.via, nullptr) : goTo(c.effector, *c.via, nullptr)))
       std::printf("[experiment] %s: the via point was not reached; scoring from where the arm is\n", c.name.c_str());
     sca::TargetRun run(run_config_, Eigen::Vector3d::Zero());
+    trace_name_ = c.name;
     if (cores_)
       goToOnCores(c.effector, c.target, &run);
     else
@@ -316,6 +338,25 @@ private:
     return names;
   }
 
+  // One row of --trace: the sample the run was judged by and what the avoidance commanded.
+  void writeTrace(const sca::TargetRunSample& s, const Eigen::Vector3d& target, const sca::AvoidanceOutput& a,
+                  int effector)
+  {
+    const std::size_t e = static_cast<std::size_t>(effector);
+    const Eigen::Vector3d& c = a.commanded_targets[e];
+    const Eigen::Vector3d& d = a.intervals[e].displacement;
+    std::string limits;
+    for (int dof : sca::dofsAtLimit(model_, cores_->q(), all_dofs_, limit_tolerance_))
+      limits += (limits.empty() ? "" : "+") + model_.dofs()[static_cast<std::size_t>(dof)].name;
+    trace_ << trace_name_ << ',' << s.time << ',' << s.effector.x() << ',' << s.effector.y() << ','
+           << s.effector.z() << ',' << (target - s.effector).norm() << ',' << c.x() << ',' << c.y() << ',' << c.z()
+           << ',' << d.x() << ',' << d.y() << ',' << d.z() << ',' << s.min_distance << ','
+           << sca::zoneName(s.zone) << ',' << (a.link_a >= 0 ? model_.linkName(a.link_a) : "") << ','
+           << (a.link_b >= 0 ? model_.linkName(a.link_b) : "") << ',' << (s.avoidance_active ? 1 : 0) << ','
+           << (s.interval_active ? 1 : 0) << ',' << s.base.x() << ',' << s.base.y() << ',' << s.base.z() << ','
+           << limits << '\n';
+  }
+
   int effectorIndex(const std::string& name, const std::string& path) const
   {
     for (std::size_t i = 0; i < robot_.config.effectors.size(); ++i)
@@ -350,6 +391,7 @@ private:
     const std::vector<int>& arm = effector_dofs_[static_cast<std::size_t>(effector)];
     for (std::size_t e = 0; e < core_targets_.size(); ++e)
       core_targets_[e] = {static_cast<int>(e) == effector, target};
+    long cycle = 0;
     while (!run.finished())  // a run finishes by itself at its time limit
     {
       cores_->step(core_targets_);
@@ -371,6 +413,9 @@ private:
       run.add(s);
       if (run.finished())
         final_limits_ = limits;
+      if (scored && trace_.is_open() && (cycle % trace_every_ == 0 || run.finished()))
+        writeTrace(s, target, a, effector);
+      ++cycle;
     }
     return run.outcome() == sca::TargetOutcome::Reached || run.outcome() == sca::TargetOutcome::Walked;
   }
@@ -557,6 +602,11 @@ private:
   double limit_tolerance_ = 0.0;
   double stall_timeout_ = 0.0;
   double republish_period_ = 0.0;
+  double trace_period_ = 0.0;  // s, simulated time between rows of --trace
+  std::ofstream trace_;
+  std::string trace_name_;  // the case being traced
+  long trace_every_ = 1;  // control periods between rows of --trace (trace_period rounded)
+  std::vector<int> all_dofs_;  // 0 .. dofCount - 1 (--trace lists every DOF at a limit)
   std::vector<int> final_limits_;  // of the sample that finished the last run
   std::vector<std::vector<int>> effector_dofs_;
   double period_ = 0.0;  // s, of the joint states (simulation.rate)
@@ -646,14 +696,14 @@ constexpr double kMaxSeed = std::numeric_limits<std::uint32_t>::max();
 void usage()
 {
   std::fprintf(stderr, "usage: sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT] "
-                       "[--time-limit S] [--cores [--no-avoidance]]\n");
+                       "[--time-limit S] [--cores [--no-avoidance] [--trace FILE]]\n");
 }
 }  // namespace
 
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "sca_experiment");
-  std::string cases_file, csv, label = "run";
+  std::string cases_file, csv, trace, label = "run";
   bool cores = false, avoidance = true;
   double time_limit = 0.0;  // 0: config/experiment.yaml's
   int n = 0;
@@ -692,6 +742,8 @@ int main(int argc, char** argv)
       csv = value();
     else if (a == "--label")
       label = value();
+    else if (a == "--trace")
+      trace = value();
     else if (a == "--cores")
       cores = true;
     else if (a == "--time-limit")
@@ -734,8 +786,12 @@ int main(int argc, char** argv)
       cases.push_back(c);
     if (!avoidance && !cores)
       throw std::runtime_error("--no-avoidance needs --cores (the pipeline's switch is the launch argument avoidance)");
+    if (!trace.empty() && !cores)
+      throw std::runtime_error("--trace needs --cores (a pipeline run is recorded with random_targets --record)");
     if (time_limit > 0.0)
       experiment.setTimeLimit(time_limit);
+    if (!trace.empty())
+      experiment.setTrace(trace);
     if (cores)
       experiment.useCores(avoidance);
     else if (!experiment.waitForPipeline(60.0))

@@ -13,7 +13,10 @@ through what it prints and writes, as a user reads them:
   target), and the box they come from makes the humanoid both reach and walk;
 - --time-limit replaces config/experiment.yaml's: with 1 s the Fig. 5(b) target, which settles
   after many seconds, fails for not settling;
-- --no-avoidance without --cores is refused (the pipeline's switch is a launch argument).
+- --no-avoidance without --cores is refused (the pipeline's switch is a launch argument);
+- --trace writes the run of a case as rows every trace_period that agree with its CSV row (the
+  last row is the sample that finished it: its error, the interval it settled at), and is refused
+  without --cores.
 """
 import csv
 import os
@@ -31,6 +34,14 @@ CASES = os.path.join(SOURCE, "config", "demo_cases.yaml")
 SUMMARY = re.compile(r"targets: (\d+) reached: (\d+) walked: (\d+) interval: (\d+) out_of_reach: (\d+) "
                      r"failed: (\d+) red_zone_entries: (\d+) min_distance_mm: (-?[\d.]+)$")
 RANDOM_TARGETS = 20
+
+
+def one_case_file(name):
+    """A temporary cases file with the case `name` of config/demo_cases.yaml alone (remove it)."""
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        with open(CASES) as cases:
+            yaml.safe_dump({"cases": [c for c in yaml.safe_load(cases)["cases"] if c["name"] == name]}, f)
+        return f.name
 
 
 def run(*args):
@@ -99,11 +110,7 @@ class CoreExperimentTest(unittest.TestCase):
     def test_time_limit_option(self):
         inside = "fig5b_inside_yellow"
         self.assertGreater(float(self.on[2][inside]["settle_time_s"]), 1.0)
-        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-            with open(CASES) as cases:
-                one = [c for c in yaml.safe_load(cases)["cases"] if c["name"] == inside]
-            yaml.safe_dump({"cases": one}, f)
-            path = f.name
+        path = one_case_file(inside)
         try:
             status, fields, rows, output = run("--cores", "--n", "0", "--cases", path, "--time-limit", "1")
         finally:
@@ -113,6 +120,40 @@ class CoreExperimentTest(unittest.TestCase):
         self.assertEqual(rows[inside]["reason"], "no settling within the time limit")
         status, fields, rows, output = run("--cores", "--n", "0", "--time-limit", "0")
         self.assertEqual(status, 2, output)
+
+    def test_trace_option(self):
+        inside = "fig5b_inside_yellow"
+        path = one_case_file(inside)
+        with tempfile.NamedTemporaryFile(suffix=".csv", delete=False) as f:
+            trace_path = f.name
+        try:
+            status, fields, rows, output = run("--cores", "--n", "0", "--cases", path, "--trace", trace_path)
+            with open(trace_path) as f:
+                trace = list(csv.DictReader(f))
+        finally:
+            os.remove(path)
+            os.remove(trace_path)
+        self.assertEqual(status, 0, output)
+        row = rows[inside]
+        self.assertEqual(row["outcome"], "interval")
+        self.assertEqual({r["name"] for r in trace}, {inside})
+        with open(os.path.join(SOURCE, "config", "experiment.yaml")) as f:
+            period = yaml.safe_load(f)["trace_period"]
+        times = [float(r["time_s"]) for r in trace]
+        steps = [b - a for a, b in zip(times, times[1:])]
+        self.assertGreater(len(steps), 10)
+        for step in steps[:-1]:  # the last row is the finishing sample, at any time after the one before
+            self.assertAlmostEqual(step, period, delta=1e-6)
+        self.assertGreater(steps[-1], 0.0)
+        self.assertAlmostEqual(times[-1] - times[0], float(row["settle_time_s"]), delta=1e-6)
+        last = trace[-1]
+        self.assertAlmostEqual(float(last["error_m"]), float(row["error_m"]), delta=1e-6)
+        self.assertEqual((last["avoidance_active"], last["interval_active"], last["zone"]), ("1", "1", "yellow"))
+        # The run's minimum is over every cycle, the trace's over its rows.
+        self.assertGreaterEqual(min(float(r["min_distance_m"]) for r in trace), float(row["min_distance_m"]) - 1e-6)
+        status, fields, rows, output = run("--n", "0", "--cases", CASES, "--trace", "/tmp/unused_trace.csv")
+        self.assertNotEqual(status, 0)
+        self.assertIn("--trace needs --cores", output)
 
     def test_no_avoidance_needs_the_cores(self):
         status, fields, rows, output = run("--no-avoidance", "--n", "1")
