@@ -47,6 +47,7 @@
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/ros/wall_throttle.h>
 
 #include <boost/function.hpp>
 #include <boost/thread/recursive_mutex.hpp>
@@ -260,7 +261,8 @@ void CollisionAvoidanceNodelet::onInit()
       nh, effectors, root_frame_, *tf_buffer_, tf_timeout_, robot_.input_checks,
       [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
       [this](const std::string& topic, const std::string& reason) {
-        NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), reason.c_str());
+        SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid target",
+            topic.c_str(), reason.c_str());
       },
       [this](int e) { clearTarget(e); });
   NODELET_INFO("CollisionAvoidanceNodelet: %d DOF, %zu effectors, zones red %.3f yellow %.3f m, "
@@ -331,13 +333,14 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     }
     if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
     {
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: joint_state: %s (outputs held)", names::kSelfDistance,
-                             error.c_str());
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: joint_state: %s (outputs held)",
+          names::kSelfDistance, error.c_str());
       return;
     }
     if (!toResult(*msg, error))
     {
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (outputs held)", names::kSelfDistance, error.c_str());
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (outputs held)", names::kSelfDistance,
+          error.c_str());
       return;
     }
     // dt from the stamps of the joint states the distances were computed at; a repeated or
@@ -352,7 +355,8 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     const bool was_stopped = avoidance_->stopped();
     avoidance_->step(state_, result_, targets_, dt, out_);
     if (!out_.input_valid)
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: not finite (outputs held)", names::kSelfDistance);
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: not finite (outputs held)",
+          names::kSelfDistance);
     const bool stopped = out_.emergency_stop;
     const bool stop_changed = stopped != was_stopped;
     if (stopped && !was_stopped)
@@ -361,7 +365,8 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
       recordLatchedStop();
     }
     if (avoidance_->params().enabled == false && out_.zone == Zone::Red)
-      NODELET_WARN_THROTTLE(1.0, "avoidance disabled: red zone entered (%.4f m), no stop", out_.min_distance);
+      SCA_WALL_THROTTLE(NODELET_WARN, kRepeatedLogPeriod, "avoidance disabled: red zone entered (%.4f m), no stop",
+          out_.min_distance);
     // The stop goes out in the same cycle, before the other outputs.
     if (stop_changed)
       publishEmergencyStop(stopped);
@@ -513,7 +518,8 @@ void CollisionAvoidanceNodelet::acceptTarget(int effector, const Eigen::Vector3d
               .translation(),
           robot_.input_checks.max_target_distance, error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), error.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid target",
+        topic.c_str(), error.c_str());
     return;
   }
   targets_[static_cast<std::size_t>(effector)].active = true;

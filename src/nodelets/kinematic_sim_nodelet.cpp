@@ -22,6 +22,7 @@
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/ros/wall_throttle.h>
 
 #include <boost/function.hpp>
 #include <nodelet/nodelet.h>
@@ -167,8 +168,8 @@ void KinematicSimNodelet::commandCallback(const sensor_msgs::JointState::ConstPt
   std::string error;
   if (!command_map_->read(msg->name, msg->position, command_q_, error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (the joints keep the previous command)", names::kJointCommand,
-                           error.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (the joints keep the previous command)",
+        names::kJointCommand, error.c_str());
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
@@ -183,7 +184,7 @@ void KinematicSimNodelet::commandCallback(const sensor_msgs::JointState::ConstPt
     return;
   }
   if (!sim_->setCommand(command_q_, ros::Time::now().toSec(), error))
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s", names::kJointCommand, error.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s", names::kJointCommand, error.c_str());
 }
 
 void KinematicSimNodelet::emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg)
@@ -235,7 +236,7 @@ void KinematicSimNodelet::lockstepLoop()
       break;
     std::string error;
     if (!sim_->setCommand(lockstep_command_, now.toSec(), error))
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: %s", names::kJointCommand, error.c_str());
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s", names::kJointCommand, error.c_str());
     clock_->advance();
     now.fromNSec(static_cast<std::uint64_t>(clock_->now()));
     clock.reset(new rosgraph_msgs::Clock);

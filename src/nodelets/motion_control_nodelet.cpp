@@ -52,6 +52,7 @@
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/ros/wall_throttle.h>
 
 #include <boost/function.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -241,7 +242,8 @@ void MotionControlNodelet::onInit()
       nh, effectors, root_frame_, *tf_buffer_, config_.tf_timeout, checks_,
       [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
       [this](const std::string& topic, const std::string& reason) {
-        NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid target", topic.c_str(), reason.c_str());
+        SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid target",
+            topic.c_str(), reason.c_str());
       },
       [this](int e) { clearTarget(e); });
 
@@ -293,7 +295,7 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
   std::string error;
   if (!readJointState(*joint_state_map_, *msg, checks_, ros::Time::now().toSec(), joint_state_q_, error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s (holding)", names::kJointStates, error.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (holding)", names::kJointStates, error.c_str());
     return;
   }
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
@@ -345,8 +347,8 @@ void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::Co
   std::string error;
   if (!joint_center_map_->read(msg->name, msg->position, joint_center_q_, error))
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: %s; keeping the last valid joint center", names::kJointCenter,
-                           error.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid joint center",
+        names::kJointCenter, error.c_str());
     return;
   }
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
@@ -364,8 +366,9 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
 {
   if (!msg->header.frame_id.empty() && msg->header.frame_id != root_frame_)
   {
-    NODELET_ERROR_THROTTLE(1.0, "%s refused: frame '%s', expected the root frame '%s'", names::kTaskIntervals,
-                           msg->header.frame_id.c_str(), root_frame_.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: frame '%s', expected the root frame '%s'",
+        names::kTaskIntervals, msg->header.frame_id.c_str(),
+        root_frame_.c_str());
     return;
   }
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
@@ -376,7 +379,8 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
       const int e = controller_->effectorIndex(m.effector);
       if (e < 0)
       {
-        NODELET_ERROR_THROTTLE(1.0, "%s: unknown effector '%s' ignored", names::kTaskIntervals, m.effector.c_str());
+        SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s: unknown effector '%s' ignored",
+            names::kTaskIntervals, m.effector.c_str());
         continue;
       }
       TaskInterval interval;
@@ -419,7 +423,7 @@ void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
     what += " " + effector + "/target (further than input_checks.max_target_distance from the effector);";
   if (out.refused & kRefusedInterval)
     what += " task_intervals of " + effector + " (not finite, or not lower <= 0 <= upper);";
-  NODELET_ERROR_THROTTLE(1.0, "refused:%s keeping the last valid values", what.c_str());
+  SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "refused:%s keeping the last valid values", what.c_str());
 }
 
 void MotionControlNodelet::reportHold(const HoldState& hold)

@@ -31,6 +31,7 @@
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/self_distance_markers.h>
 #include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/ros/wall_throttle.h>
 #include <self_collision_avoidance/self_distance.h>
 
 #include <boost/function.hpp>
@@ -203,7 +204,7 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
     {
       ++refused_;
       last_refusal_ = error;
-      NODELET_ERROR_THROTTLE(1.0, "%s refused: %s", names::kJointStates, error.c_str());
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s", names::kJointStates, error.c_str());
       return;
     }
     const auto start = std::chrono::steady_clock::now();

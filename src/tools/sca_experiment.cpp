@@ -31,6 +31,7 @@
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
+#include <self_collision_avoidance/ros/wall_throttle.h>
 #include <self_collision_avoidance/target_run.h>
 
 #include <geometry_msgs/PointStamped.h>
@@ -544,7 +545,7 @@ private:
     std::string error;
     if (!names_.read(msg.name, msg.position, q_, error))
     {
-      ROS_ERROR_THROTTLE(1.0, "sca_experiment: joint_states refused: %s", error.c_str());
+      SCA_WALL_THROTTLE(ROS_ERROR, sca::kRepeatedLogPeriod, "sca_experiment: joint_states refused: %s", error.c_str());
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
