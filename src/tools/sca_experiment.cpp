@@ -176,6 +176,19 @@ public:
         }));
   }
 
+  // The subscriptions first: the spinner thread keeps running callbacks into this object until
+  // each is shut down (shutdown() waits for a callback in flight), and members such as mutex_
+  // are declared after them, so without this they were destroyed while a callback could still
+  // use them. The pipeline publishes joint states until the launch ends: a CI run of the N = 120
+  // rostest once aborted here with "malloc(): smallbin double linked list corrupted".
+  ~Experiment()
+  {
+    joint_sub_.shutdown();
+    state_sub_.shutdown();
+    interval_sub_.shutdown();
+    stop_sub_.shutdown();
+  }
+
   std::vector<Case> loadCases(const std::string& file) const
   {
     const YAML::Node root = sca::loadYamlFile(file);
@@ -819,6 +832,7 @@ int main(int argc, char** argv)
       std::printf("[experiment] %ld joint states received, %ld gaps (joint states dropped on the way to this node)\n",
                   experiment.samples(), experiment.missedSamples());
     printSummary(results, csv, label);
+    std::fflush(stdout);  // the summary is out even if something fails on the way out
     return ok && results.size() == cases.size() ? 0 : 1;
   }
   catch (const std::exception& e)
