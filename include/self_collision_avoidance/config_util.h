@@ -18,6 +18,9 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+// A number as the error messages of the core show it: up to 10 significant digits.
+std::string formatNumber(double value);
+
 // "a.b" from ("a", "b"); "b" from ("", "b").
 std::string joinPath(const std::string& path, const std::string& key);
 

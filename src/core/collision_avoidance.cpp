@@ -1,6 +1,7 @@
 // Collision avoidance: virtual force, joint center, task interval, red-zone stop (paper Section
 // III.B-C, eqs. 5-10). See the header for the equations and the equilibrium analysis.
 #include <self_collision_avoidance/collision_avoidance.h>
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/motion_control.h>
 
 #include <Eigen/Cholesky>
@@ -16,14 +17,6 @@ namespace self_collision_avoidance
 namespace
 {
 constexpr std::size_t kReasonCapacity = 512;  // reserved so step() never allocates
-
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
 
 [[noreturn]] void fail(const std::string& path, const std::string& what)
 {

@@ -34,14 +34,6 @@ std::string describe(const YAML::Node& node)
   }
 }
 
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 double scalarToDouble(const YAML::Node& node, const std::string& path)
 {
   if (!node.IsScalar())
@@ -60,6 +52,14 @@ double scalarToDouble(const YAML::Node& node, const std::string& path)
   return value;
 }
 }  // namespace
+
+std::string formatNumber(double value)
+{
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
 
 std::string joinPath(const std::string& path, const std::string& key)
 {

@@ -1,5 +1,6 @@
 // Kinematic simulation: an exact, limit-respecting position servo per DOF (see kinematic_sim.h).
 #include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/config_util.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,17 +9,6 @@
 
 namespace self_collision_avoidance
 {
-namespace
-{
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-}  // namespace
-
 KinematicSimConfig parseKinematicSimConfig(const YAML::Node& node, const std::string& path)
 {
   if (!node.IsDefined() || node.IsNull())

@@ -4,6 +4,7 @@
 // urdfdom accepts some graphs that are not trees (a link that is the child of two joints, a
 // cycle disconnected from the root), and a hand-built urdf::ModelInterface may be anything.
 #include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/config_util.h>
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -87,14 +88,6 @@ private:
 };
 
 std::string quoted(const std::string& name) { return "'" + name + "'"; }
-
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
 
 const char* urdfTypeName(int type)
 {

@@ -1,6 +1,7 @@
 // Whole-body motion control: paper Section III.A (eqs. 1-4) and Section IV. The design is
 // described at the top of include/self_collision_avoidance/motion_control.h.
 #include <self_collision_avoidance/motion_control.h>
+#include <self_collision_avoidance/config_util.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,14 +13,6 @@ namespace self_collision_avoidance
 {
 namespace
 {
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 // A per-DOF map {default: w, <dof>: w, ...}: every DOF gets the default unless named.
 Eigen::VectorXd parseDofMap(const YAML::Node& parent, const std::string& key, const std::string& path,
                             const KinematicModel& model, bool allow_zero)

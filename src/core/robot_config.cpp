@@ -12,14 +12,6 @@ namespace self_collision_avoidance
 {
 namespace
 {
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 std::string indexed(const std::string& path, std::size_t index)
 {
   return path + "[" + std::to_string(index) + "]";
