@@ -219,17 +219,14 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
 
     toSelfDistanceMsg(*model_, result_, *out);
     toJointStateMsg(*model_, q_, out->joint_state);
+    out->header.stamp = msg->header.stamp;
+    out->header.frame_id = root_frame_;
+    out->joint_state.header = out->header;
+    if (lockstep_)
+      last_published_ = out;  // complete: it is never changed after this
   }
-  out->header.stamp = msg->header.stamp;
-  out->header.frame_id = root_frame_;
-  out->joint_state.header = out->header;
   const SelfDistanceConstPtr published(out);
   publish_registry::notePublished(names::kSelfDistance, published);  // zero-copy evidence (scripts/bench)
-  if (lockstep_)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_published_ = published;
-  }
   distance_pub_.publish(published);
 }
 

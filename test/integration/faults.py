@@ -31,7 +31,6 @@ import sys
 import threading
 import time
 import unittest
-import xml.etree.ElementTree as ElementTree
 
 import dynamic_reconfigure.client
 import rospy
@@ -61,9 +60,9 @@ RATE_SLACK = 1e-6  # relative slack on velocity limit * dt (floating point of th
 def velocity_limits(urdf):
     """{joint: velocity limit} of the movable joints of the URDF text."""
     limits = {}
-    for joint in ElementTree.fromstring(urdf).iter("joint"):
+    for joint in helpers.movable_joints(urdf):
         limit = joint.find("limit")
-        if joint.get("type") in ("revolute", "prismatic", "continuous") and limit is not None:
+        if limit is not None:
             limits[joint.get("name")] = float(limit.get("velocity"))
     return limits
 

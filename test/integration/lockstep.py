@@ -26,7 +26,6 @@ import sys
 import threading
 import time
 import unittest
-import xml.etree.ElementTree as ElementTree
 
 import rospy
 import rostest
@@ -50,9 +49,7 @@ def dof_names_and_positions():
     robot YAML, else at 0 clamped into its limits."""
     rest = rospy.get_param(helpers.CONFIG + "/rest_posture", {})
     names, positions = [], []
-    for joint in ElementTree.fromstring(rospy.get_param("/robot_description")).iter("joint"):
-        if joint.get("type") in ("fixed", "floating", "planar") or joint.find("mimic") is not None:
-            continue
+    for joint in helpers.movable_joints(rospy.get_param("/robot_description")):
         name = joint.get("name")
         position = float(rest.get(name, 0.0))
         limit = joint.find("limit")

@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 import time
+import xml.etree.ElementTree as ElementTree
 
 import rospkg
 import rospy
@@ -26,6 +27,13 @@ NODELET_TYPES = {
     "kinematic_sim": "KinematicSimNodelet",
 }
 PIPELINE = ("self_distance", "collision_avoidance", "motion_control")
+
+
+def movable_joints(urdf):
+    """The <joint> elements of the URDF text that are DOFs: revolute, prismatic or continuous,
+    not mimic joints (as the core's KinematicModel counts them), in file order."""
+    return [joint for joint in ElementTree.fromstring(urdf).iter("joint")
+            if joint.get("type") in ("revolute", "prismatic", "continuous") and joint.find("mimic") is None]
 
 
 def package_path(*parts):
