@@ -7,10 +7,11 @@
 //   walked       the same, after the walking DOFs moved the robot
 //   interval     settled away from the target with the avoidance active and a non-zero task
 //                interval (the target lies inside the yellow zone, paper Fig. 5b)
-//   out_of_reach settled away from the target with the avoidance inactive, and this is proven:
-//                a DOF of the effector's arm is at a position limit, or the robot has no
-//                walking DOFs (TargetRunConfig::can_walk); settling away without such a proof
-//                is a failure (the controller stopped short for no reason)
+//   out_of_reach settled away from the target with the avoidance inactive, at the nearest
+//                reachable point: a search over the DOFs that move the effector (walking DOFs
+//                held), within their position limits, gets it no more than reach_tolerance
+//                closer to the target (nearestReachable); settling further away than that is a
+//                failure (the controller stopped short for no reason)
 //   failed       anything else: no settling within the time limit, an emergency stop, a
 //                non-finite value
 #pragma once
@@ -22,6 +23,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <deque>
+#include <functional>
 #include <random>
 #include <vector>
 #include <limits>
@@ -47,7 +49,6 @@ struct TargetRunConfig
   double settle_window;    // s: ... over this long, and the base stopped walking
   double walk_distance;    // m: the base moved more than this: the robot walked
   double time_limit;       // s: no settling by then: failed
-  bool can_walk = true;    // the robot has walking DOFs (from the model, not the YAML)
 };
 
 // What the robot did at one instant of a run.
@@ -61,7 +62,6 @@ struct TargetRunSample
   bool emergency_stop;
   bool avoidance_active;        // a virtual force acted this cycle (yellow zone)
   bool interval_active;         // the effector's task interval is non-zero
-  bool at_joint_limit = false;  // a DOF of the effector's arm (moving it alone) is at a position limit
 };
 
 // The two avoidance flags of a sample, from what the avoidance reports (AvoidanceOutput or
@@ -78,10 +78,18 @@ inline bool intervalNonZero(const Eigen::Vector3d& lower, const Eigen::Vector3d&
   return (upper - lower).norm() > epsilon;
 }
 
+// The smallest distance (m) from the effector to the target that the robot can reach from the
+// configuration of the last sample without walking (nearestReachable), asked once, when a run
+// settles away from the target with the avoidance inactive.
+using NearestReachableDistance = std::function<double()>;
+
 class TargetRun
 {
 public:
-  TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target);
+  // Without `nearest_reachable` nothing is proven out of reach: settling away without the
+  // avoidance fails.
+  TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target,
+            NearestReachableDistance nearest_reachable = NearestReachableDistance());
 
   void add(const TargetRunSample& sample);
   // Ends an unfinished run as failed, e.g. when the pipeline never took the target.
@@ -91,17 +99,22 @@ public:
   TargetOutcome outcome() const { return outcome_; }
   const std::string& reason() const { return reason_; }  // for failed: why
 
+  const Eigen::Vector3d& target() const { return target_; }  // root frame
   double error() const { return error_; }               // m, final distance to the target
   double minDistance() const { return min_distance_; }  // m, over the run
   bool redZoneEntered() const { return red_zone_entered_; }
   double settleTime() const { return settle_time_; }    // s from the first sample (NaN if not settled)
   double walkedDistance() const { return walked_distance_; }  // m, planar, start to end
+  // m, what nearest_reachable answered when the run settled away without the avoidance (NaN if
+  // it was not asked).
+  double nearestReachable() const { return nearest_reachable_distance_; }
 
 private:
   void finish(TargetOutcome outcome, const std::string& reason);
 
   TargetRunConfig config_;
   Eigen::Vector3d target_;
+  NearestReachableDistance nearest_reachable_;
   std::deque<TargetRunSample> window_;  // the samples of the last settle_window
   bool started_ = false;
   double start_time_ = 0.0;
@@ -114,6 +127,7 @@ private:
   bool red_zone_entered_ = false;
   double settle_time_ = std::numeric_limits<double>::quiet_NaN();
   double walked_distance_ = 0.0;
+  double nearest_reachable_distance_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // YAML (config/experiment.yaml, section `target_run`): reach_tolerance, settle_speed,
@@ -123,6 +137,35 @@ TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& 
 // The DOFs of `dofs` within `tolerance` (rad or m) of a position limit at q.
 std::vector<int> dofsAtLimit(const KinematicModel& model, const Eigen::VectorXd& q, const std::vector<int>& dofs,
                              double tolerance);
+
+// The search of nearestReachable (config/experiment.yaml, section `reach_search`).
+struct ReachSearchConfig
+{
+  int iterations;  // Levenberg-Marquardt steps per start at most
+  double damping;  // m^2: the first step's damping, lambda of (J^T J + lambda I) dq = -J^T e
+};
+
+// YAML: iterations, damping; errors name the entry.
+ReachSearchConfig parseReachSearchConfig(const YAML::Node& node, const std::string& path);
+
+struct ReachSearchResult
+{
+  double distance;    // m, |x(q) - target| at the best q found
+  Eigen::VectorXd q;  // that configuration, within the position limits
+};
+
+// The nearest the origin of `link` comes to `target` (root frame) when only the DOFs `dofs` move,
+// within their position limits: a projected Levenberg-Marquardt descent of |x(q) - target|^2 from
+// each of `starts` (full joint vectors; the other DOFs keep their values), the best end.
+// A DOF at a limit whose descent direction leaves its range is held for that step, so the search
+// ends where no feasible first-order motion brings the point closer (the KKT point of the
+// bounded least-squares problem). Gauss-Newton steps with little damping cross the slow
+// approach to a stretched arm's singularity, where the controller's fixed damping creeps: that
+// is what tells a hand still creeping from one at its nearest reachable point. It ignores the
+// body: a point it finds behind the body only makes the proof stricter.
+ReachSearchResult nearestReachable(const KinematicModel& model, int link, const Eigen::Vector3d& target,
+                                   const std::vector<int>& dofs, const std::vector<Eigen::VectorXd>& starts,
+                                   const ReachSearchConfig& config);
 
 // The box random targets are drawn from, for one effector, in the frame of the robot's base
 // (the link the walking DOFs carry; the root when there are none): the bounding box of the

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace self_collision_avoidance
 {
@@ -25,7 +26,9 @@ const char* targetOutcomeName(TargetOutcome outcome)
   return "?";
 }
 
-TargetRun::TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target) : config_(config), target_(target)
+TargetRun::TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target,
+                     NearestReachableDistance nearest_reachable)
+  : config_(config), target_(target), nearest_reachable_(std::move(nearest_reachable))
 {
 }
 
@@ -88,11 +91,23 @@ void TargetRun::add(const TargetRunSample& s)
         finish(walked ? TargetOutcome::Walked : TargetOutcome::Reached, "");
       else if (s.avoidance_active && s.interval_active)
         finish(TargetOutcome::Interval, "");
-      else if (!s.avoidance_active && (s.at_joint_limit || !config_.can_walk))
-        finish(TargetOutcome::OutOfReach, "");
       else if (!s.avoidance_active)
-        finish(TargetOutcome::Failed, "settled away from the target with the avoidance inactive, no joint at its "
-                                      "limit and walking possible");
+      {
+        // Out of reach only if no motion within the joint limits brings the effector closer
+        // than reach_tolerance more (the same tolerance that makes a target reached).
+        const double nearest = nearest_reachable_ ? nearest_reachable_() : std::numeric_limits<double>::quiet_NaN();
+        nearest_reachable_distance_ = nearest;
+        if (error_ - nearest < config_.reach_tolerance)
+          finish(TargetOutcome::OutOfReach, "");
+        else if (std::isnan(nearest))
+          finish(TargetOutcome::Failed, "settled away from the target with the avoidance inactive and no search for "
+                                        "the nearest reachable point");
+        else
+          finish(TargetOutcome::Failed, "settled away from the target with the avoidance inactive, " +
+                                            formatNumber(1e3 * (error_ - nearest)) +
+                                            " mm further than the nearest reachable point (" +
+                                            formatNumber(1e3 * nearest) + " mm from it)");
+      }
       else
         finish(TargetOutcome::Failed, "settled away from the target with the avoidance active but no task interval");
       return;
@@ -125,6 +140,90 @@ std::vector<int> dofsAtLimit(const KinematicModel& model, const Eigen::VectorXd&
     if (q[d] - lower[d] <= tolerance || upper[d] - q[d] <= tolerance)
       at.push_back(d);
   return at;
+}
+
+ReachSearchConfig parseReachSearchConfig(const YAML::Node& node, const std::string& path)
+{
+  ReachSearchConfig c;
+  const double iterations = requirePositive(node, "iterations", path);
+  if (iterations != std::floor(iterations))
+    throw ConfigError(joinPath(path, "iterations") + ": must be a whole number, got " + formatNumber(iterations));
+  c.iterations = static_cast<int>(iterations);
+  c.damping = requirePositive(node, "damping", path);
+  return c;
+}
+
+namespace
+{
+// Marquardt's rule: the damping shrinks by this after a step that lowered the error and grows
+// by it after one that did not.
+constexpr double kDampingFactor = 10.0;
+// Beyond this damping (m^2) a step is below double precision against J^T J (of order 0.1 m^2
+// for an arm): no step can lower the error any more.
+constexpr double kMaxDamping = 1e12;
+}  // namespace
+
+ReachSearchResult nearestReachable(const KinematicModel& model, int link, const Eigen::Vector3d& target,
+                                   const std::vector<int>& dofs, const std::vector<Eigen::VectorXd>& starts,
+                                   const ReachSearchConfig& config)
+{
+  const Eigen::VectorXd lower = model.lowerLimits();
+  const Eigen::VectorXd upper = model.upperLimits();
+  const auto clamp = [&](Eigen::VectorXd& q) {
+    for (int d : dofs)
+      q[d] = std::min(std::max(q[d], lower[d]), upper[d]);
+  };
+  KinematicState state = model.makeState();
+  Eigen::MatrixXd jacobian(3, model.dofCount());
+  ReachSearchResult best{std::numeric_limits<double>::infinity(), Eigen::VectorXd()};
+  for (const Eigen::VectorXd& start : starts)
+  {
+    Eigen::VectorXd q = start;
+    clamp(q);
+    model.forwardKinematics(q, state);
+    Eigen::Vector3d error = state.link_poses[link].translation() - target;
+    double damping = config.damping;
+    for (int it = 0; it < config.iterations && damping < kMaxDamping; ++it)
+    {
+      model.pointJacobian(state, link, state.link_poses[link].translation(), jacobian);
+      // The free DOFs: those whose descent direction -J^T e keeps them inside their range.
+      std::vector<int> free;
+      for (int d : dofs)
+      {
+        const double descent = -jacobian.col(d).dot(error);
+        if (!((q[d] <= lower[d] && descent < 0.0) || (q[d] >= upper[d] && descent > 0.0)))
+          free.push_back(d);
+      }
+      if (free.empty())
+        break;
+      const Eigen::Index n = static_cast<Eigen::Index>(free.size());
+      Eigen::MatrixXd j(3, n);
+      for (Eigen::Index k = 0; k < n; ++k)
+        j.col(k) = jacobian.col(free[static_cast<std::size_t>(k)]);
+      const Eigen::MatrixXd normal = j.transpose() * j + damping * Eigen::MatrixXd::Identity(n, n);
+      const Eigen::VectorXd step = normal.ldlt().solve(-j.transpose() * error);
+      Eigen::VectorXd candidate = q;
+      for (Eigen::Index k = 0; k < n; ++k)
+        candidate[free[static_cast<std::size_t>(k)]] += step[k];
+      clamp(candidate);
+      model.forwardKinematics(candidate, state);
+      const Eigen::Vector3d candidate_error = state.link_poses[link].translation() - target;
+      if (candidate_error.squaredNorm() < error.squaredNorm())
+      {
+        q = candidate;
+        error = candidate_error;
+        damping /= kDampingFactor;
+      }
+      else
+      {
+        model.forwardKinematics(q, state);  // back to q for the next Jacobian
+        damping *= kDampingFactor;
+      }
+    }
+    if (error.norm() < best.distance)
+      best = {error.norm(), q};
+  }
+  return best;
 }
 
 Eigen::AlignedBox3d effectorWorkspaceBox(const KinematicModel& model, int effector_link, const Eigen::VectorXd& rest,

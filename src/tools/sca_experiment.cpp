@@ -82,7 +82,19 @@ struct Result
   bool red_zone;
   bool as_expected;
   std::string limits;  // the DOFs of the effector's arm at a position limit when it settled ("" none)
+  double nearest_reachable;    // m: the proof of out_of_reach, from the settled posture (NaN: not asked)
+  // out_of_reach only (else NaN, false): a search from the rest posture, the base as settled ...
+  double reachable_from_rest;  // m: ... ends this far from the target,
+  double rest_search_distance; // m: ... at a posture this far from self-collision (self distance),
+  bool closer_from_rest;       // ... more than reach_tolerance closer, outside the yellow zone
 };
+
+std::string millimetres(double metres)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f", 1000.0 * metres);
+  return text;
+}
 
 sca::TargetOutcome outcomeFromName(const std::string& name, const std::string& path)
 {
@@ -97,7 +109,12 @@ class Experiment
 {
 public:
   Experiment(ros::NodeHandle& nh, const sca::LoadedRobot& robot, const YAML::Node& experiment)
-    : robot_(robot), model_(*robot.model), names_(model_), state_(model_.makeState())
+    : robot_(robot)
+    , model_(*robot.model)
+    , names_(model_)
+    , state_(model_.makeState())
+    , distance_(model_, robot.config.capsules, robot.config.zones)
+    , distance_result_(distance_.makeResult())
   {
     run_config_ = sca::parseTargetRunConfig(sca::requireNode(experiment, "target_run", "experiment"),
                                             "experiment.target_run");
@@ -110,6 +127,8 @@ public:
     stall_timeout_ = sca::requirePositive(experiment, "stall_timeout", "experiment");
     republish_period_ = sca::requirePositive(experiment, "republish_period", "experiment");
     trace_period_ = sca::requirePositive(experiment, "trace_period", "experiment");
+    reach_search_ = sca::parseReachSearchConfig(sca::requireNode(experiment, "reach_search", "experiment"),
+                                                "experiment.reach_search");
 
     const sca::MotionControlConfig control =
         sca::parseMotionControlConfig(robot.yaml["motion_control"], model_, "motion_control");
@@ -124,7 +143,6 @@ public:
           isAncestor(base_link_, j.child_link))
         base_link_ = j.child_link;
     period_ = 1.0 / sca::parseKinematicSimConfig(robot.yaml["simulation"], "simulation").rate;
-    run_config_.can_walk = !walking_dofs_.empty();
     for (int d = 0; d < model_.dofCount(); ++d)
       all_dofs_.push_back(d);
     // Per effector: the DOFs of its arm, i.e. those that move it and no other effector (the
@@ -142,6 +160,12 @@ public:
         if (own)
           effector_dofs_.back().push_back(d);
       }
+      // The DOFs the proof of out_of_reach may move: all that move the effector but walking.
+      reach_dofs_.emplace_back();
+      for (int d = 0; d < model_.dofCount(); ++d)
+        if (model_.dofMovesLink(d, e.link_index) &&
+            std::find(walking_dofs_.begin(), walking_dofs_.end(), d) == walking_dofs_.end())
+          reach_dofs_.back().push_back(d);
     }
     model_.forwardKinematics(robot.config.rest_posture, state_);
     base_at_rest_ = state_.link_poses[base_link_];
@@ -308,15 +332,28 @@ public:
     else
       goTo(c.effector, c.target, &run);
     Result r{c, run.outcome(), run.reason(), run.error(), run.minDistance(), run.settleTime(), run.walkedDistance(),
-             run.redZoneEntered(), false, limitNames()};
+             run.redZoneEntered(), false, limitNames(), run.nearestReachable(),
+             std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(), false};
+    // The proof is local: another posture of the arm may come closer. From the rest posture, with
+    // the base where it settled, is the one other start measured (reported, not judged); a
+    // posture it finds inside the yellow zone is not one the avoidance would allow.
+    if (r.outcome == sca::TargetOutcome::OutOfReach)
+    {
+      const sca::ReachSearchResult rest = nearestReachable(c.effector, finalPosture(), run.target(), true);
+      r.reachable_from_rest = rest.distance;
+      r.rest_search_distance = selfDistance(rest.q);
+      r.closer_from_rest = r.error - r.reachable_from_rest >= run_config_.reach_tolerance &&
+                           r.rest_search_distance >= robot_.config.zones.yellow_zone;
+    }
     r.as_expected = c.expect.empty() ? r.outcome != sca::TargetOutcome::Failed
                                      : std::find(c.expect.begin(), c.expect.end(), r.outcome) != c.expect.end();
     std::printf("[%3d/%d] %-22s %-9s target (%6.3f %6.3f %6.3f) %-12s error %7.1f mm  min distance %6.1f mm  "
-                "settled %5.2f s%s%s%s%s\n",
+                "settled %5.2f s%s%s%s%s%s\n",
                 index, count, c.name.c_str(), robot_.config.effectors[c.effector].name.c_str(), c.target.x(),
                 c.target.y(), c.target.z(), sca::targetOutcomeName(r.outcome), 1000.0 * r.error,
                 1000.0 * r.min_distance, r.settle_time, r.walked > run_config_.walk_distance ? "  walked" : "",
                 r.red_zone ? "  RED ZONE" : "", r.limits.empty() ? "" : ("  at limit: " + r.limits).c_str(),
+                r.closer_from_rest ? ("  from rest: " + millimetres(r.reachable_from_rest) + " mm").c_str() : "",
                 r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
     std::fflush(stdout);
     if (cores_)
@@ -341,15 +378,20 @@ public:
   }
 
 private:
-  // The DOFs of the arm at a position limit in the sample that finished the last run, by name,
-  // separated by '+'.
+  // The names of `dofs`, separated by '+' (a CSV field).
+  std::string dofNames(const std::vector<int>& dofs) const
+  {
+    std::string names;
+    for (int d : dofs)
+      names += (names.empty() ? "" : "+") + model_.dofs()[static_cast<std::size_t>(d)].name;
+    return names;
+  }
+
+  // The DOFs of the arm at a position limit in the sample that finished the last run.
   std::string limitNames() const
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::string names;
-    for (int d : final_limits_)
-      names += (names.empty() ? "" : "+") + model_.dofs()[static_cast<std::size_t>(d)].name;
-    return names;
+    return dofNames(final_limits_);
   }
 
   // One row of --trace: the sample the run was judged by and what the avoidance commanded.
@@ -359,9 +401,7 @@ private:
     const std::size_t e = static_cast<std::size_t>(effector);
     const Eigen::Vector3d& c = a.commanded_targets[e];
     const Eigen::Vector3d& d = a.intervals[e].displacement;
-    std::string limits;
-    for (int dof : sca::dofsAtLimit(model_, cores_->q(), all_dofs_, limit_tolerance_))
-      limits += (limits.empty() ? "" : "+") + model_.dofs()[static_cast<std::size_t>(dof)].name;
+    const std::string limits = dofNames(sca::dofsAtLimit(model_, cores_->q(), all_dofs_, limit_tolerance_));
     trace_ << trace_name_ << ',' << s.time << ',' << s.effector.x() << ',' << s.effector.y() << ','
            << s.effector.z() << ',' << (target - s.effector).norm() << ',' << c.x() << ',' << c.y() << ',' << c.z()
            << ',' << d.x() << ',' << d.y() << ',' << d.z() << ',' << s.min_distance << ','
@@ -369,6 +409,40 @@ private:
            << (a.link_b >= 0 ? model_.linkName(a.link_b) : "") << ',' << (s.avoidance_active ? 1 : 0) << ','
            << (s.interval_active ? 1 : 0) << ',' << s.base.x() << ',' << s.base.y() << ',' << s.base.z() << ','
            << limits << '\n';
+  }
+
+  // The nearest the effector can come to `target` without walking (target_run.h,
+  // nearestReachable): searched from q (the proof of out_of_reach), or, from_rest, from the rest
+  // posture with the base where q has it.
+  sca::ReachSearchResult nearestReachable(int effector, const Eigen::VectorXd& q, const Eigen::Vector3d& target,
+                                          bool from_rest = false) const
+  {
+    Eigen::VectorXd start = q;
+    if (from_rest)
+    {
+      start = robot_.config.rest_posture;
+      for (int d : walking_dofs_)
+        start[d] = q[d];
+    }
+    const std::size_t e = static_cast<std::size_t>(effector);
+    return sca::nearestReachable(model_, robot_.config.effectors[e].link_index, target, reach_dofs_[e], {start},
+                                 reach_search_);
+  }
+
+  // m, the smallest distance between the robot's segments at q (the self distance's).
+  double selfDistance(const Eigen::VectorXd& q)
+  {
+    sca::KinematicState state = model_.makeState();
+    model_.forwardKinematics(q, state);
+    distance_.compute(state, distance_result_);
+    return distance_result_.minimum.distance;
+  }
+
+  // The configuration of the sample that finished the last run.
+  Eigen::VectorXd finalPosture() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return final_q_;
   }
 
   int effectorIndex(const std::string& name, const std::string& path) const
@@ -397,10 +471,13 @@ private:
   bool goToOnCores(int effector, const Eigen::Vector3d& base_target, sca::TargetRun* scored)
   {
     const Eigen::Vector3d target = toRoot(cores_->linkPose(base_link_), base_target);
-    sca::TargetRun own(run_config_, target);
+    const sca::NearestReachableDistance nearest = [this, effector, target] {
+      return nearestReachable(effector, cores_->q(), target).distance;
+    };
+    sca::TargetRun own(run_config_, target, nearest);
     sca::TargetRun& run = scored ? *scored : own;
     if (scored)
-      *scored = sca::TargetRun(run_config_, target);
+      *scored = sca::TargetRun(run_config_, target, nearest);
     const int link = robot_.config.effectors[static_cast<std::size_t>(effector)].link_index;
     const std::vector<int>& arm = effector_dofs_[static_cast<std::size_t>(effector)];
     for (std::size_t e = 0; e < core_targets_.size(); ++e)
@@ -422,11 +499,12 @@ private:
       s.emergency_stop = a.emergency_stop;
       s.avoidance_active = sca::avoidanceActive(a.virtual_force.norm(), a.delta_q_norm);
       s.interval_active = sca::intervalNonZero(interval.lower, interval.upper, interval_epsilon_);
-      const std::vector<int> limits = sca::dofsAtLimit(model_, cores_->q(), arm, limit_tolerance_);
-      s.at_joint_limit = !limits.empty();
       run.add(s);
       if (run.finished())
-        final_limits_ = limits;
+      {
+        final_limits_ = sca::dofsAtLimit(model_, cores_->q(), arm, limit_tolerance_);
+        final_q_ = cores_->q();
+      }
       if (scored && trace_.is_open() && (cycle % trace_every_ == 0 || run.finished()))
         writeTrace(s, target, a, effector);
       ++cycle;
@@ -443,10 +521,14 @@ private:
       base_pose = last_base_pose_;
     }
     const Eigen::Vector3d target = toRoot(base_pose, base_target);
-    sca::TargetRun own(run_config_, target);
+    // Asked from onJointState, under mutex_, when q_ is the sample's configuration.
+    const sca::NearestReachableDistance nearest = [this, effector, target] {
+      return nearestReachable(effector, q_, target).distance;
+    };
+    sca::TargetRun own(run_config_, target, nearest);
     sca::TargetRun& run = scored ? *scored : own;
     if (scored)
-      *scored = sca::TargetRun(run_config_, target);
+      *scored = sca::TargetRun(run_config_, target, nearest);
     geometry_msgs::PointStamped msg;
     // Stamp zero ("now", the latest transform): the target is in the root frame, and this
     // process's clock may lag the simulated time (it reads /clock behind a queue of joint states;
@@ -594,13 +676,14 @@ private:
           s.interval_active = sca::intervalNonZero(Eigen::Vector3d(i.lower.x, i.lower.y, i.lower.z),
                                                    Eigen::Vector3d(i.upper.x, i.upper.y, i.upper.z),
                                                    interval_epsilon_);
-    const std::vector<int> limits =
-        sca::dofsAtLimit(model_, q_, effector_dofs_[static_cast<std::size_t>(active_effector_)], limit_tolerance_);
-    s.at_joint_limit = !limits.empty();
     const bool was_finished = run->finished();
     run->add(s);
     if (run->finished() && !was_finished)
-      final_limits_ = limits;
+    {
+      final_limits_ =
+          sca::dofsAtLimit(model_, q_, effector_dofs_[static_cast<std::size_t>(active_effector_)], limit_tolerance_);
+      final_q_ = q_;
+    }
   }
 
   const sca::LoadedRobot& robot_;
@@ -622,7 +705,12 @@ private:
   long trace_every_ = 1;  // control periods between rows of --trace (trace_period rounded)
   std::vector<int> all_dofs_;  // 0 .. dofCount - 1 (--trace lists every DOF at a limit)
   std::vector<int> final_limits_;  // of the sample that finished the last run
+  Eigen::VectorXd final_q_;  // of the sample that finished the last run
   std::vector<std::vector<int>> effector_dofs_;
+  std::vector<std::vector<int>> reach_dofs_;  // per effector: the DOFs nearestReachable moves
+  sca::SelfDistanceCalculator distance_;      // selfDistance: the postures that search finds
+  sca::SelfDistanceResult distance_result_;
+  sca::ReachSearchConfig reach_search_{};
   double period_ = 0.0;  // s, of the joint states (simulation.rate)
   ros::Time last_stamp_;
   bool gate_pending_ = false;  // armGate() .. onTaskIntervals()
@@ -687,14 +775,23 @@ void printSummary(const std::vector<Result>& results, const std::string& csv, co
   {
     std::ofstream out(csv);
     out << "label,name,effector_index,target_x,target_y,target_z,outcome,reason,error_m,min_distance_m,settle_time_s,"
-           "walked_m,red_zone,as_expected,dofs_at_limit\n";
+           "walked_m,red_zone,as_expected,dofs_at_limit,nearest_reachable_m,reachable_from_rest_m,"
+           "rest_search_self_distance_m\n";
     for (const Result& r : results)
       out << label << ',' << r.c.name << ',' << r.c.effector << ',' << r.c.target.x() << ',' << r.c.target.y() << ','
           << r.c.target.z() << ',' << sca::targetOutcomeName(r.outcome) << ",\"" << r.reason << "\"," << r.error << ','
           << r.min_distance << ',' << r.settle_time << ',' << r.walked << ',' << (r.red_zone ? 1 : 0) << ','
-          << (r.as_expected ? 1 : 0) << ',' << r.limits << '\n';
+          << (r.as_expected ? 1 : 0) << ',' << r.limits << ',' << r.nearest_reachable << ',' << r.reachable_from_rest << ','
+          << r.rest_search_distance << '\n';
     std::printf("[experiment] CSV: %s\n", csv.c_str());
   }
+  const auto& out_of_reach = by_class[sca::TargetOutcome::OutOfReach];
+  if (!out_of_reach.empty())
+    std::printf("[experiment] out_of_reach targets that a search from the rest posture (the base where it settled) "
+                "gets more than reach_tolerance closer to, outside the yellow zone: %ld of %zu\n",
+                static_cast<long>(std::count_if(out_of_reach.begin(), out_of_reach.end(),
+                                                [](const Result* r) { return r->closer_from_rest; })),
+                out_of_reach.size());
   std::printf("targets: %zu reached: %zu walked: %zu interval: %zu out_of_reach: %zu failed: %zu red_zone_entries: %d "
               "min_distance_mm: %.1f\n",
               results.size(), by_class[sca::TargetOutcome::Reached].size(), by_class[sca::TargetOutcome::Walked].size(),

@@ -4,8 +4,12 @@
 // random_targets.test and checks its final line and every row of its CSV:
 //   - zero red-zone entries, zero failures;
 //   - every target is reached, walked to, held off at its task interval (inside the yellow
-//     zone), or out of reach with a DOF of the arm at its position limit: with walking DOFs
-//     nothing else may stop the hand short of a target.
+//     zone), or out of reach: settled at the nearest reachable point, i.e. the search of
+//     nearestReachable (target_run.h) from the settled posture got the hand no more than
+//     reach_tolerance (config/experiment.yaml) closer; nothing else may stop the hand short.
+#include <self_collision_avoidance/robot_config.h>
+#include <self_collision_avoidance/target_run.h>
+
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -82,7 +86,12 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
   std::map<std::string, std::size_t> column;
   for (std::size_t i = 0; i < header.size(); ++i)
     column[header[i]] = i;
-  for (const char* name : { "name", "outcome", "reason", "red_zone", "min_distance_m", "dofs_at_limit" })
+  const double reach_tolerance =
+      self_collision_avoidance::parseTargetRunConfig(
+          self_collision_avoidance::loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
+          "target_run")
+          .reach_tolerance;
+  for (const char* name : { "name", "outcome", "reason", "red_zone", "min_distance_m", "error_m", "nearest_reachable_m" })
     ASSERT_TRUE(column.count(name)) << "CSV has no column " << name;
   int rows = 0;
   while (std::getline(in, line))
@@ -98,8 +107,11 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
     EXPECT_EQ(f[column["red_zone"]], "0") << name << " entered the red zone";
     if (outcome == "out_of_reach")
     {
-      EXPECT_FALSE(f[column["dofs_at_limit"]].empty())
-          << name << ": out of reach without a joint of the arm at its limit (the humanoid can walk)";
+      // The proof that it is out of reach, as the CSV reports it.
+      const double error = std::stod(f[column["error_m"]]);
+      const double nearest = std::stod(f[column["nearest_reachable_m"]]);
+      EXPECT_LT(error - nearest, reach_tolerance)
+          << name << ": out of reach " << 1e3 * (error - nearest) << " mm short of the nearest reachable point";
     }
   }
   EXPECT_EQ(rows, g_n);

@@ -2,12 +2,16 @@
 // failed) on synthetic motions whose class is known by construction.
 #include <self_collision_avoidance/target_run.h>
 
+#include <self_collision_avoidance/config_util.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace self_collision_avoidance;
@@ -31,9 +35,9 @@ constexpr double kDt = 0.001;
 
 // Feeds samples at 1 kHz until the run finishes or `duration` passes; `make` fills one sample.
 TargetRun run(const std::function<void(double, TargetRunSample&)>& make, double duration = 20.0,
-              const TargetRunConfig& c = config())
+              const TargetRunConfig& c = config(), NearestReachableDistance nearest = NearestReachableDistance())
 {
-  TargetRun r(c, kTarget);
+  TargetRun r(c, kTarget, std::move(nearest));
   for (double t = 0.0; t < duration && !r.finished(); t += kDt)
   {
     TargetRunSample s;
@@ -95,33 +99,76 @@ TEST(TargetRun, SettlingAwayWithAvoidanceAndIntervalIsInterval)
   EXPECT_NEAR(r.error(), 0.04, 1e-4);
 }
 
-TEST(TargetRun, SettlingAwayWithoutAvoidanceAtAJointLimitIsOutOfReach)
+// The nearest-reachable search for the tests of TargetRun: answers `distance` and counts the calls.
+struct NearestStub
 {
-  const Eigen::Vector3d nearest = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
-  const TargetRun r = run([&nearest](double t, TargetRunSample& s) {
-    s.effector = approach(nearest, t);
-    s.at_joint_limit = true;
-  });
-  ASSERT_TRUE(r.finished());
-  EXPECT_EQ(r.outcome(), TargetOutcome::OutOfReach);
+  double distance;
+  int calls = 0;
+  NearestReachableDistance callback()
+  {
+    return [this] {
+      ++calls;
+      return distance;
+    };
+  }
+};
+
+// Runs as run() does, with a nearest-reachable search.
+TargetRun runWithSearch(const std::function<void(double, TargetRunSample&)>& make, NearestStub& nearest)
+{
+  return run(make, 20.0, config(), nearest.callback());
 }
 
-TEST(TargetRun, SettlingAwayWithoutAvoidanceNorJointLimitFailsWhenTheRobotCanWalk)
+TEST(TargetRun, SettlingAwayWithoutAvoidanceAtTheNearestReachablePointIsOutOfReach)
 {
-  const Eigen::Vector3d nearest = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
-  const TargetRun r = run([&nearest](double t, TargetRunSample& s) { s.effector = approach(nearest, t); });
+  // Settles 0.3 m from the target; the search finds nothing more than 0.5 mm closer.
+  const Eigen::Vector3d nearest_point = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
+  NearestStub nearest{0.3 - 5e-4};
+  const TargetRun r = runWithSearch([&](double t, TargetRunSample& s) { s.effector = approach(nearest_point, t); },
+                                    nearest);
+  ASSERT_TRUE(r.finished());
+  EXPECT_EQ(r.outcome(), TargetOutcome::OutOfReach);
+  EXPECT_EQ(nearest.calls, 1);  // asked once, when it settled
+  EXPECT_DOUBLE_EQ(r.nearestReachable(), 0.3 - 5e-4);
+}
+
+TEST(TargetRun, SettlingAwayShortOfTheNearestReachablePointFails)
+{
+  // The search gets 2 mm closer than where the effector stopped: it stopped short for no reason.
+  const Eigen::Vector3d nearest_point = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
+  NearestStub nearest{0.3 - 2e-3};
+  const TargetRun r = runWithSearch([&](double t, TargetRunSample& s) { s.effector = approach(nearest_point, t); },
+                                    nearest);
   ASSERT_TRUE(r.finished());
   EXPECT_EQ(r.outcome(), TargetOutcome::Failed);
+  EXPECT_NE(r.reason().find("further than the nearest reachable point"), std::string::npos) << r.reason();
 }
 
-TEST(TargetRun, SettlingAwayWithoutWalkingDofsIsOutOfReach)
+TEST(TargetRun, SettlingAwayWithoutASearchFails)
 {
-  const Eigen::Vector3d nearest = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
-  TargetRunConfig c = config();
-  c.can_walk = false;
-  const TargetRun r = run([&nearest](double t, TargetRunSample& s) { s.effector = approach(nearest, t); }, 20.0, c);
+  const Eigen::Vector3d nearest_point = kTarget + Eigen::Vector3d(0.0, 0.0, 0.3);
+  const TargetRun r = run([&](double t, TargetRunSample& s) { s.effector = approach(nearest_point, t); });
   ASSERT_TRUE(r.finished());
-  EXPECT_EQ(r.outcome(), TargetOutcome::OutOfReach);
+  EXPECT_EQ(r.outcome(), TargetOutcome::Failed);
+  EXPECT_TRUE(std::isnan(r.nearestReachable()));
+}
+
+TEST(TargetRun, TheSearchIsNotAskedForReachedOrIntervalTargets)
+{
+  NearestStub nearest{0.0};
+  const TargetRun reached = runWithSearch([](double t, TargetRunSample& s) { s.effector = approach(kTarget, t); },
+                                          nearest);
+  EXPECT_EQ(reached.outcome(), TargetOutcome::Reached);
+  const Eigen::Vector3d edge = kTarget + Eigen::Vector3d(0.0, 0.04, 0.0);
+  const TargetRun interval = runWithSearch(
+      [&edge](double t, TargetRunSample& s) {
+        s.effector = approach(edge, t);
+        s.avoidance_active = true;
+        s.interval_active = true;
+      },
+      nearest);
+  EXPECT_EQ(interval.outcome(), TargetOutcome::Interval);
+  EXPECT_EQ(nearest.calls, 0);
 }
 
 TEST(TargetRun, DofsAtLimit)
@@ -137,6 +184,138 @@ TEST(TargetRun, DofsAtLimit)
   q[0] = model.lowerLimits()[0] + 2e-3;
   EXPECT_EQ(dofsAtLimit(model, q, all, 1e-3), std::vector<int>{ last });
   EXPECT_TRUE(dofsAtLimit(model, q, { 0 }, 1e-3).empty());
+}
+
+// nearestReachable on the shipped humanoid's left arm (l_wrist), the walking DOFs and the right
+// arm held.
+struct LeftArm
+{
+  KinematicModel model = KinematicModel::fromUrdfFile(std::string(SCA_SOURCE_DIR) + "/urdf/humanoid.urdf");
+  int wrist = model.linkIndex("l_wrist");
+  std::vector<int> dofs;  // the DOFs that move l_wrist, walking excepted
+  Eigen::VectorXd lower = model.lowerLimits(), upper = model.upperLimits();
+  Eigen::VectorXd middle = 0.5 * (lower.cwiseMax(-3.0) + upper.cwiseMin(3.0));
+  ReachSearchConfig search{200, 1e-4};
+
+  LeftArm()
+  {
+    for (int d = 0; d < model.dofCount(); ++d)
+      if (model.dofMovesLink(d, wrist) && model.dofs()[static_cast<std::size_t>(d)].name.rfind("walk_", 0) != 0)
+        dofs.push_back(d);
+  }
+  Eigen::Vector3d wristAt(const Eigen::VectorXd& q) const
+  {
+    KinematicState state = model.makeState();
+    model.forwardKinematics(q, state);
+    return state.link_poses[wrist].translation();
+  }
+  bool withinLimits(const Eigen::VectorXd& q) const
+  {
+    return (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
+  }
+};
+
+TEST(NearestReachable, FindsAReachableTargetFromANearbyPosture)
+{
+  LeftArm arm;
+  ASSERT_GE(arm.dofs.size(), 5u);
+  Eigen::VectorXd goal = arm.middle;
+  const Eigen::Vector3d target = arm.wristAt(goal);
+  Eigen::VectorXd start = goal;
+  for (int d : arm.dofs)
+    start[d] += 0.2;
+  const ReachSearchResult r = nearestReachable(arm.model, arm.wrist, target, arm.dofs, {start}, arm.search);
+  EXPECT_LT(r.distance, 1e-6);
+  EXPECT_TRUE(arm.withinLimits(r.q));
+  EXPECT_NEAR((arm.wristAt(r.q) - target).norm(), r.distance, 1e-12);
+}
+
+TEST(NearestReachable, StretchesANearlyStraightArmToItsLimit)
+{
+  // The creep the controller's fixed damping shows: the elbow 0.05 rad from straight (its upper
+  // limit, 0), the target 0.4 m further out along the arm; the nearest point has the elbow at 0.
+  LeftArm arm;
+  const int elbow = arm.model.dofIndex("l_elbow");
+  ASSERT_EQ(arm.upper[elbow], 0.0);
+  Eigen::VectorXd start = arm.middle;
+  start[elbow] = -0.05;
+  KinematicState state = arm.model.makeState();
+  arm.model.forwardKinematics(start, state);
+  const Eigen::Vector3d elbow_point = state.link_poses[arm.model.linkIndex("l_forearm")].translation();
+  const Eigen::Vector3d wrist = state.link_poses[arm.wrist].translation();
+  const Eigen::Vector3d target = wrist + 0.4 * (wrist - elbow_point).normalized();
+  const double before = (wrist - target).norm();
+  const ReachSearchResult r = nearestReachable(arm.model, arm.wrist, target, arm.dofs, {start}, arm.search);
+  // Straight to within 1 urad, where the reach lost is ~L theta^2 / 2 < 1e-12 m: straightening the
+  // rest of the way gains nothing measurable.
+  EXPECT_GT(r.q[elbow], -1e-6);
+  Eigen::VectorXd straight = r.q;
+  straight[elbow] = 0.0;
+  EXPECT_LT(r.distance - (arm.wristAt(straight) - target).norm(), 1e-9);
+  EXPECT_LT(r.distance, before - 1e-3);
+  EXPECT_TRUE(arm.withinLimits(r.q));
+}
+
+TEST(NearestReachable, NoRandomPostureComesCloserToATargetOutOfReach)
+{
+  // 1.5 m above the head: out of reach. 20000 random postures within the limits (of the DOFs
+  // searched) bound the true nearest distance from above; the search must do at least as well.
+  LeftArm arm;
+  const Eigen::Vector3d target = arm.wristAt(arm.middle) + Eigen::Vector3d(0.1, 0.3, 1.5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double sampled = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd q = arm.middle;
+  for (int i = 0; i < 20000; ++i)
+  {
+    for (int d : arm.dofs)
+      q[d] = arm.lower[d] + unit(rng) * (arm.upper[d] - arm.lower[d]);
+    sampled = std::min(sampled, (arm.wristAt(q) - target).norm());
+  }
+  const ReachSearchResult r = nearestReachable(arm.model, arm.wrist, target, arm.dofs, {arm.middle}, arm.search);
+  EXPECT_LE(r.distance, sampled + 1e-9);
+  EXPECT_GT(r.distance, 0.5);
+  EXPECT_TRUE(arm.withinLimits(r.q));
+}
+
+TEST(NearestReachable, MovesOnlyTheGivenDofsAndTakesTheBestStart)
+{
+  LeftArm arm;
+  const Eigen::VectorXd start = arm.middle;
+  const Eigen::Vector3d target = arm.wristAt(start) + Eigen::Vector3d(0.0, 0.0, 2.0);  // out of reach
+  const std::vector<int> only_elbow{arm.model.dofIndex("l_elbow")};
+  const ReachSearchResult elbow = nearestReachable(arm.model, arm.wrist, target, only_elbow, {start}, arm.search);
+  for (int d = 0; d < arm.model.dofCount(); ++d)
+    if (d != only_elbow[0])
+    {
+      EXPECT_EQ(elbow.q[d], start[d]) << arm.model.dofs()[static_cast<std::size_t>(d)].name;
+    }
+  const ReachSearchResult all = nearestReachable(arm.model, arm.wrist, target, arm.dofs, {start}, arm.search);
+  EXPECT_LT(all.distance, elbow.distance);
+  // Two starts: the better end wins, whichever comes first.
+  const ReachSearchResult both = nearestReachable(arm.model, arm.wrist, target, arm.dofs, {start, start}, arm.search);
+  EXPECT_DOUBLE_EQ(both.distance, all.distance);
+}
+
+TEST(NearestReachable, ReadsTheShippedSearchAndRefusesBadEntries)
+{
+  const YAML::Node shipped = YAML::LoadFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml");
+  const ReachSearchConfig c = parseReachSearchConfig(shipped["reach_search"], "reach_search");
+  EXPECT_GT(c.iterations, 0);
+  EXPECT_GT(c.damping, 0.0);
+  for (const char* bad : {"{iterations: 0, damping: 1.0e-4}", "{iterations: 1.5, damping: 1.0e-4}",
+                          "{iterations: 200, damping: -1}", "{iterations: 200}"})
+  {
+    try
+    {
+      parseReachSearchConfig(YAML::Load(bad), "reach_search");
+      ADD_FAILURE() << bad << " accepted";
+    }
+    catch (const ConfigError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("reach_search."), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(TargetRun, SettlingAwayWithAvoidanceButNoIntervalFails)
