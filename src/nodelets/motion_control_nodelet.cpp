@@ -27,6 +27,9 @@
 // center and the task intervals of one stamp have arrived, i.e. on the avoidance outputs
 // computed from the very joint state it controls from (include/self_collision_avoidance/
 // lockstep.h; the kinematic simulator in lockstep mode advances simulated time on its command).
+// In lockstep each effector's target comes from the task intervals of the step (has_target,
+// target), so each step uses the target its interval was computed for; <effector>/target and
+// clear_target are still checked and logged but do not set it.
 // Private ~cycle_on_joint_state (bool, default false; real time only): true runs the cycle as
 // soon as a joint state arrives (no wait for the next timer tick: the latency from measurement
 // to command is the computation alone); the timer then only holds the last command when the
@@ -330,6 +333,8 @@ void MotionControlNodelet::lockstepAction(LockstepTrigger::Action action)
 void MotionControlNodelet::acceptTarget(int effector, const Eigen::Vector3d& target)
 {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (lockstep_)
+    return;  // the task intervals bring the target of each step
   EffectorInput& in = input_.effectors[static_cast<std::size_t>(effector)];
   in.has_target = true;
   in.target = target;
@@ -338,7 +343,8 @@ void MotionControlNodelet::acceptTarget(int effector, const Eigen::Vector3d& tar
 void MotionControlNodelet::clearTarget(int effector)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  input_.effectors[static_cast<std::size_t>(effector)].has_target = false;
+  if (!lockstep_)  // in lockstep the task intervals drop it
+    input_.effectors[static_cast<std::size_t>(effector)].has_target = false;
   NODELET_INFO("%s: target dropped", controller_->effector(effector).name.c_str());
 }
 
@@ -389,7 +395,21 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
       interval.displacement = toEigen(m.displacement);
       // The core refuses a bad interval (non-finite, or not lower <= 0 <= upper) and keeps the
       // last valid one; the refusal is reported by the control cycle.
-      input_.effectors[static_cast<std::size_t>(e)].interval = interval;
+      EffectorInput& in = input_.effectors[static_cast<std::size_t>(e)];
+      in.interval = interval;
+      // Lockstep: the step takes the target this interval was computed for, and drops it with
+      // the interval (the target listener's own accepts and clears are ignored). The target
+      // listeners of the avoidance and of this nodelet are two threads, and simulated time runs
+      // as fast as the pipeline computes: while this one's thread waited for a core, the
+      // avoidance's had taken a new target, and the arm stood still for 0.3 s of simulated time
+      // (a CI run: the experiment judged it settled 428 mm short). In recovery the avoidance
+      // reports no target, so the arm follows the joint center without a task.
+      if (lockstep_)
+      {
+        in.has_target = m.has_target;
+        if (m.has_target)
+          in.target = toEigen(m.target);
+      }
     }
     monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec());
     if (lockstep_)

@@ -18,6 +18,10 @@ joint state of a step by loading it afterwards (load_nodelet):
   c. the real simulator (KinematicSimNodelet, lockstep) loaded while the motion control is
      unloaded: it must re-publish /clock and the joint states of its first step; once the motion
      control is loaded again, simulated time advances.
+  d. a target that only the avoidance hears (its <effector>/target remapped): in lockstep the
+     motion control takes the target of the step's task interval, so the arm moves. (The two
+     nodelets' target listeners are separate threads; one that took a target later than the
+     other left the arm standing still while simulated time ran on.)
 
 Only generous "within N s" waits on the wall clock; no timing assertions.
 """
@@ -29,6 +33,8 @@ import unittest
 
 import rospy
 import rostest
+import xml.etree.ElementTree as ElementTree
+from geometry_msgs.msg import PointStamped
 from rosgraph_msgs.msg import Clock
 from self_collision_avoidance.msg import SelfDistance, TaskIntervals
 from sensor_msgs.msg import JointState
@@ -110,8 +116,8 @@ class LockstepTest(unittest.TestCase):
             time.sleep(0.02)
         raise AssertionError(f"not within {timeout} s (wall clock): {what}")
 
-    def load_nodelet(self, name):
-        self.nodelets.load(name)
+    def load_nodelet(self, name, remap=None):
+        self.nodelets.load(name, remap)
 
     def unload_nodelet(self, name):
         self.nodelets.unload(name)
@@ -169,6 +175,43 @@ class LockstepTest(unittest.TestCase):
         self.load_nodelet("motion_control")
         self.wait_until(lambda: self.seen.latest("/clock") > first + 0.1,
                         "simulated time advancing (0.1 s) once the motion control is loaded")
+
+    def test_d_target_of_the_task_interval(self):
+        # After c: the whole pipeline runs in lockstep. The avoidance again, its left_arm target
+        # on a topic of its own.
+        effector = sorted(helpers.effector_frames())[0]  # left_arm
+        only_avoidance = "/avoidance_only/" + effector + "/target"
+        self.unload_nodelet("collision_avoidance")
+        self.load_nodelet("collision_avoidance", remap={"/" + effector + "/target": only_avoidance})
+        urdf = ElementTree.fromstring(rospy.get_param("/robot_description"))
+        children = {j.find("child").get("link") for j in urdf.iter("joint")}
+        root = next(link.get("name") for link in urdf.iter("link") if link.get("name") not in children)
+        arm = [j.get("name") for j in helpers.movable_joints(rospy.get_param("/robot_description"))
+               if j.get("name").startswith(effector[0] + "_")]
+        latest = {}
+        lock = threading.Lock()
+
+        def state(msg):
+            with lock:
+                latest.update(zip(msg.name, msg.position))
+
+        sub = rospy.Subscriber("joint_states", JointState, state, queue_size=10)
+        self.wait_until(lambda: all(name in latest for name in arm), f"joint_states with {arm}")
+        with lock:
+            before = {name: latest[name] for name in arm}
+        target_pub = rospy.Publisher(only_avoidance, PointStamped, queue_size=1, latch=True)
+        target = PointStamped()
+        target.header.frame_id = root
+        target.point.x, target.point.y, target.point.z = 0.3, 0.25, 1.0  # in front of the left shoulder
+        target_pub.publish(target)
+
+        def moved():
+            with lock:
+                return max(abs(latest[name] - before[name]) for name in arm) > 0.01
+
+        self.wait_until(moved, f"an arm joint ({', '.join(arm)}) moving by 0.01 rad toward a target only the "
+                               "avoidance heard")
+        sub.unregister()
 
 
 if __name__ == "__main__":

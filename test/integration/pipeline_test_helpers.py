@@ -146,12 +146,13 @@ class NodeletManager:
     def nodelets(self):
         return self._list().nodelets
 
-    def load(self, name):
+    def load(self, name, remap=None):
         """Loads /name (a key of NODELET_TYPES), without a bond; its parameters are whatever the
-        parameter server holds under /name."""
+        parameter server holds under /name. remap: {resolved topic: resolved topic}."""
         full = "/" + name
-        if not self._load(name=full, type=PKG + "/" + NODELET_TYPES[name], remap_source_args=[], remap_target_args=[],
-                          my_argv=[], bond_id="").success:
+        remap = remap or {}
+        if not self._load(name=full, type=PKG + "/" + NODELET_TYPES[name], remap_source_args=list(remap.keys()),
+                          remap_target_args=list(remap.values()), my_argv=[], bond_id="").success:
             raise AssertionError(f"load_nodelet {full} refused")
         if full not in self.nodelets():
             raise AssertionError(f"load_nodelet {full}: not listed afterwards")
