@@ -158,8 +158,8 @@ namespace
 // Marquardt's rule: the damping shrinks by this after a step that lowered the error and grows
 // by it after one that did not.
 constexpr double kDampingFactor = 10.0;
-// Beyond this damping (m^2) a step is below double precision against J^T J (of order 0.1 m^2
-// for an arm): no step can lower the error any more.
+// Beyond this damping (m^2) a step is 1e-12 rad or less per metre of gradient J^T e, against
+// J^T J of order 0.1 m^2 for an arm: nothing measurable is left to gain.
 constexpr double kMaxDamping = 1e12;
 }  // namespace
 
