@@ -211,7 +211,6 @@ void KinematicSimNodelet::lockstepLoop()
   clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
   publishJointStates(now);
   long republished = 0;
-  ros::WallTime last_warning;
   while (running_ && ros::ok())
   {
     if (!command_arrived_.wait_for(lock, grace, [this] { return !running_ || clock_->commandArrived(); }))
@@ -219,13 +218,9 @@ void KinematicSimNodelet::lockstepLoop()
       // A lost message or a pipeline that is not up yet: never wait forever. Throttled on the
       // wall clock (simulated time stands still meanwhile).
       ++republished;
-      const ros::WallTime wall = ros::WallTime::now();
-      if (last_warning.isZero() || (wall - last_warning).toSec() >= kWarningPeriod)
-      {
-        NODELET_WARN("lockstep: no %s stamped %.3f within %.3f s (wall clock): re-publishing %s (%ld times so far)",
-                     names::kJointCommand, now.toSec(), grace.count(), names::kJointStates, republished);
-        last_warning = wall;
-      }
+      SCA_WALL_THROTTLE(NODELET_WARN, kWarningPeriod,
+                        "lockstep: no %s stamped %.3f within %.3f s (wall clock): re-publishing %s (%ld times so far)",
+                        names::kJointCommand, now.toSec(), grace.count(), names::kJointStates, republished);
       // /clock too: a process whose clock subscription connected after the step's /clock
       // (a pipeline starting up) has no time until it comes again.
       clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
