@@ -146,8 +146,9 @@ ReachSearchConfig parseReachSearchConfig(const YAML::Node& node, const std::stri
 {
   ReachSearchConfig c;
   const double iterations = requirePositive(node, "iterations", path);
-  if (iterations != std::floor(iterations))
-    throw ConfigError(joinPath(path, "iterations") + ": must be a whole number, got " + formatNumber(iterations));
+  if (iterations != std::floor(iterations) || iterations > std::numeric_limits<int>::max())
+    throw ConfigError(joinPath(path, "iterations") + ": must be a whole number of at most " +
+                      std::to_string(std::numeric_limits<int>::max()) + ", got " + formatNumber(iterations));
   c.iterations = static_cast<int>(iterations);
   c.damping = requirePositive(node, "damping", path);
   return c;

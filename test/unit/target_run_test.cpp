@@ -304,6 +304,7 @@ TEST(NearestReachable, ReadsTheShippedSearchAndRefusesBadEntries)
   EXPECT_GT(c.iterations, 0);
   EXPECT_GT(c.damping, 0.0);
   for (const char* bad : {"{iterations: 0, damping: 1.0e-4}", "{iterations: 1.5, damping: 1.0e-4}",
+                          "{iterations: 1.0e12, damping: 1.0e-4}",
                           "{iterations: 200, damping: -1}", "{iterations: 200}"})
   {
     try
