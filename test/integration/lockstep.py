@@ -133,23 +133,30 @@ class LockstepTest(unittest.TestCase):
         msg.velocity = [0.0] * len(self.names)
         self.state_pub.publish(msg)
 
-    def republish_until(self, topic, stamp, what):
-        """Re-publishes the step as the simulator does until `topic` stamped with it arrives."""
+    def republish_until(self, topics, stamp, what):
+        """Re-publishes the step as the simulator does until a message stamped with it has
+        arrived on each of `topics`. Every stage answers a repeated step with that step's
+        outputs again, so each re-publish is another chance for this node's subscribers, which
+        connect to a just loaded stage's publishers a while after the stage inside the manager
+        does (a CI run of 02c9367 saw the joint_command of the step but not yet its
+        task_intervals)."""
+        def missing():
+            return [topic for topic in topics if self.seen.count(topic, stamp) == 0]
+
         deadline = time.monotonic() + WAIT
-        while time.monotonic() < deadline and self.seen.count(topic, stamp) == 0:
+        while time.monotonic() < deadline and missing():
             self.publish_step(stamp)
             time.sleep(REPUBLISH)
-        self.assertGreater(self.seen.count(topic, stamp), 0,
-                           f"{what}: no {topic} stamped {stamp} after re-publishing its joint state for {WAIT} s")
+        self.assertEqual(missing(), [],
+                         f"{what}: nothing stamped {stamp} on these after re-publishing its joint state for {WAIT} s")
 
     def test_a_avoidance_loaded_after_the_step(self):
         # Until the self distance (loaded by the launch) has computed the step.
-        self.republish_until("self_distance", STEP_A, "the self distance alone")
+        self.republish_until(["self_distance"], STEP_A, "the self distance alone")
         self.load_nodelet("collision_avoidance")
         self.load_nodelet("motion_control")
-        self.republish_until("joint_command", STEP_A, "avoidance loaded after the step")
-        self.assertGreater(self.seen.count("task_intervals", STEP_A), 0)
-        self.assertGreater(self.seen.count("joint_center", STEP_A), 0)
+        self.republish_until(["task_intervals", "joint_center", "joint_command"], STEP_A,
+                             "avoidance loaded after the step")
 
     def test_b_motion_control_loaded_after_the_step(self):
         self.unload_nodelet("motion_control")
@@ -157,7 +164,7 @@ class LockstepTest(unittest.TestCase):
         self.wait_until(lambda: self.seen.count("task_intervals", STEP_B) > 0, f"task_intervals stamped {STEP_B}")
         self.wait_until(lambda: self.seen.count("joint_center", STEP_B) > 0, f"joint_center stamped {STEP_B}")
         self.load_nodelet("motion_control")
-        self.republish_until("joint_command", STEP_B, "motion control loaded after the step")
+        self.republish_until(["joint_command"], STEP_B, "motion control loaded after the step")
         # The re-published step was answered with the same step's outputs, not computed anew
         # (computed anew, a repeated stamp is refused as bad input).
         self.assertGreater(self.seen.count("task_intervals", STEP_B), 1, "task_intervals of the step not sent again")
