@@ -37,15 +37,13 @@ public:
   void step(const std::vector<EffectorTarget>& targets);
 
   // Of the period just computed (after step): its start time (s, 0 after reset), the q the
-  // cores computed at, its forward kinematics, the self distance, the avoidance's output and the
-  // command.
+  // cores computed at, its forward kinematics, the self distance and the avoidance's output.
   double time() const { return time_ - dt_; }
   double period() const { return dt_; }
   const Eigen::VectorXd& q() const { return input_.q; }
   const KinematicState& state() const { return state_; }
   const SelfDistanceResult& distances() const { return distances_; }
   const AvoidanceOutput& avoidance() const { return avoidance_out_; }
-  const MotionControlOutput& command() const { return controller_->output(); }
   // The simulated q, where the next period starts.
   const Eigen::VectorXd& positions() const { return sim_->positions(); }
   // The pose (root frame) of `link` at positions().

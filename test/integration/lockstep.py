@@ -166,8 +166,10 @@ class LockstepTest(unittest.TestCase):
         self.load_nodelet("motion_control")
         self.republish_until(["joint_command"], STEP_B, "motion control loaded after the step")
         # The re-published step was answered with the same step's outputs, not computed anew
-        # (computed anew, a repeated stamp is refused as bad input).
-        self.assertGreater(self.seen.count("task_intervals", STEP_B), 1, "task_intervals of the step not sent again")
+        # (computed anew, a repeated stamp is refused as bad input). Waited for: the repeat
+        # travels on its own connection and may arrive after the joint_command it caused.
+        self.wait_until(lambda: self.seen.count("task_intervals", STEP_B) > 1,
+                        f"task_intervals stamped {STEP_B} sent again for the re-published step")
 
     def test_c_simulator_before_the_motion_control(self):
         self.unload_nodelet("motion_control")
