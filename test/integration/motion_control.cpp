@@ -410,24 +410,31 @@ TEST(MotionControl, TargetInTheRobotsBaseFrameLandsInTheRightPlace)
   ASSERT_TRUE(h.waitForStillness(1e-7, 10.0));
   const int right = h.effector("right_arm");
   const Eigen::Vector3d p = reachablePoint(right, -1.1, -0.5);
-  // The base pose from our own forward kinematics of the joint states (the robot stands still).
-  const Eigen::Isometry3d base = h.linkPose("base_link", h.q());
-  const Eigen::Vector3d in_base = base.inverse() * p;
-  // tf (robot_state_publisher) must agree before the nodelet can use it.
-  ASSERT_TRUE(h.waitUntil(
+  // The base pose from our own forward kinematics of the latest joint states; tf
+  // (robot_state_publisher) must agree with it before the nodelet can use it. Compared with the
+  // joint states of each poll, not of one moment: the body DOFs may still settle after the
+  // previous reach below waitForStillness's tolerance, and a pose taken once could then never
+  // match again (a sanitizer run of b055383 waited the 10 s out).
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d tf_base = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const bool agreed = h.waitUntil(
       [&] {
+        base = h.linkPose("base_link", h.q());
         try
         {
           const auto t = h.tf().lookupTransform("odom", "base_link", ros::Time(0));
-          return std::abs(t.transform.translation.x - base.translation().x()) < 1e-6 &&
-                 std::abs(t.transform.translation.z - base.translation().z()) < 1e-6;
+          tf_base = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
+          return (tf_base - base.translation()).cwiseAbs().maxCoeff() < 1e-6;
         }
         catch (const tf2::TransformException&)
         {
           return false;
         }
       },
-      10.0));
+      10.0);
+  ASSERT_TRUE(agreed) << "tf odom -> base_link (" << tf_base.transpose() << ") against the joint states' ("
+                      << base.translation().transpose() << ")";
+  const Eigen::Vector3d in_base = base.inverse() * p;
   h.publishTarget(right, in_base, "base_link");
   EXPECT_TRUE(h.waitUntil([&] { return reached(right, p); }, 20.0)) << "error " << (h.wrist(right) - p).norm();
 }
