@@ -306,6 +306,19 @@ motion_control:
     WalkX: 0.0
     WalkY: 0.0
     WalkYaw: 0.0
+  # Section III.A: "a joint limit avoidance cost function is used". Adds to eq. 4's H, for every
+  # DOF with limits except the walking DOFs, 1/2 weight (q - clamp(q, e_lo, e_hi))^2: zero over
+  # the middle of the range, rising in a border of `border` times the range next to either
+  # limit (never nearer the middle than the joint center, so a joint center is still reached
+  # exactly; motion_control.h). In the nullspace only: the redundancy keeps the arm out of its
+  # limits instead of letting the task drive the shoulder roll into its limit, where a high
+  # target beside the shoulder was left out of reach although another posture reaches it
+  # (README, the paper's experiment). border 0: off.
+  joint_limit_avoidance:
+    border: 0.3                # fraction of each DOF's range, [0, 0.5)
+    weight: 8.0                # w (the unit of joint_center_weights); nullspace_gain (max W_c + w) < control_rate
+    fade_displacement: 0.02    # m: the term fades out as a task interval's displacement (eq. 10) grows to this;
+                               # in the yellow zone the joint center belongs to the avoidance (motion_control.h)
   walking:                     # Section IV: walk when the target cannot be reached
     enabled: true
     dofs: {x: WalkX, y: WalkY, yaw: WalkYaw}

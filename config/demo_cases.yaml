@@ -3,10 +3,14 @@
 # expect: the outcome classes that count as the case behaving (see target_run.h).
 cases:
   - name: fig6_crossing
-    description: "paper Fig. 6: start and target outside the yellow zone, the straight path through it"
+    description: "paper Fig. 6: start and target outside the yellow zone, the straight path past the thigh through it"
     effector: left_arm
-    via: [0.30, 0.30, 0.78]
-    target: [0.30, -0.02, 0.78]
+    # The crossing of avoidance_fig6.test (test/integration/avoidance_fig6.cpp). Until session 13
+    # this case crossed in front of the belly, from (0.30, 0.30, 0.78) to (0.30, -0.02, 0.78); with
+    # the joint limit avoidance (motion_control.joint_limit_avoidance) the arm takes that path
+    # 61.8 mm from the body, with or without the collision avoidance, so it no longer showed Fig. 6.
+    via: [0.22, 0.15, 0.55]
+    target: [-0.20, 0.15, 0.55]
     expect: [reached]
   - name: fig5b_inside_yellow
     description: "paper Fig. 5(b): a hand target inside the yellow zone next to the thigh"

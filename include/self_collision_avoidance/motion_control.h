@@ -51,6 +51,26 @@
 //     s_min,e the smallest eigenvalue of that effector's 3x3 block of J W^-1 J^T): a stretched
 //     arm settles under the damped task term alone; elsewhere (s_min,e >= damping^2) nothing
 //     changes.
+//     The joint limit avoidance of Section III.A ("a joint limit avoidance cost function is
+//     used") adds to eq. 4's H, per DOF with limits (not the walking DOFs), a quadratic that is
+//     zero over the middle of the range and rises in a border next to either limit:
+//        H_limit = 1/2 w sum_i (q_i - clamp(q_i, e_lo,i, e_hi,i))^2,
+//        e_hi,i = max(upper_i - b r_i, q~_i),  e_lo,i = min(lower_i + b r_i, q~_i)
+//     (w = joint_limit_avoidance.weight, b = joint_limit_avoidance.border, r_i the DOF's range),
+//     so xi gains -nullspace_gain dH_limit/dq (jointLimitAvoidanceGradient). The border starts
+//     no nearer the middle than the joint center: at q = q~ the term is zero, so a joint center
+//     (a posture of the avoidance, Fig. 5a's rest) is still reached exactly. It acts in the
+//     nullspace only: the task keeps its motion, and the redundancy is used to keep the DOFs
+//     out of their limits. Without it a task that drives a DOF into its limit early (the
+//     shoulder roll of an arm reaching high to the side) ends at a posture where no feasible
+//     motion brings the hand closer, short of a target another posture reaches (README, the
+//     paper's experiment: about a fifth of the out_of_reach targets). Inside the yellow zone the
+//     joint center is the avoidance's (q + dq, eq. 9) and the border edge follows it, so the
+//     term would stiffen the avoidance's push away from a limit (not toward it) beyond the
+//     compliance C of eq. 8; it therefore fades out linearly as the largest task-interval
+//     displacement of an effector with a target grows to joint_limit_avoidance.fade_displacement
+//     (left on, one target of the experiment's seed 1 glided along the body for 40.9 s instead
+//     of 26.8 s, past the experiment's 40 s limit).
 //  4. Joint limits hold at every step. Each DOF has an admissible velocity interval, the
 //     intersection of |qdot| <= velocity limit and of the approach bound toward its position
 //     limits, qdot <= joint_limit_gain (upper - q_ref) and qdot >= joint_limit_gain
@@ -162,8 +182,20 @@ struct MotionControlConfig
   Eigen::VectorXd ik_weights;              // per DOF, > 0: W of J# (larger: moves less)
   double nullspace_gain = 4.0;             // 1/s: xi = -nullspace_gain W_c (q - q~)
   Eigen::VectorXd joint_center_weights;    // per DOF, >= 0: W of eq. 4
+  double joint_limit_border = 0.3;         // joint_limit_avoidance.border: [0, 0.5), fraction of a
+                                           // DOF's range next to each limit where H_limit rises (0: off)
+  double joint_limit_weight = 8.0;         // joint_limit_avoidance.weight: >= 0, w of H_limit
+  double joint_limit_fade = 0.02;          // joint_limit_avoidance.fade_displacement: > 0, m; the
+                                           // term fades out as a task interval's displacement grows to this
   WalkingConfig walking;
 };
+
+// dH_limit/dq_i of the joint limit avoidance (header comment, step 3) for one DOF at q with
+// joint center `center`, limits lower < upper, border fraction `border` and weight `weight`:
+// weight * (q - clamp(q, min(lower + border r, center), max(upper - border r, center))),
+// r = upper - lower. Zero over the middle of the range and at q = center.
+double jointLimitAvoidanceGradient(double q, double center, double lower, double upper, double border,
+                                   double weight);
 
 // Parses the motion_control section `node` (path: its name for messages, e.g.
 // "motion_control"). Per-DOF maps (ik_weights, joint_center_weights) take a `default` entry and

@@ -81,6 +81,15 @@ Eigen::Vector3d lowPassStep(Eigen::Vector3d& point, const Eigen::Vector3d& goal,
 }
 }  // namespace
 
+// The joint limit avoidance term of H (motion_control.h, step 3).
+double jointLimitAvoidanceGradient(double q, double center, double lower, double upper, double border, double weight)
+{
+  const double width = border * (upper - lower);
+  const double edge_lo = std::min(lower + width, center);
+  const double edge_hi = std::max(upper - width, center);
+  return weight * (q - std::min(std::max(q, edge_lo), edge_hi));
+}
+
 // ---------------------------------------------------------------------------------------------
 MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const KinematicModel& model,
                                              const std::string& path)
@@ -116,6 +125,22 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
   if (max_center_rate >= config.control_rate)
     throw ConfigError(joinPath(path, "nullspace_gain") + ": nullspace_gain * joint_center_weights (max " +
                       formatNumber(max_center_rate) + ") must be < control_rate (" +
+                      formatNumber(config.control_rate) + ") for a stable discrete nullspace motion");
+  const YAML::Node limit_avoidance = requireNode(node, "joint_limit_avoidance", path);
+  const std::string limit_avoidance_path = joinPath(path, "joint_limit_avoidance");
+  config.joint_limit_border = requireNonNegative(limit_avoidance, "border", limit_avoidance_path);
+  // The borders of a DOF's two limits must not overlap: the middle of its range stays free.
+  if (config.joint_limit_border >= 0.5)
+    throw ConfigError(joinPath(limit_avoidance_path, "border") + ": must be < 0.5 (a fraction of each DOF's range " +
+                      "next to either limit), got " + formatNumber(config.joint_limit_border));
+  config.joint_limit_weight = requireNonNegative(limit_avoidance, "weight", limit_avoidance_path);
+  config.joint_limit_fade = requirePositive(limit_avoidance, "fade_displacement", limit_avoidance_path);
+  // In the border both terms pull: the rate of the discrete nullspace motion is their sum.
+  const double max_limit_rate =
+      config.nullspace_gain * (config.joint_center_weights.maxCoeff() + config.joint_limit_weight);
+  if (config.joint_limit_border > 0.0 && max_limit_rate >= config.control_rate)
+    throw ConfigError(limit_avoidance_path + ": nullspace_gain * (max joint_center_weights + weight) (" +
+                      formatNumber(max_limit_rate) + ") must be < control_rate (" +
                       formatNumber(config.control_rate) + ") for a stable discrete nullspace motion");
 
   const YAML::Node walking = requireNode(node, "walking", path);
@@ -644,13 +669,28 @@ void MotionController::solve(double dt)
     walking_ = true;
 
   // --- Nullspace criterion (eqs. 3, 4) and, while walking, the walking bias. -----------------
+  // The joint limit term's share: it hands over to the collision avoidance as a task interval's
+  // displacement (eq. 10) grows (why: header comment, step 3).
+  double limit_term_share = 1.0;
+  for (std::size_t e = 0; e < state_.size(); ++e)
+    if (state_[e].has_target)
+      limit_term_share = std::min(limit_term_share, std::max(0.0, 1.0 - state_[e].interval.displacement.norm() /
+                                                                          config_.joint_limit_fade));
   for (int i = 0; i < n_; ++i)
   {
     if (isWalkingDof(i))
       xi_[i] = 0.0;
     else
+    {
       xi_[i] = -config_.nullspace_gain * config_.joint_center_weights[i] *
                jointDifference(q_ref_[i], joint_center_[i], continuous_[static_cast<std::size_t>(i)]);
+      // The joint limit avoidance term of H (header comment, step 3); a continuous joint has
+      // no limit to avoid.
+      if (!continuous_[static_cast<std::size_t>(i)] && config_.joint_limit_border > 0.0 && limit_term_share > 0.0)
+        xi_[i] -= limit_term_share * config_.nullspace_gain *
+                  jointLimitAvoidanceGradient(q_ref_[i], joint_center_[i], lower_[i], upper_[i],
+                                              config_.joint_limit_border, config_.joint_limit_weight);
+    }
   }
   if (walking_ && w.gain > 0.0)
   {

@@ -6,7 +6,11 @@
 //   - every target is reached, walked to, held off at its task interval (inside the yellow
 //     zone), or out of reach: settled at the nearest reachable point, i.e. the search of
 //     nearestReachable (target_run.h) from the settled posture got the hand no more than
-//     reach_tolerance (config/experiment.yaml) closer; nothing else may stop the hand short.
+//     reach_tolerance (config/experiment.yaml) closer; nothing else may stop the hand short;
+//   - and no out_of_reach target is a local minimum of the controller: the second search, from
+//     the rest posture with the base where it settled, must not get the hand reach_tolerance
+//     closer at a posture outside the yellow zone (the issue: "reaches ... every target outside
+//     the yellow zone that its joint limits allow"; README, the joint limit avoidance).
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/target_run.h>
 
@@ -91,7 +95,12 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
           self_collision_avoidance::loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
           "target_run")
           .reach_tolerance;
-  for (const char* name : { "name", "outcome", "reason", "red_zone", "min_distance_m", "error_m", "nearest_reachable_m" })
+  const double yellow_zone =
+      self_collision_avoidance::parseZones(
+          self_collision_avoidance::loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/humanoid.yaml")["zones"], "zones")
+          .yellow_zone;
+  for (const char* name : { "name", "outcome", "reason", "red_zone", "min_distance_m", "error_m", "nearest_reachable_m",
+                            "reachable_from_rest_m", "rest_search_self_distance_m" })
     ASSERT_TRUE(column.count(name)) << "CSV has no column " << name;
   int rows = 0;
   while (std::getline(in, line))
@@ -112,6 +121,11 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
       const double nearest = std::stod(f[column["nearest_reachable_m"]]);
       EXPECT_LT(error - nearest, reach_tolerance)
           << name << ": out of reach " << 1e3 * (error - nearest) << " mm short of the nearest reachable point";
+      const double from_rest = std::stod(f[column["reachable_from_rest_m"]]);
+      const double rest_distance = std::stod(f[column["rest_search_self_distance_m"]]);
+      EXPECT_FALSE(error - from_rest >= reach_tolerance && rest_distance >= yellow_zone)
+          << name << ": a local minimum: from the rest posture the hand gets " << 1e3 * (error - from_rest)
+          << " mm closer, " << 1e3 * rest_distance << " mm from the body";
     }
   }
   EXPECT_EQ(rows, g_n);

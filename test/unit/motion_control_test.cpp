@@ -319,6 +319,122 @@ TEST_F(MotionControlTest, WithoutTargetsEveryDofFollowsTheJointCenter)
   }
 }
 
+// Section III.A's joint limit avoidance term of H (motion_control.h, step 3), one DOF at a time:
+// zero over the middle of the range and at the joint center, pointing away from the nearer
+// limit in the borders, continuous, and the derivative (central differences) of the border
+// potential 1/2 w (distance beyond the border edge)^2.
+TEST(JointLimitAvoidanceTest, GradientIsZeroInTheMiddleAndPointsAwayFromTheLimits)
+{
+  const double lower = -1.6, upper = 0.35, border = 0.3, weight = 8.0;
+  const double width = border * (upper - lower);
+  const double middle = 0.5 * (lower + upper);
+  auto gradient = [&](double q, double center) {
+    return jointLimitAvoidanceGradient(q, center, lower, upper, border, weight);
+  };
+  // The potential from its definition: the squared distance beyond the nearer border edge,
+  // an edge never nearer the middle than the joint center.
+  auto potential = [&](double q, double center) {
+    const double edge_lo = std::min(lower + width, center);
+    const double edge_hi = std::max(upper - width, center);
+    const double beyond = std::max(0.0, edge_lo - q) + std::max(0.0, q - edge_hi);
+    return 0.5 * weight * beyond * beyond;
+  };
+  for (double q = lower + width; q <= upper - width; q += 0.01)
+    EXPECT_EQ(gradient(q, middle), 0.0) << q;
+  EXPECT_NEAR(gradient(upper, middle), weight * width, 1e-12);   // in the upper border: > 0, so
+  EXPECT_NEAR(gradient(lower, middle), -weight * width, 1e-12);  // xi = -gain dH/dq points inward
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> in_range(lower, upper);
+  const double h = 1e-6;
+  for (int k = 0; k < 1000; ++k)
+  {
+    const double center = in_range(rng);
+    EXPECT_EQ(gradient(center, center), 0.0) << "at its joint center a DOF feels no limit term";
+    const double q = in_range(rng);
+    const double numeric = (potential(q + h, center) - potential(q - h, center)) / (2.0 * h);
+    EXPECT_NEAR(gradient(q, center), numeric, 1e-6) << "q " << q << " center " << center;
+    EXPECT_NEAR(gradient(q + 1e-9, center), gradient(q, center), 1e-7) << "continuous at " << q;
+    EXPECT_GE(gradient(q, center) * (q - center), 0.0) << "never pulls away from the joint center";
+  }
+}
+
+// Random target 47 of the experiment (random_targets --cores --seed 1; avoidance never active,
+// every pair more than 80 mm apart): high up to the right and behind. Without the joint limit
+// avoidance the task drives r_shoulder_roll into its limit on the way (the arm raised sideways),
+// the robot walks under the target, and the hand settles about 86 mm below it with the roll
+// and r_shoulder_yaw at their limits, where no feasible motion brings it closer (out_of_reach),
+// though from the rest posture, with the base where it stands, a posture reaches it exactly.
+// With it the redundancy keeps the roll out of its limit and the target is reached.
+TEST_F(MotionControlTest, HighTargetBesideTheShoulderIsReachedNotLeftAtTheShoulderRollLimit)
+{
+  const TargetRunConfig judge = experimentJudge();
+  const Eigen::Vector3d target(-0.406, -0.831, 1.380);
+  const double border = h_.config.joint_limit_border;
+  ASSERT_GT(border, 0.0) << "the shipped configuration has the joint limit avoidance on";
+  auto reach = [&](double limit_border, double* roll) {
+    h_.config.joint_limit_border = limit_border;
+    makeController();
+    setTarget(right_, target);
+    run(judge.time_limit);
+    *roll = input_.q[dof("r_shoulder_roll")];
+    return (effectorPosition(input_.q, right_) - target).norm();
+  };
+  double roll_without = 0.0, roll_with = 0.0;
+  const double without = reach(0.0, &roll_without);
+  const double with = reach(border, &roll_with);
+  std::printf("high target beside the shoulder: without the limit term %.4f m off (r_shoulder_roll %.3f), "
+              "with it %.2g m off (r_shoulder_roll %.3f)\n",
+              without, roll_without, with, roll_with);
+  const Dof& roll = h_.model->dofs()[dof("r_shoulder_roll")];
+  EXPECT_GT(without, 0.05) << "the case this test is about: a local minimum without the term";
+  EXPECT_LT(roll_without, roll.lower + 1e-6);
+  EXPECT_LT(with, judge.reach_tolerance);
+  EXPECT_GT(roll_with, roll.lower + 1e-3);
+}
+
+// Where the collision avoidance holds an effector (a task interval's displacement of at least
+// joint_limit_avoidance.fade_displacement) the joint limit term steps back (motion_control.h,
+// step 3): the same inputs give the same motion with the term on and off. Without a
+// displacement it moves the DOFs out of their borders while the hand holds its target.
+TEST_F(MotionControlTest, JointLimitTermStepsBackWhereTheAvoidanceHoldsTheHand)
+{
+  const double border = h_.config.joint_limit_border;
+  const double fade = h_.config.joint_limit_fade;
+  struct Result
+  {
+    Eigen::VectorXd q;
+    double hand_motion;
+  };
+  auto hold = [&](double limit_border, double displacement) {
+    h_.config.joint_limit_border = limit_border;
+    makeController();
+    Eigen::VectorXd q = h_.robot.rest_posture;
+    q[dof("r_shoulder_roll")] = -1.45;  // inside the border of its lower limit (-1.6)
+    q[dof("r_elbow")] = -2.3;           // and of its lower limit (-2.5)
+    input_.q = q;
+    const Eigen::Vector3d start = effectorPosition(q, right_);
+    setTarget(right_, start);
+    TaskInterval& interval = input_.effectors[static_cast<std::size_t>(right_)].interval;
+    interval.displacement = Eigen::Vector3d(0.0, -displacement, 0.0);
+    interval.lower = Eigen::Vector3d(0.0, -displacement, 0.0);
+    interval.upper = Eigen::Vector3d::Zero();
+    run(3.0);
+    return Result{input_.q, (effectorPosition(input_.q, right_) - start - interval.displacement).norm()};
+  };
+  const Result held_on = hold(border, fade);
+  const Result held_off = hold(0.0, fade);
+  EXPECT_LT((held_on.q - held_off.q).cwiseAbs().maxCoeff(), 1e-12) << "the term acted inside the yellow zone";
+  const Result free_on = hold(border, 0.0);
+  const Result free_off = hold(0.0, 0.0);
+  const int roll = dof("r_shoulder_roll");
+  const int elbow = dof("r_elbow");
+  std::printf("limit term, hand held: r_shoulder_roll %.3f (without the term %.3f), r_elbow %.3f (%.3f), hand %.2g m "
+              "off\n",
+              free_on.q[roll], free_off.q[roll], free_on.q[elbow], free_off.q[elbow], free_on.hand_motion);
+  EXPECT_GT(free_on.q[roll] - free_off.q[roll], 0.01) << "the limit term did not act";
+  EXPECT_LT(free_on.hand_motion, 1e-4) << "the term moved the hand (it acts in the nullspace only)";
+}
+
 TEST_F(MotionControlTest, TaskIntervalMovesTheCommandedTarget)
 {
   const Eigen::Vector3d target = reachablePoint(left_, -0.9, -1.0);
@@ -936,6 +1052,27 @@ TEST(MotionControlConfigTest, ErrorsNameTheEntry)
             std::string::npos);
   EXPECT_NE(message([](YAML::Node& n) { n.remove("command_lead"); }).find("motion_control.command_lead: missing"),
             std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["joint_limit_avoidance"]["border"] = 0.5; })
+                .find("motion_control.joint_limit_avoidance.border: must be < 0.5"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["joint_limit_avoidance"]["weight"] = -1.0; })
+                .find("motion_control.joint_limit_avoidance.weight: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["joint_limit_avoidance"].remove("border"); })
+                .find("motion_control.joint_limit_avoidance.border: missing"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n.remove("joint_limit_avoidance"); })
+                .find("motion_control.joint_limit_avoidance: missing"),
+            std::string::npos);
+  EXPECT_NE(message([](YAML::Node& n) { n["joint_limit_avoidance"]["weight"] = 300.0; })
+                .find("motion_control.joint_limit_avoidance: nullspace_gain * (max joint_center_weights + weight)"),
+            std::string::npos);
+  EXPECT_EQ(message([](YAML::Node& n) {
+              n["joint_limit_avoidance"]["border"] = 0.0;
+              n["joint_limit_avoidance"]["weight"] = 300.0;
+            }),
+            "no error")
+      << "border 0 turns the term off: its weight cannot destabilise anything";
   EXPECT_THROW(parseMotionControlConfig(YAML::Node(), *h.model, "motion_control"), ConfigError);
 }
 
