@@ -127,6 +127,10 @@ const char* pairSelectionName(PairSelection pairs);
 bool parsePairSelection(const std::string& name, PairSelection& pairs);
 const char* approachLimitName(ApproachLimit limit);
 bool parseApproachLimit(const std::string& name, ApproachLimit& limit);
+// Every name the parse functions accept, for an error text: "'smallest' or 'all'",
+// "'all', 'against' or 'separate'" (built from the same lists, so it cannot go stale).
+std::string pairSelectionChoices();
+std::string approachLimitChoices();
 
 // Values equal the constants of msg/AvoidanceState.msg.
 enum class AvoidanceMode : std::uint8_t

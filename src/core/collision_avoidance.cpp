@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <string>
 
 namespace self_collision_avoidance
 {
@@ -105,14 +107,45 @@ const char* avoidanceModeName(AvoidanceMode mode)
   return "unknown";
 }
 
+namespace
+{
+// Every value of the enums, in the order the error texts list them.
+constexpr PairSelection kPairSelections[] = {PairSelection::Smallest, PairSelection::All};
+constexpr ApproachLimit kApproachLimits[] = {ApproachLimit::All, ApproachLimit::Against, ApproachLimit::Separate};
+
+// "'a', 'b' or 'c'" from the names of `values`.
+template <typename Enum, std::size_t N>
+std::string quotedChoices(const Enum (&values)[N], const char* (*name)(Enum))
+{
+  std::string text;
+  for (std::size_t i = 0; i < N; ++i)
+  {
+    if (i > 0)
+      text += i + 1 == N ? " or " : ", ";
+    text += std::string("'") + name(values[i]) + "'";
+  }
+  return text;
+}
+}  // namespace
+
 const char* pairSelectionName(PairSelection pairs)
 {
   return pairs == PairSelection::All ? "all" : "smallest";
 }
 
+std::string pairSelectionChoices()
+{
+  return quotedChoices(kPairSelections, pairSelectionName);
+}
+
+std::string approachLimitChoices()
+{
+  return quotedChoices(kApproachLimits, approachLimitName);
+}
+
 bool parsePairSelection(const std::string& name, PairSelection& pairs)
 {
-  for (const PairSelection value : {PairSelection::Smallest, PairSelection::All})
+  for (const PairSelection value : kPairSelections)
     if (name == pairSelectionName(value))
     {
       pairs = value;
@@ -137,7 +170,7 @@ const char* approachLimitName(ApproachLimit limit)
 
 bool parseApproachLimit(const std::string& name, ApproachLimit& limit)
 {
-  for (const ApproachLimit value : {ApproachLimit::All, ApproachLimit::Against, ApproachLimit::Separate})
+  for (const ApproachLimit value : kApproachLimits)
     if (name == approachLimitName(value))
     {
       limit = value;
@@ -164,7 +197,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
 
   const std::string pairs = requireString(section, "pairs", path);
   if (!parsePairSelection(pairs, params.pairs))
-    fail(joinPath(path, "pairs"), "must be 'smallest' or 'all', got '" + pairs + "'");
+    fail(joinPath(path, "pairs"), "must be " + pairSelectionChoices() + ", got '" + pairs + "'");
 
   params.spring_constant = requirePositive(section, "spring_constant", path);
   params.compliance = perJointVector(section, "compliance", path, model, false);
@@ -203,8 +236,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
   params.approach_distance = requireNonNegative(section, "approach_distance", path);
   const std::string limit = requireString(section, "approach_limit", path);
   if (!parseApproachLimit(limit, params.approach_limit))
-    fail(joinPath(path, "approach_limit"),
-         "must be 'all', 'against' or 'separate', got '" + limit + "'");
+    fail(joinPath(path, "approach_limit"), "must be " + approachLimitChoices() + ", got '" + limit + "'");
   params.marker_rate = requireNonNegative(section, "marker_rate", path);
   validateCollisionAvoidanceParams(params, model, path);
   return params;

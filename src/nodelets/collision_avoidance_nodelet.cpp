@@ -137,7 +137,7 @@ void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
   pnh.getParam("enabled", params.enabled);
   std::string pairs;
   if (pnh.getParam("pairs", pairs) && !parsePairSelection(pairs, params.pairs))
-    throw ConfigError(pnh.resolveName("pairs") + ": must be 'smallest' or 'all', got '" + pairs + "'");
+    throw ConfigError(pnh.resolveName("pairs") + ": must be " + pairSelectionChoices() + ", got '" + pairs + "'");
   pnh.getParam("spring_constant", params.spring_constant);
   pnh.getParam("compliance_scale", params.compliance_scale);
   pnh.getParam("step_width", params.step_width);
@@ -145,8 +145,8 @@ void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
   pnh.getParam("approach_distance", params.approach_distance);
   std::string limit;
   if (pnh.getParam("approach_limit", limit) && !parseApproachLimit(limit, params.approach_limit))
-    throw ConfigError(pnh.resolveName("approach_limit") +
-                      ": must be 'all', 'against' or 'separate', got '" + limit + "'");
+    throw ConfigError(pnh.resolveName("approach_limit") + ": must be " + approachLimitChoices() + ", got '" +
+                      limit + "'");
   pnh.getParam("joint_center_time_constant", params.joint_center_time_constant);
   pnh.getParam("interval_time_constant", params.interval_time_constant);
   pnh.getParam("recovery_tolerance", params.recovery_tolerance);
@@ -570,10 +570,10 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
   try
   {
     if (!parsePairSelection(config.pairs, params.pairs))
-      throw ConfigError("pairs: must be 'smallest' or 'all', got '" + config.pairs + "'");
+      throw ConfigError("pairs: must be " + pairSelectionChoices() + ", got '" + config.pairs + "'");
     if (!parseApproachLimit(config.approach_limit, params.approach_limit))
-      throw ConfigError("approach_limit: must be 'all', 'against' or 'separate', got '" +
-                        config.approach_limit + "'");
+      throw ConfigError("approach_limit: must be " + approachLimitChoices() + ", got '" + config.approach_limit +
+                        "'");
     avoidance_->setParams(params);
     if (params.enabled != old.enabled)
       NODELET_WARN("collision avoidance %s", params.enabled ? "enabled" : "DISABLED (no force, no interval, no stop)");

@@ -946,6 +946,50 @@ TEST_F(AvoidanceTest, BadEntriesAreNamed)
   EXPECT_EQ(avoidance.params().zones.red_zone, params.zones.red_zone);
 }
 
+// The names in the error texts are the names the parser takes: each listed name parses and
+// names its value again, and a refused name's error lists them all.
+TEST_F(AvoidanceTest, ErrorTextsListEveryNameTheParserTakes)
+{
+  EXPECT_EQ(sca::pairSelectionChoices(), "'smallest' or 'all'");
+  EXPECT_EQ(sca::approachLimitChoices(), "'all', 'against' or 'separate'");
+  for (const sca::PairSelection value : {sca::PairSelection::Smallest, sca::PairSelection::All})
+  {
+    const std::string name = sca::pairSelectionName(value);
+    EXPECT_NE(sca::pairSelectionChoices().find("'" + name + "'"), std::string::npos) << name;
+    sca::PairSelection parsed = value == sca::PairSelection::All ? sca::PairSelection::Smallest
+                                                                   : sca::PairSelection::All;
+    ASSERT_TRUE(sca::parsePairSelection(name, parsed)) << name;
+    EXPECT_EQ(parsed, value) << name;
+  }
+  for (const sca::ApproachLimit value :
+       {sca::ApproachLimit::All, sca::ApproachLimit::Against, sca::ApproachLimit::Separate})
+  {
+    const std::string name = sca::approachLimitName(value);
+    EXPECT_NE(sca::approachLimitChoices().find("'" + name + "'"), std::string::npos) << name;
+    sca::ApproachLimit parsed =
+        value == sca::ApproachLimit::All ? sca::ApproachLimit::Separate : sca::ApproachLimit::All;
+    ASSERT_TRUE(sca::parseApproachLimit(name, parsed)) << name;
+    EXPECT_EQ(parsed, value) << name;
+  }
+  sca::PairSelection pairs = sca::PairSelection::All;
+  EXPECT_FALSE(sca::parsePairSelection("largest", pairs));
+  sca::ApproachLimit limit = sca::ApproachLimit::All;
+  EXPECT_FALSE(sca::parseApproachLimit("sideways", limit));
+
+  YAML::Node copy = YAML::Clone(yaml);
+  copy["collision_avoidance"]["approach_limit"] = "sideways";
+  try
+  {
+    sca::parseCollisionAvoidanceParams(copy, model, robot);
+    ADD_FAILURE() << "approach_limit 'sideways' was accepted";
+  }
+  catch (const sca::ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(sca::approachLimitChoices() + ", got 'sideways'"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
