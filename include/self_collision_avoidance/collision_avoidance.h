@@ -85,7 +85,13 @@
 // Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control
 // freezes); Recovery (after a reset inside the yellow zone: targets ignored, the virtual force
 // alone pushes the robot out; ends when the yellow zone is left); Disabled (`enabled: false`,
-// for the comparison experiments: no force, no interval, no stop; zones are still reported).
+// for the comparison experiments: no force, no interval; zones are still reported, and the
+// red-zone stop stays in force unless the start-up entry `red_zone_stop` is false).
+//
+// Fail-safe input: a cycle whose joint positions, distances, normals or closest points are not
+// finite, or whose pairs are inconsistent (a pair nearer than the minimum, an unknown link), is
+// refused: the outputs hold, AvoidanceOutput::hold is set (the motion control holds every DOF
+// until a valid cycle) and the reason names the field. A latched stop stays latched.
 #pragma once
 
 #include <self_collision_avoidance/config_util.h>
@@ -147,7 +153,10 @@ const char* avoidanceModeName(AvoidanceMode mode);
 // have dofCount() entries in model DOF order.
 struct CollisionAvoidanceParams
 {
-  bool enabled = true;
+  bool enabled = true;  // false: no force, no interval (comparison runs); the stop stays
+  // The red-zone emergency stop. A start-up entry only (never reconfigured): false is for the
+  // avoidance-off comparison runs that count red-zone entries, and the nodelet warns loudly.
+  bool red_zone_stop = true;
   PairSelection pairs = PairSelection::Smallest;
   Zones zones{0.100, 0.050, 0.003};  // from the robot YAML's `zones:`, m
   double spring_constant = 0.0;      // k of eq. 6, N/m
@@ -215,7 +224,8 @@ struct AvoidanceOutput
   Eigen::VectorXd delta_q;  // eq. 9, unfiltered, dofCount()
   double delta_q_norm = 0.0;
   int pushing_pairs = 0;     // pairs that contributed a force this cycle
-  bool input_valid = true;   // false: q or distances not finite, outputs held
+  bool input_valid = true;   // false: the input was refused (see the top of the file)
+  bool hold = false;         // the motion control must hold: the input was refused
   std::string reason;        // why motion stopped; empty when it did not
 };
 
@@ -233,6 +243,10 @@ public:
   // finite: the filters do not advance). No heap allocation (the reason string is reserved).
   void step(const KinematicState& state, const SelfDistanceResult& distances,
             const std::vector<EffectorTarget>& targets, double dt, AvoidanceOutput& out);
+
+  // A cycle refused before it reached step() (the adapter could not read its input): the outputs
+  // hold as for a refused step(), out.hold is set and out.reason is `reason`.
+  void refuseCycle(const char* reason, AvoidanceOutput& out) const;
 
   // Releases a latched stop. Refused (false) while inside the red zone unless `force`. A reset
   // while inside the yellow zone enters Recovery. `message` says what happened.
@@ -258,6 +272,9 @@ public:
   const std::string& stopReason() const { return stop_reason_; }
 
 private:
+  // False (out.reason naming the field) unless every value step() uses is finite and consistent.
+  bool checkInput(const KinematicState& state, const SelfDistanceResult& distances,
+                  const std::vector<EffectorTarget>& targets, AvoidanceOutput& out) const;
   // Adds the force of one pair inside the yellow zone to dq_, dx_sum_, f_sum_.
   void addPair(const KinematicState& state, const PairDistance& pair);
   void computeInverseCompliance();

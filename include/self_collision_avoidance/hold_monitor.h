@@ -1,18 +1,25 @@
-// Whether the motion control may move, or must hold (issue 8, "robustness and safety"). ROS-free;
-// the motion control nodelet feeds it times in s (ROS time: simulated time in lockstep) and
-// holds (MotionController::hold()) while update() says so:
+// Whether the motion control may move, or must hold. ROS-free; the motion control nodelet feeds
+// it times in s (ROS time: simulated time in lockstep) and holds (MotionController::hold())
+// while update() says so:
 //
 //   JointStates  no joint state arrived for longer than motion_control.joint_state_timeout
 //                (by arrival time): there is nothing measured to control from.
-//   Guard        the guard is required (~require_guard, default true) and the newest avoidance
-//                output, the older of the newest task_intervals and the newest joint_center,
-//                was computed from a joint state stamped more than motion_control.guard_timeout
-//                before now, or no avoidance output arrived yet: the controller must not move
-//                without a working self-collision guard.
+//   Guard        the guard is required (~require_guard, default true) and either no avoidance
+//                output (task_intervals and joint_center) arrived yet, or none arrived for
+//                longer than motion_control.guard_timeout (by arrival time), or the newest one
+//                was computed from a joint state stamped more than guard_timeout before now:
+//                the controller must not move without a working self-collision guard.
+//   ClockSkew    the outputs arrive, but their stamps lie more than guard_timeout in the future,
+//                or in the past while the joint states themselves arrive stamped that far from
+//                this host's clock: the clocks of two hosts differ (the joint states are
+//                stamped by the driver's clock, judged here by this one). Holding is the safe
+//                answer; HoldState::skew says by how much, so the user can fix the clocks.
 //
 // Joint states come first: without them there is nothing to guard. The avoidance stamps its
 // outputs with the stamp of the joint state it computed them from (self_distance carries it
-// through), so the age of the guard is the age of the measurement it is based on.
+// through), so the age of the guard is the age of the measurement it is based on. Arrival times
+// make a stopped avoidance visible whatever its stamps say (a stamp from the future would
+// otherwise keep the guard fresh until the clock caught up with it).
 #pragma once
 
 #include <cstdint>
@@ -23,7 +30,8 @@ enum class HoldCause : std::uint8_t
 {
   None = 0,         // may move
   JointStates = 1,  // joint states stale
-  Guard = 2         // avoidance outputs stale or missing
+  Guard = 2,        // avoidance outputs stale or missing
+  ClockSkew = 3     // avoidance outputs arrive, but their stamps are off this host's clock
 };
 
 const char* holdCauseName(HoldCause cause);
@@ -41,6 +49,7 @@ struct HoldState
   HoldCause previous = HoldCause::None;  // the cause of the update() before
   double age = 0.0;      // s, of what is stale (infinity: never arrived); 0 when not holding
   double timeout = 0.0;  // s, its timeout; 0 when not holding
+  double skew = 0.0;     // s, ClockSkew: stamps minus this host's clock (> 0: in the future)
   bool changed() const { return cause != previous; }
 };
 
@@ -50,11 +59,11 @@ public:
   // Timeouts in s, > 0 (the nodelet validates them from the config).
   HoldMonitor(double joint_state_timeout, double guard_timeout, bool require_guard);
 
-  // A valid joint state arrived at `time`.
-  void jointStateArrived(double time);
-  // An avoidance output computed from the joint state stamped `stamp` arrived. An older stamp
-  // than one seen before does not make the guard younger.
-  void guardOutputArrived(GuardOutput output, double stamp);
+  // A valid joint state stamped `stamp` arrived at `time` (stamp 0: unstamped, "now").
+  void jointStateArrived(double time, double stamp);
+  // An avoidance output computed from the joint state stamped `stamp` arrived at `time`. An
+  // older stamp than one seen before is ignored: it makes the guard neither younger nor fresh.
+  void guardOutputArrived(GuardOutput output, double stamp, double time);
   // Forget every arrival (e.g. after the clock jumped back).
   void reset();
 
@@ -77,8 +86,10 @@ private:
   bool require_guard_;
   bool have_joint_state_ = false;
   double joint_state_time_ = 0.0;
+  double joint_state_offset_ = 0.0;  // stamp - arrival time of the newest joint state
   bool have_output_[2] = {false, false};
   double output_stamp_[2] = {0.0, 0.0};
+  double output_time_[2] = {0.0, 0.0};
   HoldState state_;
 };
 

@@ -119,8 +119,9 @@
 // task interval's displacement is larger than stall_threshold): walking must not undo the
 // avoidance. A stalled hand keeps the walk going until it is within stall_threshold.
 //
-// Emergency stop (input): every DOF holds the position it had when the stop began (zero
-// velocity, walking stopped) until released; trajectories restart from the actual positions.
+// Emergency stop (input): every DOF holds the measured position of the cycle the stop began in
+// (zero velocity, walking stopped) until released; trajectories restart from the actual
+// positions. The nodelet also sets this input while the avoidance holds (its input refused).
 //
 // No allocation per cycle: all storage is made by the constructor (checked by a malloc-counting
 // unit test).

@@ -16,6 +16,13 @@ struct TaskInterval
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
 };
 
+// Finite, and lower <= 0 <= upper on every axis (what the motion control accepts).
+inline bool isValidInterval(const TaskInterval& interval)
+{
+  return interval.lower.allFinite() && interval.upper.allFinite() && interval.displacement.allFinite() &&
+         (interval.lower.array() <= 0.0).all() && (interval.upper.array() >= 0.0).all();
+}
+
 // The target the motion control tracks: the user's target moved by the displacement, clipped
 // to the interval box (Section III.C).
 inline Eigen::Vector3d commandedTarget(const Eigen::Vector3d& target, const TaskInterval& interval)

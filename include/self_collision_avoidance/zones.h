@@ -22,10 +22,11 @@ struct Zones
   double yellow_zone;   // paper: 0.050 m (d_yz of eq. 5)
   double red_zone;      // paper: 0.003 m
 
-  // The zone of a pair at `distance` (m); a distance <= 0 (contact, penetration) is red.
+  // The zone of a pair at `distance` (m); a distance <= 0 (contact, penetration) is red, and so
+  // is a distance that is not a number: an unknown distance is never free.
   Zone classify(double distance) const
   {
-    if (distance < red_zone)
+    if (!(distance >= red_zone))
       return Zone::Red;
     if (distance < yellow_zone)
       return Zone::Yellow;

@@ -19,6 +19,7 @@ namespace self_collision_avoidance
 namespace
 {
 constexpr std::size_t kReasonCapacity = 512;  // reserved so step() never allocates
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(const std::string& path, const std::string& what)
 {
@@ -189,11 +190,14 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                    {"enabled", "pairs", "spring_constant", "compliance", "compliance_scale",
                     "step_width", "max_displacement",
                     "joint_center_time_constant", "interval_time_constant",
-                    "recovery_tolerance", "approach_distance", "approach_limit", "marker_rate"});
+                    "recovery_tolerance", "approach_distance", "approach_limit", "marker_rate",
+                    "red_zone_stop"});
   CollisionAvoidanceParams params;
   params.zones = robot.zones;
   params.rest_posture = robot.rest_posture;
   params.enabled = requireBool(section, "enabled", path);
+  // Optional, true when absent: only a start-up entry can switch the stop off, never `enabled`.
+  params.red_zone_stop = section["red_zone_stop"].IsDefined() ? requireBool(section, "red_zone_stop", path) : true;
 
   const std::string pairs = requireString(section, "pairs", path);
   if (!parsePairSelection(pairs, params.pairs))
@@ -377,6 +381,67 @@ void CollisionAvoidance::holdOutputs(AvoidanceOutput& out) const
     out.intervals[e] = intervals_[e];
 }
 
+bool CollisionAvoidance::checkInput(const KinematicState& state, const SelfDistanceResult& distances,
+                                    const std::vector<EffectorTarget>& targets, AvoidanceOutput& out) const
+{
+  // Every value a cycle uses must be finite, else the cycle is refused with the field named: a
+  // NaN compares false with every zone, so a cycle computed from it would see no red zone.
+  const auto refuse = [&](const char* field, long index) {
+    char buffer[kReasonCapacity];
+    if (index >= 0)
+      std::snprintf(buffer, sizeof buffer, "%s[%ld]: not finite, an unknown link, or nearer than min_distance", field, index);
+    else
+      std::snprintf(buffer, sizeof buffer, "%s: not finite, or an unknown link", field);
+    out.reason.assign(buffer);
+    return false;
+  };
+  const auto pair_ok = [&](const PairDistance& pair) {
+    const int links = model_.linkCount();
+    return std::isfinite(pair.distance) && pair.normal.allFinite() && pair.point_a.allFinite() &&
+           pair.point_b.allFinite() && pair.link_a >= 0 && pair.link_b >= 0 && pair.link_a < links &&
+           pair.link_b < links;
+  };
+  if (state.q.size() != model_.dofCount() || !state.q.allFinite())
+    return refuse("joint_state.position", -1);
+  if (static_cast<int>(state.link_poses.size()) != model_.linkCount())
+    return refuse("joint_state (forward kinematics)", -1);
+  const PairDistance& minimum = distances.minimum;
+  // No checked pair at all (+inf, no links) is valid: nothing can collide.
+  const bool no_pair = minimum.link_a < 0 && minimum.link_b < 0 && minimum.distance == kInfinity;
+  if (!no_pair && !pair_ok(minimum))
+    return refuse("self_distance.min_distance", -1);
+  for (std::size_t k = 0; k < distances.pairs.size(); ++k)
+    if (!pair_ok(distances.pairs[k]) || distances.pairs[k].distance < minimum.distance)
+      return refuse("self_distance.pairs", static_cast<long>(k));
+  if (targets.size() != effectors_.size())
+    return refuse("targets (one per effector)", -1);
+  for (std::size_t e = 0; e < targets.size(); ++e)
+    if (targets[e].active && !targets[e].position.allFinite())
+      return refuse("target", static_cast<long>(e));
+  return true;
+}
+
+void CollisionAvoidance::refuseCycle(const char* reason, AvoidanceOutput& out) const
+{
+  // Nothing to compute from: hold the last outputs (never propagate a NaN), and tell the motion
+  // control to hold (out.hold: no motion until a valid cycle). A latched stop stays latched.
+  if (reason != nullptr)
+    out.reason.assign(reason);
+  out.input_valid = false;
+  out.hold = true;
+  holdOutputs(out);
+  out.mode = mode();
+  out.emergency_stop = stopped_;
+  out.zone = Zone::Red;  // an unknown distance: the worst zone, never free
+  out.pushing_pairs = 0;
+  out.delta_x.setZero();
+  out.virtual_force.setZero();
+  out.delta_q.setZero();
+  out.delta_q_norm = 0.0;
+  for (std::size_t e = 0; e < effectors_.size(); ++e)
+    out.interval_active[e] = false;
+}
+
 void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceResult& distances,
                               const std::vector<EffectorTarget>& targets, double dt,
                               AvoidanceOutput& out)
@@ -386,18 +451,13 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   const double d = minimum.distance;
   const Zones& zones = params_.zones;
 
-  out.input_valid = q.allFinite() && !std::isnan(d) && minimum.normal.allFinite() &&
-                    targets.size() == effectors_.size();
-  for (std::size_t e = 0; out.input_valid && e < targets.size(); ++e)
-    out.input_valid = !targets[e].active || targets[e].position.allFinite();
-  if (!out.input_valid)
+  if (!checkInput(state, distances, targets, out))
   {
-    // Nothing to compute from: hold the last outputs (never propagate a NaN).
-    holdOutputs(out);
-    out.mode = mode();
-    out.emergency_stop = stopped_;
+    refuseCycle(nullptr, out);  // out.reason: set by checkInput
     return;
   }
+  out.input_valid = true;
+  out.hold = false;
 
   out.min_distance = d;
   out.zone = zones.classify(d);
@@ -408,8 +468,9 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   last_min_distance_ = d;
   last_zone_ = out.zone;
 
-  // Red zone: stop in this very cycle, latched until resetEmergencyStop().
-  if (params_.enabled && !stopped_)
+  // Red zone: stop in this very cycle, latched until resetEmergencyStop(). In force also with
+  // the avoidance disabled (`enabled: false`); only the start-up entry red_zone_stop removes it.
+  if (params_.red_zone_stop && !stopped_)
   {
     bool red = out.zone == Zone::Red;
     if (recovery_)  // pushing out after a reset inside the red zone: only a worsening stops

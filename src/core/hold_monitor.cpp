@@ -1,6 +1,7 @@
 #include <self_collision_avoidance/hold_monitor.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace self_collision_avoidance
@@ -15,6 +16,8 @@ const char* holdCauseName(HoldCause cause)
       return "joint states stale";
     case HoldCause::Guard:
       return "guard stale";
+    case HoldCause::ClockSkew:
+      return "clock skew";
   }
   return "?";
 }
@@ -24,17 +27,20 @@ HoldMonitor::HoldMonitor(double joint_state_timeout, double guard_timeout, bool 
 {
 }
 
-void HoldMonitor::jointStateArrived(double time)
+void HoldMonitor::jointStateArrived(double time, double stamp)
 {
   have_joint_state_ = true;
   joint_state_time_ = time;
+  joint_state_offset_ = stamp == 0.0 ? 0.0 : stamp - time;
 }
 
-void HoldMonitor::guardOutputArrived(GuardOutput output, double stamp)
+void HoldMonitor::guardOutputArrived(GuardOutput output, double stamp, double time)
 {
   const auto i = static_cast<std::size_t>(output);
-  if (!have_output_[i] || stamp > output_stamp_[i])
-    output_stamp_[i] = stamp;
+  if (have_output_[i] && stamp < output_stamp_[i])
+    return;
+  output_stamp_[i] = stamp;
+  output_time_[i] = time;
   have_output_[i] = true;
 }
 
@@ -67,11 +73,35 @@ HoldState HoldMonitor::evaluate(double now) const
   if (!require_guard_)
     return s;
   const double guard_age = guardAge(now);
-  if (guard_age > guard_timeout_)
+  const double arrival_age = have_output_[0] && have_output_[1]
+                                 ? now - std::min(output_time_[0], output_time_[1])
+                                 : std::numeric_limits<double>::infinity();
+  s.timeout = guard_timeout_;
+  if (arrival_age > guard_timeout_)
   {
+    // Nothing arrived for too long (or never): stale, whatever the stamps say.
     s.cause = HoldCause::Guard;
+    s.age = std::isinf(guard_age) ? guard_age : std::max(arrival_age, guard_age);
+  }
+  else if (guard_age < -guard_timeout_)
+  {
+    // From the future: no latency explains it.
+    s.cause = HoldCause::ClockSkew;
+    s.skew = -guard_age;
     s.age = guard_age;
-    s.timeout = guard_timeout_;
+  }
+  else if (guard_age > guard_timeout_)
+  {
+    // Old stamps that arrive in time: the joint states' own offset tells a slow pipeline (the
+    // guard is stale) from a clock that differs (the joint states arrive as old as the outputs).
+    const bool skewed = std::abs(joint_state_offset_) > guard_timeout_;
+    s.cause = skewed ? HoldCause::ClockSkew : HoldCause::Guard;
+    s.skew = skewed ? joint_state_offset_ : 0.0;
+    s.age = guard_age;
+  }
+  else
+  {
+    s.timeout = 0.0;
   }
   return s;
 }

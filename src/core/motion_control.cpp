@@ -61,12 +61,6 @@ double jointDifference(double q, double center, bool continuous)
 
 bool allFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-bool validInterval(const TaskInterval& interval)
-{
-  return interval.lower.allFinite() && interval.upper.allFinite() && interval.displacement.allFinite() &&
-         (interval.lower.array() <= 0.0).all() && (interval.upper.array() >= 0.0).all();
-}
-
 // Moves `point` toward `goal` by the first-order low pass of time constant tau over dt, at
 // most max_step; returns the step taken.
 Eigen::Vector3d lowPassStep(Eigen::Vector3d& point, const Eigen::Vector3d& goal, double dt, double tau,
@@ -486,7 +480,7 @@ void MotionController::acceptInputs(const MotionControlInput& input, bool positi
         s.target = in.target;
         s.resetWalkTriggers();  // a new target: its own stall history
       }
-      if (validInterval(in.interval))
+      if (isValidInterval(in.interval))
         s.interval = in.interval;
       else
       {
@@ -555,9 +549,11 @@ const MotionControlOutput& MotionController::step(const MotionControlInput& inpu
   out_.velocity_scale = 1.0;
   if (input.emergency_stop)
   {
-    // Every DOF holds where it was when the stop began.
+    // Every DOF holds at the measured posture of the cycle the stop began in (inside the
+    // limits): a posture the robot is in, not the reference, which may lead it by up to
+    // command_lead steps.
     if (!stopped_)
-      hold_q_ = q_ref_;
+      hold_q_ = input.q.cwiseMax(lower_).cwiseMin(upper_);
     stopped_ = true;
     restartMotion();
     for (std::size_t e = 0; e < state_.size(); ++e)

@@ -1,15 +1,33 @@
 // The robot part of config/<robot>.yaml: zones, capsule model (paper Section II), pairs,
 // effectors and rest posture. Every refusal names the entry (see config_util.h).
 #include <self_collision_avoidance/robot_config.h>
+#include <self_collision_avoidance/segment_distance.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
 namespace self_collision_avoidance
 {
+namespace
+{
+// Numbers as written in YAML: a fine primitive may touch its coarse one to this, m.
+constexpr double kContainmentTolerance = 1e-9;
+
+// How far (m) the farthest end ball of `inner` reaches outside `outer`; <= 0: contained.
+double containmentExcess(const Primitive& outer, const Primitive& inner)
+{
+  double excess = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& end : { inner.a, inner.b })
+    excess = std::max(excess, closestPointsSegmentSegment(end, end, outer.a, outer.b).distance + inner.radius -
+                                  outer.radius);
+  return excess;
+}
+}  // namespace
+
 namespace
 {
 std::string indexed(const std::string& path, std::size_t index)
@@ -105,6 +123,18 @@ std::vector<Segment> parseSegments(const YAML::Node& root, const KinematicModel&
                           " primitives, got " + std::to_string(fine.size()));
       for (std::size_t k = 0; k < fine.size(); ++k)
         segment.fine.push_back(parsePrimitive(fine[k], indexed(fine_path, k)));
+    }
+    // The two-layer switch at the warning zone is safe only if the coarse distance is a lower
+    // bound of the fine one (Section II), i.e. the coarse primitive contains each fine one: a
+    // primitive is the hull of its end balls, so each end ball of a fine one must lie inside.
+    for (std::size_t k = 0; k < segment.fine.size(); ++k)
+    {
+      const double outside = containmentExcess(segment.coarse, segment.fine[k]);
+      if (outside > kContainmentTolerance)
+        throw ConfigError(indexed(fine_path, k) + ": sticks out of the coarse primitive by " + formatNumber(outside) +
+                          " m: the coarse primitive must contain every fine one (else a pair could reach the "
+                          "red zone while the coarse layer still says it is outside the warning zone); grow "
+                          "the coarse radius or length (fit_capsules writes models that hold this)");
     }
     // Without a fine model the coarse primitive is the fine model (Section II: the fine layer
     // refines a pair only where a finer model exists).

@@ -32,6 +32,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -259,6 +260,19 @@ SelfDistanceResult SelfDistanceCalculator::makeResult() const
   return result;
 }
 
+namespace
+{
+// The ordering of the minimum: a distance that is not a number comes first, so that it becomes
+// the minimum and its zone is red (Zones::classify): a failed narrow phase is never dropped as
+// "far", and the avoidance refuses the result (no motion on an unknown distance).
+bool nearer(double candidate, double best)
+{
+  if (std::isnan(candidate))
+    return !std::isnan(best);
+  return candidate < best;
+}
+}  // namespace
+
 void SelfDistanceCalculator::compute(const KinematicState& state, SelfDistanceResult& result) const
 {
   Impl& impl = *impl_;
@@ -294,7 +308,7 @@ void SelfDistanceCalculator::compute(const KinematicState& state, SelfDistanceRe
     if (!(coarse.distance < warning_zone))
     {
       // Outside the warning zone: the coarse model answers for this pair (Section II).
-      if (coarse.distance < best.distance)
+      if (nearer(coarse.distance, best.distance))
       {
         best = coarse;
         best.primitive_a = -1;
@@ -315,7 +329,7 @@ void SelfDistanceCalculator::compute(const KinematicState& state, SelfDistanceRe
       {
         impl.evaluate(seg_a.fine_begin + i, seg_b.fine_begin + j, state, fine);
         ++result.fine_evaluations;
-        if (fine.distance < fine_best.distance)
+        if (nearer(fine.distance, fine_best.distance))
         {
           fine_best = fine;
           fine_best.primitive_a = i;
@@ -325,7 +339,7 @@ void SelfDistanceCalculator::compute(const KinematicState& state, SelfDistanceRe
     }
     result.pairs.emplace_back();
     impl.fill(fine_best, k, Layer::Fine, state, result.pairs.back());
-    if (fine_best.distance < best.distance)
+    if (nearer(fine_best.distance, best.distance))
     {
       best = fine_best;
       best_pair = k;

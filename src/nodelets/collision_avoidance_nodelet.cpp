@@ -45,6 +45,7 @@
 #include <self_collision_avoidance/ros/input_checks.h>
 #include <self_collision_avoidance/ros/publish_registry.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
+#include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
@@ -87,8 +88,8 @@ private:
   bool resetCallback(ResetEmergencyStop::Request& request, ResetEmergencyStop::Response& response);
   void reconfigureCallback(CollisionAvoidanceConfig& config, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
-  // Fills result_ from the message; false (with `error`) if a link is unknown.
-  bool toResult(const SelfDistance& msg, std::string& error);
+  // A refused self_distance: outputs held, hold set, published with the last valid stamp.
+  void refuse(const std::string& error);
   void publishOutputs(const ros::Time& stamp);
   void publishMarkers(const ros::Time& stamp);
   void publishEmergencyStop(bool stopped);  // with mutex_ held (or before any callback)
@@ -151,6 +152,7 @@ void CollisionAvoidanceNodelet::readPrivateOverrides(const ros::NodeHandle& pnh,
   pnh.getParam("interval_time_constant", params.interval_time_constant);
   pnh.getParam("recovery_tolerance", params.recovery_tolerance);
   pnh.getParam("marker_rate", params.marker_rate);
+  pnh.getParam("red_zone_stop", params.red_zone_stop);  // start-up only, never reconfigured
 }
 
 CollisionAvoidanceNodelet::~CollisionAvoidanceNodelet()
@@ -230,9 +232,6 @@ void CollisionAvoidanceNodelet::onInit()
   CollisionAvoidanceConfig initial = CollisionAvoidanceConfig::__getDefault__();
   initial.enabled = params.enabled;
   initial.pairs = pairSelectionName(params.pairs);
-  initial.warning_zone = params.zones.warning_zone;
-  initial.yellow_zone = params.zones.yellow_zone;
-  initial.red_zone = params.zones.red_zone;
   initial.spring_constant = params.spring_constant;
   initial.compliance_scale = params.compliance_scale;
   initial.step_width = params.step_width;
@@ -270,51 +269,25 @@ void CollisionAvoidanceNodelet::onInit()
                model_->dofCount(), robot_.effectors.size(), params.zones.red_zone, params.zones.yellow_zone,
                params.spring_constant, params.step_width,
                pairSelectionName(params.pairs),
-               params.enabled ? "enabled" : "DISABLED (no force, no interval, no red-zone stop)");
+               params.enabled ? "enabled" : "DISABLED (no force, no interval; the red-zone stop stays)");
+  if (!params.red_zone_stop)
+    NODELET_WARN("**********************************************************************************\n"
+                 "  RED-ZONE STOP DISABLED (red_zone_stop: false): nothing stops this robot when two of\n"
+                 "  its segments come closer than %.4f m. For avoidance-off comparison runs in\n"
+                 "  simulation only; never on a robot.\n"
+                 "**********************************************************************************",
+                 params.zones.red_zone);
 }
 
-bool CollisionAvoidanceNodelet::toResult(const SelfDistance& msg, std::string& error)
+void CollisionAvoidanceNodelet::refuse(const std::string& error)
 {
-  auto convert = [&](const SegmentPairDistance& m, PairDistance& pair) {
-    pair.link_a = model_->linkIndex(m.link_a);
-    pair.link_b = model_->linkIndex(m.link_b);
-    if (pair.link_a < 0 || pair.link_b < 0)
-    {
-      error = "unknown link '" + (pair.link_a < 0 ? m.link_a : m.link_b) + "'";
-      return false;
-    }
-    pair.primitive_a = m.primitive_a;
-    pair.primitive_b = m.primitive_b;
-    pair.point_a = toEigen(m.point_a);
-    pair.point_b = toEigen(m.point_b);
-    pair.point_a_local = toEigen(m.point_a_local);
-    pair.point_b_local = toEigen(m.point_b_local);
-    pair.normal = toEigen(m.normal);
-    pair.distance = m.distance;
-    pair.layer = m.layer == SegmentPairDistance::FINE ? Layer::Fine : Layer::Coarse;
-    return true;
-  };
-  result_.pairs.clear();
-  for (const SegmentPairDistance& m : msg.pairs)
-  {
-    if (result_.pairs.size() == result_.pairs.capacity())
-      break;  // more pairs than the model has: never with a consistent self-distance nodelet
-    result_.pairs.emplace_back();
-    if (!convert(m, result_.pairs.back()))
-      return false;
-  }
-  if (msg.minimum.link_a.empty())
-  {
-    // No checked pair at all: nothing can collide.
-    result_.minimum = PairDistance();
-  }
-  else if (!convert(msg.minimum, result_.minimum))
-  {
-    return false;
-  }
-  result_.minimum.distance = msg.min_distance;
-  result_.zone = static_cast<Zone>(msg.zone);
-  return true;
+  SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (outputs held, motion control holds)",
+      names::kSelfDistance, error.c_str());
+  const std::string reason = std::string(names::kSelfDistance) + " refused: " + error;
+  avoidance_->refuseCycle(reason.c_str(), out_);
+  // The stamp of the last valid cycle: a refused message's own stamp may be the bad part, and
+  // must never make the guard look fresh.
+  publishOutputs(last_stamp_);
 }
 
 void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPtr& msg)
@@ -331,16 +304,17 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
       state_pub_.publish(last_state_);
       return;
     }
-    if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
+    // The distances were computed at the joint state the message carries: one stamp for both.
+    if (msg->header.stamp != js.header.stamp)
+      error = "header.stamp " + std::to_string(msg->header.stamp.toSec()) + " s is not joint_state.header.stamp " +
+              std::to_string(js.header.stamp.toSec()) + " s";
+    else if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
+      error = "joint_state: " + error;
+    else if (!fromSelfDistanceMsg(*model_, *msg, robot_.capsules.pairs.size(), result_, error) && error.empty())
+      error = "not readable";
+    if (!error.empty())
     {
-      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: joint_state: %s (outputs held)",
-          names::kSelfDistance, error.c_str());
-      return;
-    }
-    if (!toResult(*msg, error))
-    {
-      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (outputs held)", names::kSelfDistance,
-          error.c_str());
+      refuse(error);
       return;
     }
     // dt from the stamps of the joint states the distances were computed at; a repeated or
@@ -354,9 +328,9 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     model_->forwardKinematics(q_, state_);
     const bool was_stopped = avoidance_->stopped();
     avoidance_->step(state_, result_, targets_, dt, out_);
-    if (!out_.input_valid)
-      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: not finite (outputs held)",
-          names::kSelfDistance);
+    if (out_.hold)
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (outputs held, motion control holds)",
+          names::kSelfDistance, out_.reason.c_str());
     const bool stopped = out_.emergency_stop;
     const bool stop_changed = stopped != was_stopped;
     if (stopped && !was_stopped)
@@ -364,8 +338,8 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
       NODELET_ERROR("%s", out_.reason.c_str());
       recordLatchedStop();
     }
-    if (avoidance_->params().enabled == false && out_.zone == Zone::Red)
-      SCA_WALL_THROTTLE(NODELET_WARN, kRepeatedLogPeriod, "avoidance disabled: red zone entered (%.4f m), no stop",
+    if (!avoidance_->params().red_zone_stop && out_.zone == Zone::Red && !out_.hold)
+      SCA_WALL_THROTTLE(NODELET_WARN, kRepeatedLogPeriod, "red_zone_stop false: red zone entered (%.4f m), no stop",
           out_.min_distance);
     // The stop goes out in the same cycle, before the other outputs.
     if (stop_changed)
@@ -424,6 +398,9 @@ void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
     m.upper = toVector3Msg(out_.intervals[e].upper);
     m.displacement = toVector3Msg(out_.intervals[e].displacement);
   }
+  intervals->emergency_stop = out_.emergency_stop;
+  intervals->hold = out_.hold;
+  intervals->reason = out_.reason;
   last_intervals_ = intervals;
   task_intervals_pub_.publish(last_intervals_);
 
@@ -556,9 +533,6 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
   const CollisionAvoidanceParams old = avoidance_->params();
   CollisionAvoidanceParams params = old;
   params.enabled = config.enabled;
-  params.zones.warning_zone = config.warning_zone;
-  params.zones.yellow_zone = config.yellow_zone;
-  params.zones.red_zone = config.red_zone;
   params.spring_constant = config.spring_constant;
   params.compliance_scale = config.compliance_scale;
   params.step_width = config.step_width;
@@ -576,7 +550,8 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
                         "'");
     avoidance_->setParams(params);
     if (params.enabled != old.enabled)
-      NODELET_WARN("collision avoidance %s", params.enabled ? "enabled" : "DISABLED (no force, no interval, no stop)");
+      NODELET_WARN("collision avoidance %s",
+                   params.enabled ? "enabled" : "DISABLED (no force, no interval; the red-zone stop stays)");
   }
   catch (const ConfigError& e)
   {
@@ -584,9 +559,6 @@ void CollisionAvoidanceNodelet::reconfigureCallback(CollisionAvoidanceConfig& co
     NODELET_ERROR("dynamic_reconfigure refused: %s; keeping the previous values", e.what());
     config.enabled = old.enabled;
     config.pairs = pairSelectionName(old.pairs);
-    config.warning_zone = old.zones.warning_zone;
-    config.yellow_zone = old.zones.yellow_zone;
-    config.red_zone = old.zones.red_zone;
     config.spring_constant = old.spring_constant;
     config.compliance_scale = old.compliance_scale;
     config.step_width = old.step_width;
@@ -607,8 +579,10 @@ void CollisionAvoidanceNodelet::diagnose(diagnostic_updater::DiagnosticStatusWra
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no self_distance received yet");
   else if (mode == AvoidanceMode::Stopped)
     status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, avoidance_->stopReason());
+  else if (out_.hold)
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "holding: " + out_.reason);
   else if (mode == AvoidanceMode::Disabled)
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "avoidance disabled (no force, no interval, no stop)");
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "avoidance disabled (no force, no interval)");
   else if (mode == AvoidanceMode::Recovery)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "recovery: pushing out of the yellow zone, targets ignored");
   else
@@ -620,6 +594,8 @@ void CollisionAvoidanceNodelet::diagnose(diagnostic_updater::DiagnosticStatusWra
                          (out_.link_b >= 0 ? model_->linkName(out_.link_b) : std::string("-")));
   status.add("|dq|", out_.delta_q_norm);
   status.add("emergency stop", avoidance_->stopped());
+  status.add("red-zone stop in force", avoidance_->params().red_zone_stop);
+  status.add("hold (input refused)", out_.hold);
   status.add("reason", avoidance_->stopReason());
 }
 

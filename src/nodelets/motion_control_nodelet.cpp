@@ -98,6 +98,10 @@ private:
   void jointCenterCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
+  // input_.emergency_stop from its three sources (mutex_ held).
+  void updateStopInput();
+  // The time an avoidance output arrived, for the guard (mutex_ held).
+  double arrivalTime() const;
   void controlCallback(const ros::TimerEvent& event);
   // The control cycle, at `now`: on the timer (real time), on a joint state
   // (cycle_on_joint_state) or on the lockstep trigger.
@@ -128,6 +132,7 @@ private:
   bool cycle_on_joint_state_ = false;
 
   // Each subscription's callbacks run one at a time, so each map has one user.
+  std::vector<std::string> effector_names_;
   std::unique_ptr<JointNameMap> joint_state_map_;
   std::unique_ptr<JointNameMap> joint_center_map_;
   Eigen::VectorXd joint_state_q_;
@@ -139,6 +144,10 @@ private:
   std::unique_ptr<HoldMonitor> monitor_;  // joint states and guard: hold or move
   ros::Time joint_state_stamp_;  // the header stamp of the last valid joint state
   bool was_stopped_ = false;
+  bool topic_stop_ = false;   // emergency_stop topic
+  bool guard_stop_ = false;   // task_intervals.emergency_stop
+  bool guard_hold_ = false;   // task_intervals.hold: the avoidance refused its input
+  std::string guard_reason_;  // task_intervals.reason
   MotionControlStatus last_status_ = MotionControlStatus::NoState;  // of the last cycle
   bool last_walking_ = false;
   bool lockstep_ = false;
@@ -238,11 +247,10 @@ void MotionControlNodelet::onInit()
       })));
   // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
   // holds up the control cycle (include/self_collision_avoidance/ros/target_listener.h).
-  std::vector<std::string> effectors;
   for (int e = 0; e < controller_->effectorCount(); ++e)
-    effectors.push_back(controller_->effector(e).name);
+    effector_names_.push_back(controller_->effector(e).name);
   target_listener_ = std::make_unique<TargetListener>(
-      nh, effectors, root_frame_, *tf_buffer_, config_.tf_timeout, checks_,
+      nh, effector_names_, root_frame_, *tf_buffer_, config_.tf_timeout, checks_,
       [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
       [this](const std::string& topic, const std::string& reason) {
         SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid target",
@@ -310,7 +318,7 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
       action = trigger_.jointState(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
     input_.q = joint_state_q_;
     // Lockstep: simulated time is the stamp (this process's clock may lag a step behind).
-    monitor_->jointStateArrived((lockstep_ ? msg->header.stamp : ros::Time::now()).toSec());
+    monitor_->jointStateArrived((lockstep_ ? msg->header.stamp : ros::Time::now()).toSec(), msg->header.stamp.toSec());
     joint_state_stamp_ = msg->header.stamp;
   }
   if (lockstep_)
@@ -351,7 +359,8 @@ void MotionControlNodelet::clearTarget(int effector)
 void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
   std::string error;
-  if (!joint_center_map_->read(msg->name, msg->position, joint_center_q_, error))
+  if (!checkJointCenterStamp(*msg, checks_, ros::Time::now().toSec(), error) ||
+      !joint_center_map_->read(msg->name, msg->position, joint_center_q_, error))
   {
     SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid joint center",
         names::kJointCenter, error.c_str());
@@ -361,7 +370,7 @@ void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::Co
   {
     std::lock_guard<std::mutex> lock(mutex_);
     input_.joint_center = joint_center_q_;
-    monitor_->guardOutputArrived(GuardOutput::JointCenter, msg->header.stamp.toSec());
+    monitor_->guardOutputArrived(GuardOutput::JointCenter, msg->header.stamp.toSec(), arrivalTime());
     if (lockstep_)
       action = trigger_.jointCenter(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
@@ -370,11 +379,12 @@ void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::Co
 
 void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& msg)
 {
-  if (!msg->header.frame_id.empty() && msg->header.frame_id != root_frame_)
+  // The whole message or nothing: a refused one neither moves an interval nor freshens the guard.
+  std::string error;
+  if (!checkTaskIntervalsMsg(*msg, effector_names_, root_frame_, checks_, ros::Time::now().toSec(), error))
   {
-    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: frame '%s', expected the root frame '%s'",
-        names::kTaskIntervals, msg->header.frame_id.c_str(),
-        root_frame_.c_str());
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid intervals",
+        names::kTaskIntervals, error.c_str());
     return;
   }
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
@@ -383,27 +393,16 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
     for (const EffectorTaskInterval& m : msg->intervals)
     {
       const int e = controller_->effectorIndex(m.effector);
-      if (e < 0)
-      {
-        SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s: unknown effector '%s' ignored",
-            names::kTaskIntervals, m.effector.c_str());
-        continue;
-      }
-      TaskInterval interval;
-      interval.lower = toEigen(m.lower);
-      interval.upper = toEigen(m.upper);
-      interval.displacement = toEigen(m.displacement);
-      // The core refuses a bad interval (non-finite, or not lower <= 0 <= upper) and keeps the
-      // last valid one; the refusal is reported by the control cycle.
       EffectorInput& in = input_.effectors[static_cast<std::size_t>(e)];
-      in.interval = interval;
+      in.interval.lower = toEigen(m.lower);
+      in.interval.upper = toEigen(m.upper);
+      in.interval.displacement = toEigen(m.displacement);
       // Lockstep: the step takes the target this interval was computed for, and drops it with
       // the interval (the target listener's own accepts and clears are ignored). The target
       // listeners of the avoidance and of this nodelet are two threads, and simulated time runs
-      // as fast as the pipeline computes: while this one's thread waited for a core, the
-      // avoidance's had taken a new target, and the arm stood still for 0.3 s of simulated time
-      // (a CI run: the experiment judged it settled 428 mm short). In recovery the avoidance
-      // reports no target, so the arm follows the joint center without a task.
+      // as fast as the pipeline computes: a target taken by one before the other would leave
+      // the arm standing still for simulated time. In recovery the avoidance reports no target,
+      // so the arm follows the joint center without a task.
       if (lockstep_)
       {
         in.has_target = m.has_target;
@@ -411,17 +410,36 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
           in.target = toEigen(m.target);
       }
     }
-    monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec());
+    // The stop and the hold travel with the intervals, under the same guard: the control knows
+    // the stop state whenever it may move.
+    guard_stop_ = msg->emergency_stop;
+    guard_hold_ = msg->hold;
+    guard_reason_ = msg->reason;
+    updateStopInput();
+    monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec(), arrivalTime());
     if (lockstep_)
       action = trigger_.taskIntervals(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
   lockstepAction(action);
 }
 
+double MotionControlNodelet::arrivalTime() const
+{
+  // Lockstep: simulated time is the newest joint state's stamp (this process's clock may lag).
+  return (lockstep_ && !joint_state_stamp_.isZero() ? joint_state_stamp_ : ros::Time::now()).toSec();
+}
+
+void MotionControlNodelet::updateStopInput()
+{
+  input_.emergency_stop = topic_stop_ || guard_stop_ || guard_hold_;
+}
+
 void MotionControlNodelet::emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg)
 {
+  // A second source of the stop (e.g. an operator's): either one stops.
   std::lock_guard<std::mutex> lock(mutex_);
-  input_.emergency_stop = msg->data;
+  topic_stop_ = msg->data;
+  updateStopInput();
 }
 
 void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
@@ -461,10 +479,17 @@ void MotionControlNodelet::reportHold(const HoldState& hold)
     NODELET_ERROR("guard stale: the newest avoidance output (%s, %s) is %.3f s old (guard_timeout %.3f s): holding "
                   "the last command (no motion without a working self-collision guard)",
                   names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
+  else if (hold.cause == HoldCause::ClockSkew)
+    NODELET_ERROR("clock skew: the avoidance outputs (%s, %s) are stamped %.3f s %s this host's clock, more than "
+                  "guard_timeout %.3f s: holding. The stamps are the joint state publisher's; synchronise the "
+                  "clocks of the hosts (chrony or NTP)",
+                  names::kTaskIntervals, names::kJointCenter, std::abs(hold.skew),
+                  hold.skew > 0.0 ? "ahead of" : "behind", hold.timeout);
   if (hold.previous == HoldCause::JointStates && hold.cause != HoldCause::JointStates)
     NODELET_INFO("%s: joint states back%s", names::kJointStates,
                  hold.cause == HoldCause::None ? ", resuming from the measured state" : "");
-  else if (hold.previous == HoldCause::Guard && hold.cause == HoldCause::None)
+  else if ((hold.previous == HoldCause::Guard || hold.previous == HoldCause::ClockSkew) &&
+           hold.cause == HoldCause::None)
     NODELET_INFO("guard up (%s, %s): moving from the measured state", names::kTaskIntervals, names::kJointCenter);
 }
 
@@ -486,6 +511,13 @@ void MotionControlNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper&
     status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
                     "holding: guard stale (avoidance output %s, %s %.3f s old, guard_timeout %.3f s)",
                     names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
+  else if (hold.cause == HoldCause::ClockSkew)
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                    "holding: clock skew (avoidance outputs stamped %.3f s %s this host's clock, guard_timeout "
+                    "%.3f s): synchronise the hosts' clocks",
+                    std::abs(hold.skew), hold.skew > 0.0 ? "ahead of" : "behind", hold.timeout);
+  else if (guard_hold_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "holding: the avoidance refused its input: " + guard_reason_);
   else if (last_status_ == MotionControlStatus::EmergencyStop)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "emergency stop: every DOF holds");
   else
@@ -497,6 +529,8 @@ void MotionControlNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper&
   status.add("guard_timeout (s)", monitor_->guardTimeout());
   status.add("joint_state_timeout (s)", monitor_->jointStateTimeout());
   status.add("emergency stop", input_.emergency_stop);
+  status.add("clock skew (s)", hold.skew);
+  status.add("avoidance hold", guard_hold_);
 }
 
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
@@ -520,8 +554,12 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
       return;  // the joint-state callback runs the cycle; the timer only holds
     if (input_.emergency_stop != was_stopped_)
     {
-      if (input_.emergency_stop)
-        NODELET_WARN("emergency stop: every DOF holds");
+      if (guard_hold_ && !guard_stop_ && !topic_stop_)
+        NODELET_ERROR("holding every DOF at the measured posture: the avoidance refused its input (%s)",
+                      guard_reason_.c_str());
+      else if (input_.emergency_stop)
+        NODELET_WARN("emergency stop: every DOF holds at the measured posture%s%s", guard_reason_.empty() ? "" : ": ",
+                     guard_reason_.c_str());
       else
         NODELET_INFO("emergency stop released");
       was_stopped_ = input_.emergency_stop;

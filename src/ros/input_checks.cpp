@@ -1,5 +1,9 @@
-#include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/input_checks.h>
+
+#include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/task_interval.h>
+
+#include <algorithm>
 
 namespace self_collision_avoidance
 {
@@ -30,6 +34,77 @@ bool checkTargetMsg(const geometry_msgs::PointStamped& msg, const InputChecks& c
     return false;
   }
   return checkStamp(msg.header.stamp.toSec(), now, checks.max_stamp_offset, error);
+}
+
+namespace
+{
+bool checkOutputStamp(const ros::Time& stamp, const InputChecks& checks, double now, std::string& error)
+{
+  if (stamp.isZero())
+  {
+    error = "header.stamp: zero (an avoidance output carries the stamp of its joint state)";
+    return false;
+  }
+  return checkStamp(stamp.toSec(), now, checks.max_stamp_offset, error);
+}
+}  // namespace
+
+bool checkTaskIntervalsMsg(const TaskIntervals& msg, const std::vector<std::string>& effectors,
+                           const std::string& root_frame, const InputChecks& checks, double now, std::string& error)
+{
+  if (!msg.header.frame_id.empty() && msg.header.frame_id != root_frame)
+  {
+    error = "header.frame_id '" + msg.header.frame_id + "': expected the root frame '" + root_frame + "'";
+    return false;
+  }
+  if (!checkOutputStamp(msg.header.stamp, checks, now, error))
+    return false;
+  if (msg.intervals.size() != effectors.size())
+  {
+    error = "intervals: " + std::to_string(msg.intervals.size()) + " entries, expected one per effector (" +
+            std::to_string(effectors.size()) + ")";
+    return false;
+  }
+  std::vector<bool> seen(effectors.size(), false);
+  for (std::size_t k = 0; k < msg.intervals.size(); ++k)
+  {
+    const EffectorTaskInterval& m = msg.intervals[k];
+    const std::string field = "intervals[" + std::to_string(k) + "]";
+    const auto it = std::find(effectors.begin(), effectors.end(), m.effector);
+    if (it == effectors.end())
+    {
+      error = field + ".effector: unknown effector '" + m.effector + "'";
+      return false;
+    }
+    const auto e = static_cast<std::size_t>(it - effectors.begin());
+    if (seen[e])
+    {
+      error = field + ".effector: '" + m.effector + "' repeated";
+      return false;
+    }
+    seen[e] = true;
+    if (m.has_target && !toEigen(m.target).allFinite())
+    {
+      error = field + ".target: not finite";
+      return false;
+    }
+    TaskInterval interval;
+    interval.lower = toEigen(m.lower);
+    interval.upper = toEigen(m.upper);
+    interval.displacement = toEigen(m.displacement);
+    if (!isValidInterval(interval))
+    {
+      error = field + ": lower, upper or displacement not finite, or not lower <= 0 <= upper";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool checkJointCenterStamp(const sensor_msgs::JointState& msg, const InputChecks& checks, double now,
+                           std::string& error)
+{
+  return checkOutputStamp(msg.header.stamp, checks, now, error);
 }
 
 }  // namespace self_collision_avoidance

@@ -2,6 +2,9 @@
 
 #include <self_collision_avoidance/ros/conversions.h>
 
+#include <cmath>
+#include <string>
+
 namespace self_collision_avoidance
 {
 static_assert(static_cast<int>(Zone::Free) == SelfDistance::FREE && static_cast<int>(Zone::Warning) == SelfDistance::WARNING &&
@@ -36,6 +39,84 @@ void toSelfDistanceMsg(const KinematicModel& model, const SelfDistanceResult& re
     toSegmentPairDistanceMsg(model, result.pairs[i], msg.pairs[i]);
   msg.coarse_evaluations = static_cast<std::uint32_t>(result.coarse_evaluations);
   msg.fine_evaluations = static_cast<std::uint32_t>(result.fine_evaluations);
+}
+
+namespace
+{
+// `index` >= 0: the entry of `field` (built only for an error: nothing allocates on the way).
+bool fromSegmentPairDistanceMsg(const KinematicModel& model, const SegmentPairDistance& m, const char* name,
+                                long index, PairDistance& pair, std::string& error)
+{
+  const auto field = [&] { return std::string(name) + (index >= 0 ? "[" + std::to_string(index) + "]" : ""); };
+  pair = PairDistance();
+  pair.link_a = model.linkIndex(m.link_a);
+  pair.link_b = model.linkIndex(m.link_b);
+  if (pair.link_a < 0 || pair.link_b < 0)
+  {
+    error = field() + (pair.link_a < 0 ? ".link_a" : ".link_b") + ": unknown link '" +
+            (pair.link_a < 0 ? m.link_a : m.link_b) + "'";
+    return false;
+  }
+  if (m.layer != SegmentPairDistance::FINE && m.layer != SegmentPairDistance::COARSE)
+  {
+    error = field() + ".layer: must be COARSE (0) or FINE (1), got " + std::to_string(m.layer);
+    return false;
+  }
+  pair.primitive_a = m.primitive_a;
+  pair.primitive_b = m.primitive_b;
+  pair.point_a = toEigen(m.point_a);
+  pair.point_b = toEigen(m.point_b);
+  pair.point_a_local = toEigen(m.point_a_local);
+  pair.point_b_local = toEigen(m.point_b_local);
+  pair.normal = toEigen(m.normal);
+  pair.distance = m.distance;
+  pair.layer = m.layer == SegmentPairDistance::FINE ? Layer::Fine : Layer::Coarse;
+  return true;
+}
+}  // namespace
+
+bool fromSelfDistanceMsg(const KinematicModel& model, const SelfDistance& msg, std::size_t max_pairs,
+                         SelfDistanceResult& result, std::string& error)
+{
+  if (msg.pairs.size() > max_pairs)
+  {
+    error = "pairs: " + std::to_string(msg.pairs.size()) + " entries, the model has " + std::to_string(max_pairs) +
+            " pairs";
+    return false;
+  }
+  if (msg.zone > SelfDistance::RED)
+  {
+    error = "zone: must be FREE, WARNING, YELLOW or RED (0-3), got " + std::to_string(msg.zone);
+    return false;
+  }
+  result.pairs.clear();
+  for (std::size_t k = 0; k < msg.pairs.size(); ++k)
+  {
+    result.pairs.emplace_back();
+    if (!fromSegmentPairDistanceMsg(model, msg.pairs[k], "pairs", static_cast<long>(k), result.pairs.back(), error))
+      return false;
+  }
+  if (msg.minimum.link_a.empty() && msg.minimum.link_b.empty())
+  {
+    // No checked pair at all: nothing can collide (min_distance +inf, as toSelfDistanceMsg writes).
+    result.minimum = PairDistance();
+  }
+  else if (!fromSegmentPairDistanceMsg(model, msg.minimum, "minimum", -1, result.minimum, error))
+  {
+    return false;
+  }
+  // min_distance is what the zone was judged on: it must be the minimum's own distance (a NaN in
+  // either is the core's to refuse, so only two numbers that differ are refused here).
+  if (msg.min_distance != result.minimum.distance && !(std::isnan(msg.min_distance) || std::isnan(result.minimum.distance)))
+  {
+    error = "min_distance: " + std::to_string(msg.min_distance) + " is not minimum.distance " +
+            std::to_string(result.minimum.distance);
+    return false;
+  }
+  if (std::isnan(msg.min_distance))
+    result.minimum.distance = msg.min_distance;
+  result.zone = static_cast<Zone>(msg.zone);
+  return true;
 }
 
 }  // namespace self_collision_avoidance

@@ -21,6 +21,7 @@
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/self_distance.h>
 
+#include <dynamic_reconfigure/BoolParameter.h>
 #include <dynamic_reconfigure/Config.h>
 #include <dynamic_reconfigure/DoubleParameter.h>
 #include <dynamic_reconfigure/Reconfigure.h>
@@ -488,22 +489,28 @@ std::map<std::string, std::string> reconfigureString(const std::string& name, co
 TEST(BadInput, ReconfigureWithBadValuesIsRefusedAndTheOldValuesKept)
 {
   Harness& h = *harness;
-  const Zones& zones = h.config().zones;
   // A valid change first (so that "old values" are not just the start-up ones), then bad sets.
-  const double yellow = zones.yellow_zone + 0.005;
-  std::map<std::string, double> good = reconfigure("yellow_zone", yellow);
-  ASSERT_FALSE(good.empty()) << "no collision_avoidance/set_parameters";
-  ASSERT_DOUBLE_EQ(good["yellow_zone"], yellow);
+  std::map<std::string, double> start = reconfigure("spring_constant", 1000.0);
+  ASSERT_FALSE(start.empty()) << "no collision_avoidance/set_parameters";
+  const double spring = start["spring_constant"] + 100.0;
+  std::map<std::string, double> good = reconfigure("spring_constant", spring);
+  ASSERT_DOUBLE_EQ(good["spring_constant"], spring);
+  // The zones and the red-zone stop are start-up values only: the self distance and the
+  // avoidance judge by the same zones, and nothing at run time switches the stop off.
+  for (const char* name : {"warning_zone", "yellow_zone", "red_zone", "red_zone_stop"})
+    EXPECT_EQ(good.count(name), 0u) << name << " must not be reconfigurable";
+  const std::map<std::string, bool> bools =
+      reconfigureParameter(&dynamic_reconfigure::Config::bools, "red_zone_stop", false);
+  EXPECT_EQ(bools.count("red_zone_stop"), 0u) << "red_zone_stop must not be reconfigurable";
   const struct
   {
     const char* name;
     double value;
     const char* why;
-  } bad[] = {{"yellow_zone", 0.5 * zones.red_zone, "yellow zone below the red zone"},
-             {"red_zone", yellow + 0.01, "red zone beyond the yellow zone"},
-             {"warning_zone", 0.5 * yellow, "warning zone inside the yellow zone"},
-             {"red_zone", 0.0, "red zone zero"},
-             {"spring_constant", 0.0, "no spring"}};
+  } bad[] = {{"spring_constant", 0.0, "no spring"},
+             {"step_width", 0.0, "no step"},
+             {"compliance_scale", 0.0, "no compliance"},
+             {"max_displacement", 0.0, "no displacement"}};
   const std::size_t log_from = h.logSize();
   for (const auto& b : bad)
   {
@@ -514,7 +521,8 @@ TEST(BadInput, ReconfigureWithBadValuesIsRefusedAndTheOldValuesKept)
   // The avoidance runs on with the old values.
   const long states = h.counts().states;
   EXPECT_TRUE(h.waitFor([&] { return h.counts().states > states + 50; }, 5.0));
-  EXPECT_DOUBLE_EQ(reconfigure("yellow_zone", zones.yellow_zone)["yellow_zone"], zones.yellow_zone);
+  EXPECT_DOUBLE_EQ(reconfigure("spring_constant", start["spring_constant"])["spring_constant"],
+                   start["spring_constant"]);
 }
 
 // The two enums (pairs, approach_limit) take every name the core knows and refuse any other,

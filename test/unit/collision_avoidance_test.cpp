@@ -532,8 +532,9 @@ TEST_F(AvoidanceTest, RestoredStopLatchesUntilReset)
   EXPECT_EQ(out.mode, sca::AvoidanceMode::Normal);
 }
 
-// enabled: false (comparison experiments): no force, no interval, no stop; the zone is reported.
-TEST_F(AvoidanceTest, DisabledReportsButNeitherPushesNorStops)
+// enabled: false (comparison experiments): no force, no interval; the zone is reported, and the
+// red-zone stop stays in force: switching the avoidance off never switches the stop off.
+TEST_F(AvoidanceTest, DisabledNeitherPushesNorShiftsButStillStops)
 {
   evaluate(robot.rest_posture);
   sca::CollisionAvoidanceParams off = params;
@@ -543,20 +544,49 @@ TEST_F(AvoidanceTest, DisabledReportsButNeitherPushesNorStops)
   const int e = effector("left_arm");
   targets[e].active = true;
   targets[e].position = Eigen::Vector3d(0.3, 0.2, 0.8);
-  syntheticPair(0.001, Eigen::Vector3d::UnitY());
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());  // yellow, not red
   for (int i = 0; i < 10; ++i)
     avoidance.step(state, result, targets, dt, out);
   EXPECT_FALSE(out.emergency_stop);
   EXPECT_EQ(out.mode, sca::AvoidanceMode::Disabled);
-  EXPECT_EQ(out.zone, sca::Zone::Red);
+  EXPECT_EQ(out.zone, sca::Zone::Yellow);
   EXPECT_EQ(out.delta_q_norm, 0.0);
   EXPECT_EQ(out.intervals[e].displacement.norm(), 0.0);
   EXPECT_TRUE(out.interval_active[e]);
   EXPECT_LT((out.joint_center - robot.rest_posture).norm(), 1e-12);
-  // Switched on at run time: the red zone stops.
-  avoidance.setParams(params);
+  // The red zone stops, disabled or not, and the stop latches.
+  syntheticPair(0.001, Eigen::Vector3d::UnitY());
   avoidance.step(state, result, targets, dt, out);
   EXPECT_TRUE(out.emergency_stop);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Stopped);
+  syntheticPair(0.02, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.emergency_stop);
+}
+
+// red_zone_stop: false (a start-up entry, for the avoidance-off runs that count red-zone
+// entries): the red zone is reported and nothing stops.
+TEST_F(AvoidanceTest, RedZoneStopOffReportsWithoutStopping)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidanceParams off = params;
+  off.enabled = false;
+  off.red_zone_stop = false;
+  sca::CollisionAvoidance avoidance(model, robot, off);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  syntheticPair(0.001, Eigen::Vector3d::UnitY());
+  for (int i = 0; i < 10; ++i)
+    avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.emergency_stop);
+  EXPECT_EQ(out.zone, sca::Zone::Red);
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Disabled);
+  // The YAML entry: optional, true when absent, a bool when present.
+  EXPECT_TRUE(sca::parseCollisionAvoidanceParams(yaml, model, robot).red_zone_stop);
+  YAML::Node edited = YAML::Clone(yaml);
+  edited["collision_avoidance"]["red_zone_stop"] = false;
+  EXPECT_FALSE(sca::parseCollisionAvoidanceParams(edited, model, robot).red_zone_stop);
+  edited["collision_avoidance"]["red_zone_stop"] = "maybe";
+  EXPECT_THROW(sca::parseCollisionAvoidanceParams(edited, model, robot), sca::ConfigError);
 }
 
 // `pairs: all` adds the forces of every pair inside the yellow zone; `smallest` takes one.
@@ -592,7 +622,7 @@ TEST_F(AvoidanceTest, AllPairsAddUp)
   EXPECT_NE(all_out.delta_q[r_elbow], 0.0);
 }
 
-// Bad input (NaN) holds the outputs and is never propagated.
+// Bad input (NaN) holds the outputs, is never propagated, and asks the motion control to hold.
 TEST_F(AvoidanceTest, NonFiniteInputHolds)
 {
   evaluate(robot.rest_posture);
@@ -600,17 +630,103 @@ TEST_F(AvoidanceTest, NonFiniteInputHolds)
   sca::AvoidanceOutput out = avoidance.makeOutput();
   syntheticPair(0.02, Eigen::Vector3d::UnitY());
   avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.hold);
   const Eigen::VectorXd center = out.joint_center;
   result.minimum.distance = std::nan("");
   avoidance.step(state, result, targets, dt, out);
   EXPECT_FALSE(out.input_valid);
+  EXPECT_TRUE(out.hold);
   EXPECT_EQ(out.joint_center, center);
   syntheticPair(0.02, Eigen::Vector3d::UnitY());
   targets[0].active = true;
   targets[0].position = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
   avoidance.step(state, result, targets, dt, out);
   EXPECT_FALSE(out.input_valid);
+  EXPECT_TRUE(out.hold);
   EXPECT_TRUE(out.joint_center.allFinite());
+  targets[0].active = false;
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.input_valid);
+  EXPECT_FALSE(out.hold);
+}
+
+// Every non-finite value a cycle reads, and every inconsistency, gives a hold naming the field,
+// never the free zone and never motion: a NaN compares false with every zone boundary, so
+// without the check a NaN distance would pass the red-zone test as "not red".
+TEST_F(AvoidanceTest, EveryNonFiniteFieldHoldsAndNamesIt)
+{
+  const double nan = std::nan("");
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case
+  {
+    const char* field;
+    std::function<void()> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"self_distance.min_distance", [&] { result.minimum.distance = nan; }},
+      {"self_distance.min_distance", [&] { result.minimum.distance = inf; }},
+      {"self_distance.min_distance", [&] { result.minimum.distance = -inf; }},
+      {"self_distance.min_distance", [&] { result.minimum.normal.x() = nan; }},
+      {"self_distance.min_distance", [&] { result.minimum.point_b.z() = inf; }},
+      {"self_distance.min_distance", [&] { result.minimum.link_a = model.linkCount(); }},
+      {"self_distance.pairs[0]", [&] { result.pairs[0].distance = nan; }},
+      {"self_distance.pairs[0]", [&] { result.pairs[0].normal.y() = inf; }},
+      {"self_distance.pairs[0]", [&] { result.pairs[0].point_a.x() = nan; }},
+      {"self_distance.pairs[0]", [&] { result.pairs[0].distance = 0.001; }},  // nearer than the minimum
+      {"joint_state.position", [&] { state.q[0] = nan; }},
+  };
+  for (const Case& c : cases)
+  {
+    evaluate(robot.rest_posture);
+    sca::CollisionAvoidance avoidance(model, robot, params);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    const int e = effector("left_arm");
+    targets[e].active = true;
+    targets[e].position = state.link_poses[model.linkIndex("l_wrist")].translation();
+    syntheticPair(0.02, Eigen::Vector3d::UnitY());
+    avoidance.step(state, result, targets, dt, out);
+    ASSERT_FALSE(out.hold) << c.field;
+    const Eigen::VectorXd center = out.joint_center;
+    const sca::TaskInterval interval = out.intervals[e];
+    c.spoil();
+    avoidance.step(state, result, targets, dt, out);
+    EXPECT_TRUE(out.hold) << c.field;
+    EXPECT_FALSE(out.input_valid) << c.field;
+    EXPECT_NE(out.zone, sca::Zone::Free) << c.field;
+    EXPECT_NE(out.reason.find(c.field), std::string::npos) << c.field << ": " << out.reason;
+    EXPECT_EQ(out.joint_center, center) << c.field;
+    EXPECT_EQ(out.intervals[e].displacement, interval.displacement) << c.field;
+    EXPECT_FALSE(out.interval_active[e]) << c.field;
+    EXPECT_TRUE(out.joint_center.allFinite()) << c.field;
+  }
+  // No checked pair at all (+inf, no links) is valid: nothing can collide.
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  result.pairs.clear();
+  result.minimum = sca::PairDistance();
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_FALSE(out.hold) << out.reason;
+  EXPECT_EQ(out.zone, sca::Zone::Free);
+}
+
+// A latched stop stays latched through refused cycles.
+TEST_F(AvoidanceTest, RefusedCycleKeepsTheStop)
+{
+  evaluate(robot.rest_posture);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  syntheticPair(0.001, Eigen::Vector3d::UnitY());
+  avoidance.step(state, result, targets, dt, out);
+  ASSERT_TRUE(out.emergency_stop);
+  result.minimum.distance = std::nan("");
+  avoidance.step(state, result, targets, dt, out);
+  EXPECT_TRUE(out.hold);
+  EXPECT_TRUE(out.emergency_stop);
+  avoidance.refuseCycle("self_distance refused: test", out);
+  EXPECT_TRUE(out.emergency_stop);
+  EXPECT_EQ(out.reason, "self_distance refused: test");
+  EXPECT_TRUE(avoidance.stopped());
 }
 
 // One cycle allocates nothing (inside the yellow zone, both effectors with targets, a stop).

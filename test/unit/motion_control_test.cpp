@@ -659,6 +659,37 @@ TEST_F(MotionControlTest, EmergencyStopHoldsEveryDofUntilReleased)
   EXPECT_LT((effectorPosition(input_.q, left_) - input_.effectors[left_].target).norm(), 1e-6);
 }
 
+// The emergency hold is a posture the robot is in: the measured joint state of the cycle the
+// stop began in, not the reference, which leads a lagging measurement by up to command_lead
+// steps (here the joint states come two cycles late, as over a real loop).
+TEST_F(MotionControlTest, EmergencyStopHoldsTheMeasuredPostureNotTheLead)
+{
+  MotionController controller(h_.model, h_.robot, h_.config);
+  MotionControlInput input = controller.makeInput();
+  input.effectors[static_cast<std::size_t>(left_)].has_target = true;
+  input.effectors[static_cast<std::size_t>(left_)].target = reachablePoint(left_, -1.6, -0.2);
+  Eigen::VectorXd sent_before = input.q, sent_last = input.q;
+  for (int k = 0; k < 300; ++k)  // moving, the measurement two cycles behind the command
+  {
+    input.q = sent_before;
+    const MotionControlOutput& out = controller.step(input);
+    sent_before = sent_last;
+    sent_last = out.q_cmd;
+  }
+  input.q = sent_before;
+  ASSERT_GT((sent_last - input.q).norm(), 1e-6) << "the command must lead the measurement for this test";
+  input.emergency_stop = true;
+  const Eigen::VectorXd measured = input.q;
+  for (int k = 0; k < 10; ++k)
+  {
+    const MotionControlOutput& out = controller.step(input);
+    ASSERT_EQ(out.status, MotionControlStatus::EmergencyStop);
+    EXPECT_EQ(out.q_cmd, measured) << "cycle " << k;
+    EXPECT_TRUE(out.qdot_cmd.isZero(0.0));
+    input.q = out.q_cmd;  // the robot settles where it was commanded to hold
+  }
+}
+
 // Section IV: a target out of reach ends at the nearest reachable point, approached
 // monotonically (no oscillation), and the motion dies out. Straight up (walking enabled: the
 // paper's rule may walk on the way, and walking must then have ended) and far in front with

@@ -385,6 +385,23 @@ TEST_F(RobotConfigTest, AcceptsExactlyTenFinePrimitives)
   EXPECT_EQ(parseRobotConfig(root, model_).capsules.segments[1].fine.size(), 10u);
 }
 
+// The warning-zone switch from the coarse to the fine layer is safe only if each coarse
+// primitive contains its fine ones: a user YAML where one sticks out is refused, naming it.
+TEST_F(RobotConfigTest, RefusesAFinePrimitiveOutsideTheCoarseOne)
+{
+  YAML::Node root = copy();
+  // body: coarse capsule z 0..0.4, radius 0.15; the fine sphere at z 0.3 grows past it.
+  root["segments"][1]["fine"][1]["radius"] = 0.16;
+  EXPECT_THAT(refusal(root), StartsWith("segments[1] (body).fine[1]: sticks out of the coarse primitive by 0.01"));
+  root = copy();
+  root["segments"][1]["fine"][0]["b"] = std::vector<double>{0, 0, 0.6};  // past the coarse end
+  EXPECT_THAT(refusal(root), StartsWith("segments[1] (body).fine[0]: sticks out of the coarse primitive"));
+  // Touching it from inside is contained.
+  root = copy();
+  root["segments"][1]["fine"][1]["radius"] = 0.15;
+  EXPECT_NO_THROW(parseRobotConfig(root, model_));
+}
+
 TEST_F(RobotConfigTest, RefusesFineThatIsNotAList)
 {
   YAML::Node root = copy();

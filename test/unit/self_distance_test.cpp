@@ -722,6 +722,24 @@ TEST(SelfDistancePair, NoPairsGivesInfiniteFreeResult)
   EXPECT_EQ(result.coarse_evaluations, 0);
 }
 
+// A distance that is not a number (a pose gone NaN) is never dropped as "far": it becomes the
+// minimum, and its zone is red. (NaN compares false with everything: a plain minimum skips it.)
+TEST(SelfDistancePair, NotANumberIsTheMinimumAndRed)
+{
+  const KinematicModel model = twoLinkModel();
+  PairFixture fixture(segment(model, "a", capsule(Vector3d(0, 0, 0), Vector3d(0, 0, 1), 0.05)),
+                      segment(model, "b", capsule(Vector3d(0.5, -1, 0.5), Vector3d(0.5, 1, 0.5), 0.05)));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Vector3d(std::nan(""), 0.0, 0.0);
+  const SelfDistanceResult r = fixture.run(pose);
+  EXPECT_TRUE(std::isnan(r.minimum.distance));
+  EXPECT_EQ(r.minimum.pair, 0);
+  EXPECT_EQ(r.zone, Zone::Red);
+  EXPECT_EQ(kZones.classify(std::nan("")), Zone::Red);
+  EXPECT_EQ(kZones.classify(-std::numeric_limits<double>::infinity()), Zone::Red);
+  EXPECT_EQ(kZones.classify(std::numeric_limits<double>::infinity()), Zone::Free);
+}
+
 TEST(SelfDistancePair, RefusesBadInput)
 {
   const KinematicModel model = twoLinkModel();

@@ -2,6 +2,7 @@
 // nodelets' joint_states and <effector>/target callbacks run before anything reaches the core.
 #pragma once
 
+#include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/input_checks.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/kinematics.h>
@@ -12,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace self_collision_avoidance
 {
@@ -31,5 +33,19 @@ bool readJointState(JointNameMap& map, const sensor_msgs::JointState& msg, const
 // (checkTargetDistance) needs the effector's position and is the caller's.
 bool checkTargetMsg(const geometry_msgs::PointStamped& msg, const InputChecks& checks, double now,
                     std::string& error);
+
+// The avoidance's task_intervals as the motion control receives them: refuses (false, `error`
+// naming the field) a frame other than `root_frame` (empty: the root frame), a stamp more than
+// checks.max_stamp_offset from `now` or zero (an output is stamped with its joint state), an
+// unknown or repeated effector, a missing one (one entry per effector of `effectors`), a
+// non-finite target of an entry with has_target, and an interval that is not finite or not
+// lower <= 0 <= upper. A refused message changes nothing, not even the guard's age.
+bool checkTaskIntervalsMsg(const TaskIntervals& msg, const std::vector<std::string>& effectors,
+                           const std::string& root_frame, const InputChecks& checks, double now, std::string& error);
+
+// The avoidance's joint_center: refuses a zero stamp or one more than checks.max_stamp_offset
+// from `now`; the positions are read (and refused) by a JointNameMap.
+bool checkJointCenterStamp(const sensor_msgs::JointState& msg, const InputChecks& checks, double now,
+                           std::string& error);
 
 }  // namespace self_collision_avoidance

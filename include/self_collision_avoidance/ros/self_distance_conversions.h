@@ -1,10 +1,13 @@
-// Self distance core results -> messages (msg/SelfDistance.msg, msg/SegmentPairDistance.msg).
+// Self distance core results <-> messages (msg/SelfDistance.msg, msg/SegmentPairDistance.msg).
 #pragma once
 
 #include <self_collision_avoidance/SegmentPairDistance.h>
 #include <self_collision_avoidance/SelfDistance.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/self_distance.h>
+
+#include <cstddef>
+#include <string>
 
 namespace self_collision_avoidance
 {
@@ -15,5 +18,14 @@ void toSegmentPairDistanceMsg(const KinematicModel& model, const PairDistance& p
 // caller sets header and joint_state. With no checked pair, min_distance is +inf and the link
 // names are empty.
 void toSelfDistanceMsg(const KinematicModel& model, const SelfDistanceResult& result, SelfDistance& msg);
+
+// The message back to the core result the collision avoidance steps on. `result` must come from
+// SelfDistanceCalculator::makeResult() (or have `max_pairs` reserved); nothing is allocated
+// while the message has at most `max_pairs` pairs. Refuses (false, `error` naming the field) an
+// unknown link, more pairs than the model has (`max_pairs`), an unknown layer or zone, and a
+// min_distance that is not that of `minimum`. Values are copied as they are: their finiteness is
+// the core's check (CollisionAvoidance::step refuses and holds).
+bool fromSelfDistanceMsg(const KinematicModel& model, const SelfDistance& msg, std::size_t max_pairs,
+                         SelfDistanceResult& result, std::string& error);
 
 }  // namespace self_collision_avoidance
