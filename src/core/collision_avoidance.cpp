@@ -20,6 +20,8 @@ namespace
 {
 constexpr std::size_t kReasonCapacity = 512;  // reserved so step() never allocates
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kUnitTolerance = 1e-6;  // |normal| - 1 of a self-distance normal
+constexpr double kMaxPointNorm = 1e6;    // m from the root: no closest point of a robot is further
 
 [[noreturn]] void fail(const std::string& path, const std::string& what)
 {
@@ -389,17 +391,20 @@ bool CollisionAvoidance::checkInput(const KinematicState& state, const SelfDista
   const auto refuse = [&](const char* field, long index) {
     char buffer[kReasonCapacity];
     if (index >= 0)
-      std::snprintf(buffer, sizeof buffer, "%s[%ld]: not finite, an unknown link, or nearer than min_distance", field, index);
+      std::snprintf(buffer, sizeof buffer, "%s[%ld]: not finite, not a unit normal, an unknown link, or nearer than min_distance", field, index);
     else
-      std::snprintf(buffer, sizeof buffer, "%s: not finite, or an unknown link", field);
+      std::snprintf(buffer, sizeof buffer, "%s: not finite, not a unit normal, or an unknown link", field);
     out.reason.assign(buffer);
     return false;
   };
+  // A normal is a unit vector, and a closest point lies on the robot: anything else is not a
+  // self-distance result (and a huge value would overflow the force of eqs. 6-9).
   const auto pair_ok = [&](const PairDistance& pair) {
     const int links = model_.linkCount();
-    return std::isfinite(pair.distance) && pair.normal.allFinite() && pair.point_a.allFinite() &&
-           pair.point_b.allFinite() && pair.link_a >= 0 && pair.link_b >= 0 && pair.link_a < links &&
-           pair.link_b < links;
+    return std::isfinite(pair.distance) && pair.normal.allFinite() &&
+           std::abs(pair.normal.norm() - 1.0) <= kUnitTolerance && pair.point_a.allFinite() &&
+           pair.point_b.allFinite() && pair.point_a.norm() <= kMaxPointNorm && pair.point_b.norm() <= kMaxPointNorm &&
+           pair.link_a >= 0 && pair.link_b >= 0 && pair.link_a < links && pair.link_b < links;
   };
   if (state.q.size() != model_.dofCount() || !state.q.allFinite())
     return refuse("joint_state.position", -1);
@@ -536,6 +541,13 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     }
   }
   const bool pushing = out.pushing_pairs > 0;
+  if (!dq_.allFinite())
+  {
+    // Finite inputs can still overflow (checkInput bounds them, this is the last line): never
+    // let a NaN into the filter state.
+    refuseCycle("virtual force: joint center shift not finite", out);
+    return;
+  }
   if (recovery_ && d >= zones.yellow_zone)
     recovery_ = false;  // out of the yellow zone: targets count again
 
@@ -627,6 +639,11 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
           displacement -= beyondReach(offset, reach);  // no direction to split along: as `all`
         }
       }
+    }
+    if (!displacement.allFinite())
+    {
+      refuseCycle("task interval: displacement not finite", out);
+      return;
     }
     // The box spans from the target to the displacement (Fig. 3); all three filtered.
     const Eigen::Vector3d lower = displacement.cwiseMin(0.0);

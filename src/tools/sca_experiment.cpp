@@ -311,6 +311,9 @@ public:
     sca::CollisionAvoidanceParams avoidance =
         sca::parseCollisionAvoidanceParams(robot_.yaml, model_, robot_.config);
     avoidance.enabled = avoidance_enabled;
+    // The avoidance-off comparison counts the red-zone entries the method prevents: nothing
+    // may stop the run there (as the pipeline's red_zone_stop:=false).
+    avoidance.red_zone_stop = avoidance_enabled;
     cores_ = std::make_unique<sca::ClosedLoop>(
         robot_.model, robot_.config,
         sca::parseMotionControlConfig(robot_.yaml["motion_control"], model_, "motion_control"), avoidance,

@@ -1,7 +1,9 @@
 // rostest, paper Fig. 6: the left wrist from a start to a target, both outside the yellow zone,
 // on a straight path that passes the thigh through the yellow zone. With avoidance the minimum
 // distance stays above the red zone, the target is then reached within 1 mm and nothing stops;
-// the same run with the avoidance disabled (dynamic_reconfigure enabled:=false) comes closer.
+// the same run with the avoidance disabled (dynamic_reconfigure enabled:=false) comes closer,
+// and where it reaches the red zone the stop latches: disabling the avoidance never disables
+// the stop. Last, disabled, a target inside the thigh drives the hand into it: the stop latches.
 // Run twice: in one manager (avoidance_fig6.test) and every nodelet in its own process
 // (avoidance_fig6_standalone.test, bringup.launch standalone:=true), told apart by ~standalone.
 #include "avoidance_harness.h"
@@ -23,6 +25,9 @@ const Eigen::Vector3d kStart(0.22, 0.15, 0.55);
 const Eigen::Vector3d kTarget(-0.20, 0.15, 0.55);
 constexpr double kReachTime = 30.0;  // s, generous (real time on a shared machine)
 const std::string kFeet = "feet";
+// Inside the left thigh (Fig. 6's start is in front of it): with the avoidance off the hand
+// goes straight in.
+const Eigen::Vector3d kInsideThigh(0.0, 0.10, 0.55);
 
 struct Result
 {
@@ -118,8 +123,15 @@ TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)
   ASSERT_TRUE(harness.setEnabled(false));
   ASSERT_TRUE(harness.waitFor([&] { return harness.lastState().mode == AvoidanceState::DISABLED; }, 5.0));
   const Result off = crossing(harness, left);
+  // Disabled, the red-zone stop is still in force: it latched exactly if the red zone was entered.
+  EXPECT_EQ(off.stopped, off.min_distance < zones.red_zone) << "min distance " << off.min_distance;
+  if (off.stopped)
+  {
+    ResetEmergencyStop::Response response;
+    ASSERT_TRUE(harness.reset(true, "rostest: the disabled crossing reached the red zone", response));
+    EXPECT_TRUE(response.success) << response.message;
+  }
   ASSERT_TRUE(harness.setEnabled(true));
-  EXPECT_FALSE(off.stopped);  // disabled: no stop either
   EXPECT_LT(off.min_distance, on.min_distance);
 
   std::printf("[ Fig. 6 ] minimum distance over the crossing: with avoidance %.4f m, without %.4f m "
@@ -127,6 +139,40 @@ TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)
               on.min_distance, off.min_distance, zones.yellow_zone, zones.red_zone, on.walked, off.walked);
   RecordProperty("min_distance_with_avoidance_m", std::to_string(on.min_distance));
   RecordProperty("min_distance_without_avoidance_m", std::to_string(off.min_distance));
+}
+
+// The avoidance switched off through dynamic_reconfigure (as for a comparison run) leaves the
+// red-zone stop in force: a target inside the thigh drives the hand into it, and the stop latches
+// at the red zone and holds every DOF.
+TEST(Fig6Test, DisabledAvoidanceStillStopsInTheRedZone)
+{
+  AvoidanceHarness& harness = *new AvoidanceHarness();  // never destroyed: spinner threads
+  ASSERT_TRUE(harness.waitFor([&] { return harness.haveJointState() && harness.haveState(); }, 60.0))
+      << "no joint_states / avoidance_state: is the pipeline up?";
+  const int left = harness.effector("left_arm");
+  ASSERT_GE(left, 0);
+  const Zones& zones = harness.config().zones;
+  ASSERT_FALSE(harness.emergencyStop()) << "stopped before the test: " << harness.lastState().reason;
+  ASSERT_TRUE(harness.setEnabled(false));
+  ASSERT_TRUE(harness.waitFor([&] { return harness.lastState().mode == AvoidanceState::DISABLED; }, 5.0));
+  harness.resetTracking();
+  harness.publishTargetIn(left, kFeet, kInsideThigh);
+  const bool stopped = harness.waitFor([&] { return harness.emergencyStop(); }, kReachTime);
+  const double min_distance = harness.trackedMinDistance();
+  ASSERT_TRUE(stopped) << "no stop with the avoidance disabled: min distance " << min_distance;
+  EXPECT_LT(min_distance, zones.red_zone);
+  EXPECT_GT(min_distance, zones.red_zone - 0.01) << "the stop latched late";
+  EXPECT_EQ(harness.lastState().mode, AvoidanceState::STOPPED);
+  // Held: nothing moves while the stop is latched.
+  ros::WallDuration(0.5).sleep();
+  EXPECT_LT(harness.jointSpeed(0.3), 1e-9);
+  std::printf("[ Fig. 6 ] avoidance disabled: the stop latched at %.4f m (red zone %.3f m): %s\n", min_distance,
+              zones.red_zone, harness.lastState().reason.c_str());
+  harness.clearTarget(left);
+  ResetEmergencyStop::Response response;
+  ASSERT_TRUE(harness.setEnabled(true));
+  ASSERT_TRUE(harness.reset(true, "rostest: recover after the disabled stop", response));
+  EXPECT_TRUE(response.success) << response.message;
 }
 
 }  // namespace

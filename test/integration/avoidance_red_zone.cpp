@@ -178,12 +178,9 @@ TEST(RedZoneTest, StopLatchesResetRefusedForcedResetRecovers)
   EXPECT_FALSE(harness.emergencyStop());
   EXPECT_EQ(harness.lastState().mode, AvoidanceState::NORMAL);
 
-  // dynamic_reconfigure validates: a red zone beyond the yellow zone is refused, the old value
-  // stays; a valid change is taken (and undone).
-  const double red = config.zones.red_zone;
-  EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", config.zones.yellow_zone + 0.01), red);
-  EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", 0.004), 0.004);
-  EXPECT_DOUBLE_EQ(harness.setDouble("red_zone", red), red);
+  // The zones are start-up values (the self distance judges by the same ones): no
+  // dynamic_reconfigure parameter changes the red zone.
+  EXPECT_TRUE(std::isnan(harness.setDouble("red_zone", 0.004)));
 
   // Into the red zone: the first cycle computed at a red joint state stops, and so does every
   // later one. (The first red joint state itself may be skipped: the pipeline computes at the

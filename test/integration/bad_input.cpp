@@ -499,7 +499,7 @@ TEST(BadInput, ReconfigureWithBadValuesIsRefusedAndTheOldValuesKept)
   // avoidance judge by the same zones, and nothing at run time switches the stop off.
   for (const char* name : {"warning_zone", "yellow_zone", "red_zone", "red_zone_stop"})
     EXPECT_EQ(good.count(name), 0u) << name << " must not be reconfigurable";
-  const std::map<std::string, bool> bools =
+  const auto bools =
       reconfigureParameter(&dynamic_reconfigure::Config::bools, "red_zone_stop", false);
   EXPECT_EQ(bools.count("red_zone_stop"), 0u) << "red_zone_stop must not be reconfigurable";
   const struct

@@ -54,6 +54,7 @@ FAR = 0.1  # m the wrist must still be from its target when the fault is injecte
 # Frame `feet`: in front of and above the shoulder-side wrist's rest position (0.21, 0.243, 0.689),
 # about 0.26 m from it, outside the yellow zone all the way (reached in about 1.5 s).
 LEFT_TARGET = [0.35, 0.30, 0.90]
+INSIDE_LEFT_THIGH = [0.0, 0.10, 0.55]  # feet frame; the avoidance off, the hand goes straight in
 RATE_SLACK = 1e-6  # relative slack on velocity limit * dt (floating point of the stamps)
 
 
@@ -318,26 +319,18 @@ class NodeletFaultsTest(FaultsBase):
 
     # --- c. a latched emergency stop survives the restart of the avoidance --------------------
     def test_c_latched_stop_survives_restart(self):
-        # Mid-motion (the left arm returns to its joint center), the stop latches: the red zone
-        # is moved beyond the current distance by dynamic_reconfigure, then put back.
-        self.clear_pubs["left_arm"].publish(Empty())
-        start = self.targets.distance("left_arm", self.left)
-        deadline = time.monotonic() + WAIT
-        while time.monotonic() < deadline and self.targets.distance("left_arm", self.left) < start + MOVED:
-            time.sleep(0.005)
-        state = rospy.wait_for_message("avoidance_state", AvoidanceState, timeout=WAIT)
+        # Mid-motion the stop latches at a real red-zone entry: the avoidance is switched off
+        # through dynamic_reconfigure (the stop stays in force) and the left hand is sent into
+        # the left thigh.
         client = dynamic_reconfigure.client.Client("/collision_avoidance", timeout=WAIT)
-        zones = client.get_configuration(timeout=WAIT)
-        original = {k: zones[k] for k in ("warning_zone", "yellow_zone", "red_zone")}
-        d = state.min_distance
+        client.update_configuration({"enabled": False})
         triggered = time.monotonic()
-        client.update_configuration({"warning_zone": max(original["warning_zone"], d + 0.3),
-                                     "yellow_zone": d + 0.2, "red_zone": d + 0.1})
-        deadline = time.monotonic() + WAIT
+        self.targets.publish("left_arm", INSIDE_LEFT_THIGH)
+        deadline = time.monotonic() + 3 * WAIT
         while time.monotonic() < deadline and not any(s for _, s in self.rec.stops_since(triggered)):
             time.sleep(0.05)
         self.assertTrue(any(s for _, s in self.rec.stops_since(triggered)), "the emergency stop did not latch")
-        client.update_configuration(original)
+        client.update_configuration({"enabled": True})
         client.close()
         still = self.wait_still(triggered, "emergency stop")
         self.wait_diagnostics(still, DiagnosticStatus.WARN, ["emergency stop"], "emergency stop")
@@ -361,7 +354,12 @@ class NodeletFaultsTest(FaultsBase):
         reset = rospy.ServiceProxy("reset_emergency_stop", ResetEmergencyStop)
         rospy.wait_for_service("reset_emergency_stop", timeout=WAIT)
         released = time.monotonic()
+        # Still inside the red zone: a plain reset is refused, a forced one enters the recovery
+        # (the virtual force alone pushes the hand out, then the targets count again).
         response = reset(force=False, reason="faults test")
+        self.assertFalse(response.success, response.message)
+        self.clear_pubs["left_arm"].publish(Empty())
+        response = reset(force=True, reason="faults test")
         self.assertTrue(response.success, response.message)
         deadline = time.monotonic() + WAIT
         while time.monotonic() < deadline and not any(not s for _, s in self.rec.stops_since(released)):
