@@ -189,8 +189,9 @@ input_checks:
 
 # Collision avoidance (paper Section III.B-C; include/self_collision_avoidance/collision_avoidance.h
 # documents the equations and the equilibrium). Run-time adjustable through dynamic_reconfigure
-# (config/CollisionAvoidance.cfg); a private parameter of the nodelet with the same name
-# overrides the value here.
+# (config/CollisionAvoidance.cfg), except red_zone_stop and marker_rate; a private parameter of
+# the nodelet with the same name overrides the value here. The zones above are start-up values
+# only: the self distance and the avoidance judge every pair by the same zones.
 # Where the arm settles: eq. 3 tracks the commanded target exactly, so the hand stops where the
 # displacement |x_disp| = g (d_yz - d) of eq. 10 balances target - hand. With the gains below g is
 # about 4 (hand), 3 (forearm), 2 (upper arm); a target deeper than approach_distance inside
@@ -201,9 +202,13 @@ input_checks:
 # (the push is proportional to the penetration); larger approach_distance: faster approach of
 # targets near the body but deeper penetration for deep ones.
 collision_avoidance:
-  # false: no virtual force, no task interval and NO red-zone stop (the "avoidance off" runs of
-  # the comparison experiments only); zone entries are still reported on avoidance_state.
+  # false: no virtual force, no task interval (the "avoidance off" runs of the comparison
+  # experiments only); zone entries are still reported on avoidance_state, and the red-zone stop
+  # stays in force.
   enabled: true
+  # The red-zone emergency stop. A start-up entry only (never dynamic_reconfigure): false is for
+  # the avoidance-off runs that count red-zone entries, in simulation, and the nodelet warns.
+  red_zone_stop: true
   # smallest: only the smallest closest point vector p pushes (the paper); all (the default,
   # beyond the paper): the forces of every pair inside the yellow zone add up. With `smallest` a
   # pair gets no force while another is the smallest: in one of 1000 random targets (seed 3,

@@ -13,7 +13,7 @@
   <arg name="start_manager" default="true" doc="false: load into an existing manager named by manager"/>
   <arg name="standalone" default="false" doc="every nodelet in its own process (TCPROS) instead of one manager"/>
   <arg name="avoidance" default="true" doc="false: collision avoidance disabled (no virtual force, no task interval; comparison experiments only); the red-zone stop stays"/>
-  <arg name="red_zone_stop" default="true" doc="false: NO red-zone emergency stop (avoidance-off comparison runs in simulation only; warned loudly at start-up)"/>
+  <arg name="red_zone_stop" default="" doc="empty: the robot YAML's collision_avoidance.red_zone_stop (default true); false: NO red-zone emergency stop (avoidance-off comparison runs in simulation only; warned loudly at start-up)"/>
   <arg name="control_rate" default="" doc="Hz, control cycle of the motion control and step of the simulator; empty: the config's motion_control.control_rate and simulation.rate (1000 Hz)"/>
   <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
 
@@ -50,7 +50,7 @@
   <node pkg="nodelet" type="nodelet" name="collision_avoidance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/CollisionAvoidanceNodelet $(arg into)">
     <param name="enabled" value="$(arg avoidance)"/>
-    <param name="red_zone_stop" value="$(arg red_zone_stop)"/>
+    <param if="$(eval red_zone_stop != '')" name="red_zone_stop" type="bool" value="$(arg red_zone_stop)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"

@@ -6,7 +6,8 @@
   <arg name="robot" default="humanoid"/>
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml"/>
-  <arg name="avoidance" default="true" doc="false: the comparison run, collision avoidance and the red-zone stop disabled (simulation only)"/>
+  <arg name="avoidance" default="true" doc="false: the comparison run, collision avoidance disabled (the red-zone stop stays unless red_zone_stop:=false)"/>
+  <arg name="red_zone_stop" default="" doc="false: no red-zone stop (the avoidance-off runs that count red-zone entries; scripts/random_targets sets it); empty: the robot YAML's"/>
   <arg name="rviz" default="false"/>
   <arg name="record" default="false"/>
   <arg name="record_dir" default="$(env HOME)/.ros"/>
@@ -24,7 +25,7 @@
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="avoidance" value="$(arg avoidance)"/>
-    <arg name="red_zone_stop" value="$(arg avoidance)"/>
+    <arg name="red_zone_stop" value="$(arg red_zone_stop)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="record_dir" value="$(arg record_dir)"/>

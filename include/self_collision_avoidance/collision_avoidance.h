@@ -104,6 +104,7 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -282,6 +283,7 @@ private:
 
   const KinematicModel& model_;
   std::vector<Effector> effectors_;
+  std::size_t pair_count_;  // of the capsule model: a result naming no pair is valid only with none
   CollisionAvoidanceParams params_;
   Eigen::VectorXd inverse_compliance_;  // C^-1 * (1 / compliance_scale), 0 for locked DOFs
   Eigen::VectorXd metric_;              // M = W_ik^-1, 0 for locked DOFs

@@ -9,11 +9,12 @@
 //                longer than motion_control.guard_timeout (by arrival time), or the newest one
 //                was computed from a joint state stamped more than guard_timeout before now:
 //                the controller must not move without a working self-collision guard.
-//   ClockSkew    the outputs arrive, but their stamps lie more than guard_timeout in the future,
-//                or in the past while the joint states themselves arrive stamped that far from
-//                this host's clock: the clocks of two hosts differ (the joint states are
-//                stamped by the driver's clock, judged here by this one). Holding is the safe
-//                answer; HoldState::skew says by how much, so the user can fix the clocks.
+//   ClockSkew    the outputs arrive, but stamped more than guard_timeout in the future (such an
+//                output is not accepted, and holds while it is the newest arrival), or in the
+//                past while the joint states themselves arrive stamped that far from this
+//                host's clock: the clocks of two hosts differ (the joint states are stamped by
+//                the driver's clock, judged here by this one), or the joint states are delayed
+//                by that much. Holding is the safe answer; HoldState::skew says by how much.
 //
 // Joint states come first: without them there is nothing to guard. The avoidance stamps its
 // outputs with the stamp of the joint state it computed them from (self_distance carries it
@@ -61,9 +62,11 @@ public:
 
   // A valid joint state stamped `stamp` arrived at `time` (stamp 0: unstamped, "now").
   void jointStateArrived(double time, double stamp);
-  // An avoidance output computed from the joint state stamped `stamp` arrived at `time`. An
-  // older stamp than one seen before is ignored: it makes the guard neither younger nor fresh.
-  void guardOutputArrived(GuardOutput output, double stamp, double time);
+  // An avoidance output computed from the joint state stamped `stamp` arrived at `time`. True:
+  // accepted, the caller applies it. False: not to be applied, because its stamp is older than
+  // one accepted before (out of order), or more than guard_timeout in the future (clock skew:
+  // it holds while it is that output's newest arrival).
+  bool guardOutputArrived(GuardOutput output, double stamp, double time);
   // Forget every arrival (e.g. after the clock jumped back).
   void reset();
 
@@ -90,6 +93,9 @@ private:
   bool have_output_[2] = {false, false};
   double output_stamp_[2] = {0.0, 0.0};
   double output_time_[2] = {0.0, 0.0};
+  bool have_future_[2] = {false, false};  // an output stamped in the future arrived
+  double future_time_[2] = {0.0, 0.0};    // when
+  double future_skew_[2] = {0.0, 0.0};    // its stamp - its arrival time
   HoldState state_;
 };
 

@@ -44,7 +44,8 @@ void ClosedLoop::step(const std::vector<EffectorTarget>& targets)
   avoidance_->step(state_, distances_, targets, dt_, avoidance_out_);
   input_.q = sim_->positions();
   input_.joint_center = avoidance_out_.joint_center;
-  input_.emergency_stop = avoidance_out_.emergency_stop;
+  // As the motion control nodelet: a refused avoidance cycle (hold) holds like the stop.
+  input_.emergency_stop = avoidance_out_.emergency_stop || avoidance_out_.hold;
   for (std::size_t e = 0; e < input_.effectors.size() && e < targets.size(); ++e)
   {
     input_.effectors[e].has_target = targets[e].active;

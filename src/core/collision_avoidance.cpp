@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -292,7 +293,7 @@ void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
 
 CollisionAvoidance::CollisionAvoidance(const KinematicModel& model, const RobotConfig& robot,
                                        const CollisionAvoidanceParams& params)
-  : model_(model), effectors_(robot.effectors)
+  : model_(model), effectors_(robot.effectors), pair_count_(robot.capsules.pairs.size())
 {
   validateCollisionAvoidanceParams(params, model, "collision_avoidance");
   params_ = params;
@@ -411,8 +412,9 @@ bool CollisionAvoidance::checkInput(const KinematicState& state, const SelfDista
   if (static_cast<int>(state.link_poses.size()) != model_.linkCount())
     return refuse("joint_state (forward kinematics)", -1);
   const PairDistance& minimum = distances.minimum;
-  // No checked pair at all (+inf, no links) is valid: nothing can collide.
-  const bool no_pair = minimum.link_a < 0 && minimum.link_b < 0 && minimum.distance == kInfinity;
+  // No checked pair at all (+inf, no links) is valid only for a model without pairs.
+  const bool no_pair =
+      pair_count_ == 0 && minimum.link_a < 0 && minimum.link_b < 0 && minimum.distance == kInfinity;
   if (!no_pair && !pair_ok(minimum))
     return refuse("self_distance.min_distance", -1);
   for (std::size_t k = 0; k < distances.pairs.size(); ++k)
@@ -431,7 +433,7 @@ void CollisionAvoidance::refuseCycle(const char* reason, AvoidanceOutput& out) c
   // Nothing to compute from: hold the last outputs (never propagate a NaN), and tell the motion
   // control to hold (out.hold: no motion until a valid cycle). A latched stop stays latched.
   if (reason != nullptr)
-    out.reason.assign(reason);
+    out.reason.assign(reason, std::min(std::strlen(reason), kReasonCapacity - 1));  // never grows
   out.input_valid = false;
   out.hold = true;
   holdOutputs(out);
@@ -642,6 +644,8 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     }
     if (!displacement.allFinite())
     {
+      // (The joint center and the intervals of the effectors before this one have taken this
+      // cycle's finite values; they are held as they are.)
       refuseCycle("task interval: displacement not finite", out);
       return;
     }

@@ -34,20 +34,31 @@ void HoldMonitor::jointStateArrived(double time, double stamp)
   joint_state_offset_ = stamp == 0.0 ? 0.0 : stamp - time;
 }
 
-void HoldMonitor::guardOutputArrived(GuardOutput output, double stamp, double time)
+bool HoldMonitor::guardOutputArrived(GuardOutput output, double stamp, double time)
 {
   const auto i = static_cast<std::size_t>(output);
+  if (stamp - time > guard_timeout_)
+  {
+    // From the future: no latency explains it, and accepted it would keep the guard "fresh"
+    // until this clock caught up with it.
+    have_future_[i] = true;
+    future_time_[i] = time;
+    future_skew_[i] = stamp - time;
+    return false;
+  }
   if (have_output_[i] && stamp < output_stamp_[i])
-    return;
+    return false;
   output_stamp_[i] = stamp;
   output_time_[i] = time;
   have_output_[i] = true;
+  return true;
 }
 
 void HoldMonitor::reset()
 {
   have_joint_state_ = false;
   have_output_[0] = have_output_[1] = false;
+  have_future_[0] = have_future_[1] = false;
 }
 
 double HoldMonitor::guardAge(double now) const
@@ -77,18 +88,21 @@ HoldState HoldMonitor::evaluate(double now) const
                                  ? now - std::min(output_time_[0], output_time_[1])
                                  : std::numeric_limits<double>::infinity();
   s.timeout = guard_timeout_;
+  for (std::size_t i = 0; i < 2; ++i)
+    if (have_future_[i] && now - future_time_[i] <= guard_timeout_ &&
+        (!have_output_[i] || future_time_[i] >= output_time_[i]))
+    {
+      // The newest arrival of this output was stamped in the future.
+      s.cause = HoldCause::ClockSkew;
+      s.skew = future_skew_[i];
+      s.age = -future_skew_[i];
+      return s;
+    }
   if (arrival_age > guard_timeout_)
   {
     // Nothing arrived for too long (or never): stale, whatever the stamps say.
     s.cause = HoldCause::Guard;
     s.age = std::isinf(guard_age) ? guard_age : std::max(arrival_age, guard_age);
-  }
-  else if (guard_age < -guard_timeout_)
-  {
-    // From the future: no latency explains it.
-    s.cause = HoldCause::ClockSkew;
-    s.skew = -guard_age;
-    s.age = guard_age;
   }
   else if (guard_age > guard_timeout_)
   {

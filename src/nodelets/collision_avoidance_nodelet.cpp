@@ -10,7 +10,9 @@
 //   <effector>/clear_target    std_msgs/Empty: the effector has no task any more
 // Publishes:
 //   joint_center               sensor_msgs/JointState: q~ (every DOF, model order)
-//   task_intervals             TaskIntervals (root frame), one entry per effector
+//   task_intervals             TaskIntervals (root frame), one entry per effector, and the stop
+//                              state: emergency_stop, hold (this cycle's input was refused) and
+//                              the reason; the motion control moves only on fresh ones
 //   emergency_stop             std_msgs/Bool, latched; published at start-up and on every change
 //   avoidance_state            AvoidanceState: min distance, pair, dx, f, |dq|, zone, mode, reason
 //   sca/markers                MarkerArray at collision_avoidance.marker_rate: namespaces
@@ -23,17 +25,23 @@
 // parameter ~latched_stop from the moment it latches until it is reset; a nodelet that starts
 // and finds it starts stopped (and publishes emergency_stop true) until reset_emergency_stop.
 // Diagnostics (diagnostic_updater): zone, mode, min distance, the reason of a stop.
+// A refused self_distance (a bad joint_state inside it, a stamp that is not the joint state's, an
+// unknown link, too many pairs; or, in the core, a value that is not finite) holds the outputs:
+// they are published with hold set and the stamp of the last valid cycle, so the motion control
+// holds every DOF and the guard never looks fresher than the last valid cycle.
 // Parameters: robot_description, sca_config (robot YAML, sections collision_avoidance, zones,
 // motion_control); a private parameter named like a collision_avoidance entry (enabled, pairs,
 // spring_constant, compliance_scale, step_width, max_displacement, approach_distance, approach_limit,
-// joint_center_time_constant, interval_time_constant, recovery_tolerance, marker_rate)
-// overrides it (e.g. ~enabled:=false for the comparison runs). Private ~lockstep (bool, default
+// joint_center_time_constant, interval_time_constant, recovery_tolerance, marker_rate,
+// red_zone_stop) overrides it (e.g. ~enabled:=false for the comparison runs). red_zone_stop is a
+// start-up parameter only: false (a banner warning) removes the stop; `enabled` never does. Private ~lockstep (bool, default
 // false; lockstep.h): a self_distance message repeating the stamp of the last cycle (the
 // simulator re-publishing a step whose joint_command it did not get) is answered with that
 // cycle's joint_center, task_intervals and avoidance_state again, not refused as a repeated
 // stamp: the message lost may be one of them. dynamic_reconfigure
 // (config/CollisionAvoidance.cfg) on the private namespace, validated by the core: an invalid
-// set (e.g. red_zone >= yellow_zone) is refused and the previous values stay.
+// set (e.g. spring_constant 0) is refused and the previous values stay. The zones are not
+// reconfigurable: the self distance judges the pairs by the same zones.
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/CollisionAvoidanceConfig.h>
 #include <self_collision_avoidance/ResetEmergencyStop.h>
@@ -88,8 +96,8 @@ private:
   bool resetCallback(ResetEmergencyStop::Request& request, ResetEmergencyStop::Response& response);
   void reconfigureCallback(CollisionAvoidanceConfig& config, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
-  // A refused self_distance: outputs held, hold set, published with the last valid stamp.
-  void refuse(const std::string& error);
+  // A refused self_distance: outputs held, hold set, published with `stamp`.
+  void refuse(const std::string& error, const ros::Time& stamp);
   void publishOutputs(const ros::Time& stamp);
   void publishMarkers(const ros::Time& stamp);
   void publishEmergencyStop(bool stopped);  // with mutex_ held (or before any callback)
@@ -279,15 +287,14 @@ void CollisionAvoidanceNodelet::onInit()
                  params.zones.red_zone);
 }
 
-void CollisionAvoidanceNodelet::refuse(const std::string& error)
+void CollisionAvoidanceNodelet::refuse(const std::string& error, const ros::Time& stamp)
 {
   SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s (outputs held, motion control holds)",
       names::kSelfDistance, error.c_str());
   const std::string reason = std::string(names::kSelfDistance) + " refused: " + error;
   avoidance_->refuseCycle(reason.c_str(), out_);
-  // The stamp of the last valid cycle: a refused message's own stamp may be the bad part, and
-  // must never make the guard look fresh.
-  publishOutputs(last_stamp_);
+  if (!stamp.isZero())  // nothing valid yet: the motion control does not move without a guard
+    publishOutputs(stamp);
 }
 
 void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPtr& msg)
@@ -305,16 +312,25 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
       return;
     }
     // The distances were computed at the joint state the message carries: one stamp for both.
+    // A refusal here is published with the last valid cycle's stamp: the message's own stamp
+    // may be the bad part, and must never make the guard look fresher.
     if (msg->header.stamp != js.header.stamp)
-      error = "header.stamp " + std::to_string(msg->header.stamp.toSec()) + " s is not joint_state.header.stamp " +
-              std::to_string(js.header.stamp.toSec()) + " s";
-    else if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
-      error = "joint_state: " + error;
-    else if (!fromSelfDistanceMsg(*model_, *msg, robot_.capsules.pairs.size(), result_, error) && error.empty())
-      error = "not readable";
-    if (!error.empty())
     {
-      refuse(error);
+      refuse("header.stamp " + std::to_string(msg->header.stamp.toSec()) + " s is not joint_state.header.stamp " +
+                 std::to_string(js.header.stamp.toSec()) + " s",
+             last_stamp_);
+      return;
+    }
+    if (!readJointState(*joint_map_, js, robot_.input_checks, ros::Time::now().toSec(), q_, error))
+    {
+      refuse("joint_state: " + error, last_stamp_);
+      return;
+    }
+    // From here the stamp is that of an accepted joint state: a refusal carries it (in lockstep
+    // the motion control then holds at this very step instead of waiting for it).
+    if (!fromSelfDistanceMsg(*model_, *msg, robot_.capsules.pairs.size(), result_, error))
+    {
+      refuse(error, msg->header.stamp);
       return;
     }
     // dt from the stamps of the joint states the distances were computed at; a repeated or

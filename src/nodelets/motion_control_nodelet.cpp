@@ -10,8 +10,13 @@
 //   <effector>/clear_target    std_msgs/Empty: drop the target (the arm returns to the joint
 //                              center, Fig. 5a)
 //   joint_center               sensor_msgs/JointState   q~ of eq. 4 (default: the rest posture)
-//   task_intervals             self_collision_avoidance/TaskIntervals (root frame)
-//   emergency_stop             std_msgs/Bool (latched): true holds every DOF
+//   task_intervals             self_collision_avoidance/TaskIntervals (root frame): refused whole
+//                              (naming the field) unless one valid entry per effector, a root
+//                              frame and a plausible stamp; carries the stop state
+//                              (emergency_stop, hold), which holds every DOF at the measured
+//                              posture, so the stop is known whenever the guard lets it move
+//   emergency_stop             std_msgs/Bool (latched): a second source of the stop (an operator's
+//                              true stops as well)
 // Publishes:
 //   joint_command              sensor_msgs/JointState, position + velocity, every DOF in model
 //                              order, every control cycle; stamp: that of the joint state it
@@ -37,13 +42,14 @@
 // either way); the timer then runs at twice per motion_control.joint_state_timeout.
 // Private ~require_guard (bool, default true): the control holds (the last command, zero
 // velocity) while the newest avoidance output (task_intervals and joint_center) was computed
-// from a joint state older than motion_control.guard_timeout, and before any arrived: it must
-// not move without a working self-collision guard (include/self_collision_avoidance/
-// hold_monitor.h). False is for testing the motion control alone (test/integration/
+// from a joint state older than motion_control.guard_timeout, or none arrived for that long, and
+// before any arrived: it must not move without a working self-collision guard; outputs stamped
+// off this host's clock hold it as clock skew (include/self_collision_avoidance/hold_monitor.h). False is for testing the motion control alone (test/integration/
 // motion_control.test), without the avoidance nodelets.
-// Diagnostics (diagnostic_updater, on a ros::Timer): ERROR while holding for stale joint states
-// or a stale guard (naming which, with its age), WARN on an emergency stop, else OK with the
-// mode (tracking, walking, holding).
+// Diagnostics (diagnostic_updater, on a ros::Timer): ERROR while holding for stale joint states,
+// a stale guard (naming which, with its age), clock skew (with its size) or an avoidance hold
+// (with its reason), WARN on an emergency stop, else OK with the mode (tracking, walking,
+// holding).
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/hold_monitor.h>
 #include <self_collision_avoidance/joint_name_map.h>
@@ -369,8 +375,10 @@ void MotionControlNodelet::jointCenterCallback(const sensor_msgs::JointState::Co
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // Applied only when the guard accepts it (not out of order, not from the future).
+    if (!monitor_->guardOutputArrived(GuardOutput::JointCenter, msg->header.stamp.toSec(), arrivalTime()))
+      return;
     input_.joint_center = joint_center_q_;
-    monitor_->guardOutputArrived(GuardOutput::JointCenter, msg->header.stamp.toSec(), arrivalTime());
     if (lockstep_)
       action = trigger_.jointCenter(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
@@ -390,6 +398,10 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // Applied only when the guard accepts it: an older message must not undo a newer hold or
+    // stop, and one from the future is clock skew (the guard holds).
+    if (!monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec(), arrivalTime()))
+      return;
     for (const EffectorTaskInterval& m : msg->intervals)
     {
       const int e = controller_->effectorIndex(m.effector);
@@ -416,7 +428,6 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
     guard_hold_ = msg->hold;
     guard_reason_ = msg->reason;
     updateStopInput();
-    monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec(), arrivalTime());
     if (lockstep_)
       action = trigger_.taskIntervals(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
@@ -481,8 +492,8 @@ void MotionControlNodelet::reportHold(const HoldState& hold)
                   names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
   else if (hold.cause == HoldCause::ClockSkew)
     NODELET_ERROR("clock skew: the avoidance outputs (%s, %s) are stamped %.3f s %s this host's clock, more than "
-                  "guard_timeout %.3f s: holding. The stamps are the joint state publisher's; synchronise the "
-                  "clocks of the hosts (chrony or NTP)",
+                  "guard_timeout %.3f s: holding. The stamps are the joint state publisher's: synchronise the "
+                  "clocks of the hosts (chrony or NTP), or find what delays the joint states",
                   names::kTaskIntervals, names::kJointCenter, std::abs(hold.skew),
                   hold.skew > 0.0 ? "ahead of" : "behind", hold.timeout);
   if (hold.previous == HoldCause::JointStates && hold.cause != HoldCause::JointStates)
@@ -507,6 +518,10 @@ void MotionControlNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper&
     status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
                     "holding: joint states stale (%s: none for %.3f s, joint_state_timeout %.3f s)",
                     names::kJointStates, hold.age, hold.timeout);
+  else if (hold.cause == HoldCause::Guard && guard_hold_)
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                    "holding: the avoidance refused its input (%s); its outputs are %.3f s old", guard_reason_.c_str(),
+                    hold.age);
   else if (hold.cause == HoldCause::Guard)
     status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
                     "holding: guard stale (avoidance output %s, %s %.3f s old, guard_timeout %.3f s)",

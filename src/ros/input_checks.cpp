@@ -65,27 +65,25 @@ bool checkTaskIntervalsMsg(const TaskIntervals& msg, const std::vector<std::stri
             std::to_string(effectors.size()) + ")";
     return false;
   }
-  std::vector<bool> seen(effectors.size(), false);
+  // Nothing is allocated unless refused: this runs on every message at the control rate.
+  const auto field = [&](std::size_t k) { return "intervals[" + std::to_string(k) + "]"; };
   for (std::size_t k = 0; k < msg.intervals.size(); ++k)
   {
     const EffectorTaskInterval& m = msg.intervals[k];
-    const std::string field = "intervals[" + std::to_string(k) + "]";
-    const auto it = std::find(effectors.begin(), effectors.end(), m.effector);
-    if (it == effectors.end())
+    if (std::find(effectors.begin(), effectors.end(), m.effector) == effectors.end())
     {
-      error = field + ".effector: unknown effector '" + m.effector + "'";
+      error = field(k) + ".effector: unknown effector '" + m.effector + "'";
       return false;
     }
-    const auto e = static_cast<std::size_t>(it - effectors.begin());
-    if (seen[e])
-    {
-      error = field + ".effector: '" + m.effector + "' repeated";
-      return false;
-    }
-    seen[e] = true;
+    for (std::size_t j = 0; j < k; ++j)  // a handful of effectors: no set needed
+      if (msg.intervals[j].effector == m.effector)
+      {
+        error = field(k) + ".effector: '" + m.effector + "' repeated";
+        return false;
+      }
     if (m.has_target && !toEigen(m.target).allFinite())
     {
-      error = field + ".target: not finite";
+      error = field(k) + ".target: not finite";
       return false;
     }
     TaskInterval interval;
@@ -94,7 +92,7 @@ bool checkTaskIntervalsMsg(const TaskIntervals& msg, const std::vector<std::stri
     interval.displacement = toEigen(m.displacement);
     if (!isValidInterval(interval))
     {
-      error = field + ": lower, upper or displacement not finite, or not lower <= 0 <= upper";
+      error = field(k) + ": lower, upper or displacement not finite, or not lower <= 0 <= upper";
       return false;
     }
   }

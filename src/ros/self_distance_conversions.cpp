@@ -98,7 +98,13 @@ bool fromSelfDistanceMsg(const KinematicModel& model, const SelfDistance& msg, s
   }
   if (msg.minimum.link_a.empty() && msg.minimum.link_b.empty())
   {
-    // No checked pair at all: nothing can collide (min_distance +inf, as toSelfDistanceMsg writes).
+    // No checked pair at all (min_distance +inf, as toSelfDistanceMsg writes): only for a model
+    // without pairs; else the self distance always names its nearest pair.
+    if (max_pairs > 0)
+    {
+      error = "minimum: no pair named, but the model has " + std::to_string(max_pairs) + " pairs";
+      return false;
+    }
     result.minimum = PairDistance();
   }
   else if (!fromSegmentPairDistanceMsg(model, msg.minimum, "minimum", -1, result.minimum, error))

@@ -28,8 +28,16 @@ namespace
 const std::string& linkName(FuzzedDataProvider& data, const KinematicModel& model)
 {
   static const std::string unknown = "no_such_link";
-  if (data.ConsumeIntegralInRange<int>(0, 15) == 0)
-    return unknown;
+  static const std::string none;  // "no pair"
+  switch (data.ConsumeIntegralInRange<int>(0, 15))
+  {
+    case 0:
+      return unknown;
+    case 1:
+      return none;
+    default:
+      break;
+  }
   return model.linkName(data.ConsumeIntegralInRange<int>(0, model.linkCount() - 1));
 }
 

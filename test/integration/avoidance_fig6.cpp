@@ -125,13 +125,16 @@ TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)
   const Result off = crossing(harness, left);
   // Disabled, the red-zone stop is still in force: it latched exactly if the red zone was entered.
   EXPECT_EQ(off.stopped, off.min_distance < zones.red_zone) << "min distance " << off.min_distance;
+  // On again before the forced reset: the recovery's virtual force pushes the hand out.
+  ASSERT_TRUE(harness.setEnabled(true));
   if (off.stopped)
   {
     ResetEmergencyStop::Response response;
     ASSERT_TRUE(harness.reset(true, "rostest: the disabled crossing reached the red zone", response));
     EXPECT_TRUE(response.success) << response.message;
+    EXPECT_TRUE(harness.waitFor([&] { return harness.lastState().mode == AvoidanceState::NORMAL; }, kReachTime))
+        << "no recovery: " << harness.lastState().reason;
   }
-  ASSERT_TRUE(harness.setEnabled(true));
   EXPECT_LT(off.min_distance, on.min_distance);
 
   std::printf("[ Fig. 6 ] minimum distance over the crossing: with avoidance %.4f m, without %.4f m "
@@ -152,7 +155,9 @@ TEST(Fig6Test, DisabledAvoidanceStillStopsInTheRedZone)
   const int left = harness.effector("left_arm");
   ASSERT_GE(left, 0);
   const Zones& zones = harness.config().zones;
-  ASSERT_FALSE(harness.emergencyStop()) << "stopped before the test: " << harness.lastState().reason;
+  ASSERT_TRUE(harness.waitFor(
+      [&] { return !harness.emergencyStop() && harness.lastState().mode == AvoidanceState::NORMAL; }, kReachTime))
+      << "stopped before the test: " << harness.lastState().reason;
   ASSERT_TRUE(harness.setEnabled(false));
   ASSERT_TRUE(harness.waitFor([&] { return harness.lastState().mode == AvoidanceState::DISABLED; }, 5.0));
   harness.resetTracking();

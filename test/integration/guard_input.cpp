@@ -95,6 +95,12 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     spoil_ = std::move(spoil);
   }
+  // true: no self_distance at all (the avoidance falls silent; joint states go on).
+  void silenceDistances(bool silent)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    silent_ = silent;
+  }
 
   // The left wrist's target, `offset` from where the wrist is now (root frame).
   void publishTargetOffset(const Eigen::Vector3d& offset)
@@ -194,9 +200,12 @@ private:
       distance->joint_state = js;
       if (spoil_)
         spoil_(*distance);
+      if (silent_)
+        distance.reset();
     }
     joint_states_pub_.publish(js);
-    distance_pub_.publish(SelfDistanceConstPtr(distance));
+    if (distance)
+      distance_pub_.publish(SelfDistanceConstPtr(distance));
   }
 
   void commandCallback(const sensor_msgs::JointState::ConstPtr& msg)
@@ -240,6 +249,7 @@ private:
   Eigen::VectorXd q_;
   ros::Time last_stamp_;
   std::function<void(SelfDistance&)> spoil_;
+  bool silent_ = false;
   std::vector<Command> commands_;
   bool last_hold_ = false;
   std::vector<rosgraph_msgs::Log> log_;
@@ -403,29 +413,53 @@ TEST(GuardInput, ForeignTaskIntervalsAndJointCentersAreRefused)
 }
 
 // Avoidance outputs stamped in the future by more than guard_timeout (within the input checks'
-// max_stamp_offset, as a host whose clock runs ahead sends them): the control cannot age its
-// guard, so it holds and says clock skew; it moves again once the stamps are plausible.
+// max_stamp_offset, as from a host whose clock runs ahead): the control cannot age its guard, so
+// it holds while they come and says clock skew; it moves again once they stop.
 TEST(GuardInput, FutureStampsHoldAsClockSkew)
 {
   startMoving(0);
   const std::size_t log_from = robot->logSize();
   const ros::WallTime start = ros::WallTime::now();
   const ros::Duration ahead(2.0);
-  TaskIntervals intervals = robot->validIntervals();
-  intervals.header.stamp += ahead;
-  sensor_msgs::JointState center = robot->validCenter();
-  center.header.stamp += ahead;
-  robot->publish(intervals);
-  robot->publish(center);
-  ros::WallDuration(kSettle).sleep();
-  const std::vector<Command> before = robot->commandsSince(start + ros::WallDuration(kSettle));
-  ros::WallDuration(0.5).sleep();
+  while (ros::WallTime::now() < start + ros::WallDuration(kSettle + kCaseTime))
+  {
+    TaskIntervals intervals = robot->validIntervals();
+    intervals.header.stamp += ahead;
+    sensor_msgs::JointState center = robot->validCenter();
+    center.header.stamp += ahead;
+    robot->publish(intervals);
+    robot->publish(center);
+    ros::WallDuration(0.002).sleep();
+  }
   const std::vector<Command> held = robot->commandsSince(start + ros::WallDuration(kSettle));
-  ASSERT_GT(held.size(), before.size());
+  ASSERT_GT(held.size(), 100u);
   for (const Command& c : held)
-    EXPECT_EQ(c.velocity.cwiseAbs().maxCoeff(), 0.0) << "moving on a guard stamped in the future";
+    ASSERT_EQ(c.velocity.cwiseAbs().maxCoeff(), 0.0) << "moving on outputs stamped in the future";
   EXPECT_TRUE(robot->waitFor([&] { return robot->logged("motion_control", "clock skew", log_from); }, 2.0));
-  // Once real time passes the injected stamps, the avoidance's own outputs count again.
+  const ros::WallTime after = ros::WallTime::now();
+  EXPECT_TRUE(robot->waitFor([&] { return robot->moving(after); }, kWaitTime)) << "no recovery";
+}
+
+// A refused output never freshens the guard: with the avoidance silent, fresh-stamped but bad
+// task_intervals (and valid joint centers) from a foreign node must not keep the robot moving.
+TEST(GuardInput, RefusedOutputsDoNotKeepADeadGuardAlive)
+{
+  startMoving(1);
+  const ros::WallTime start = ros::WallTime::now();
+  robot->silenceDistances(true);
+  while (ros::WallTime::now() < start + ros::WallDuration(kSettle + kCaseTime))
+  {
+    TaskIntervals intervals = robot->validIntervals();
+    intervals.intervals[0].lower.x = kNan;
+    robot->publish(intervals);
+    robot->publish(robot->validCenter());
+    ros::WallDuration(0.002).sleep();
+  }
+  const std::vector<Command> held = robot->commandsSince(start + ros::WallDuration(kSettle));
+  robot->silenceDistances(false);
+  ASSERT_GT(held.size(), 10u);
+  for (const Command& c : held)
+    ASSERT_EQ(c.velocity.cwiseAbs().maxCoeff(), 0.0) << "moving on refused guard outputs";
   const ros::WallTime after = ros::WallTime::now();
   EXPECT_TRUE(robot->waitFor([&] { return robot->moving(after); }, kWaitTime)) << "no recovery";
 }

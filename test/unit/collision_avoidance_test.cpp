@@ -699,15 +699,23 @@ TEST_F(AvoidanceTest, EveryNonFiniteFieldHoldsAndNamesIt)
     EXPECT_FALSE(out.interval_active[e]) << c.field;
     EXPECT_TRUE(out.joint_center.allFinite()) << c.field;
   }
-  // No checked pair at all (+inf, no links) is valid: nothing can collide.
+  // A result that names no pair (+inf, no links): valid only for a model without pairs; the
+  // humanoid has pairs, so it is refused (a foreign publisher could keep the guard fresh).
   evaluate(robot.rest_posture);
   sca::CollisionAvoidance avoidance(model, robot, params);
   sca::AvoidanceOutput out = avoidance.makeOutput();
   result.pairs.clear();
   result.minimum = sca::PairDistance();
   avoidance.step(state, result, targets, dt, out);
-  EXPECT_FALSE(out.hold) << out.reason;
-  EXPECT_EQ(out.zone, sca::Zone::Free);
+  EXPECT_TRUE(out.hold);
+  EXPECT_NE(out.zone, sca::Zone::Free);
+  sca::RobotConfig no_pairs = robot;
+  no_pairs.capsules.pairs.clear();
+  sca::CollisionAvoidance unpaired(model, no_pairs, params);
+  sca::AvoidanceOutput unpaired_out = unpaired.makeOutput();
+  unpaired.step(state, result, targets, dt, unpaired_out);
+  EXPECT_FALSE(unpaired_out.hold) << unpaired_out.reason;
+  EXPECT_EQ(unpaired_out.zone, sca::Zone::Free);
 }
 
 // A latched stop stays latched through refused cycles.

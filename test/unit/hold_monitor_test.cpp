@@ -129,6 +129,26 @@ TEST(HoldMonitor, OldStampsAreSkewOnlyWhenTheJointStatesShowIt)
   EXPECT_DOUBLE_EQ(slow.state().skew, 0.0);
 }
 
+// One output from the future among fresh ones (a foreign publisher, a host that stepped its
+// clock): not accepted, it holds until the next accepted output arrives; an out-of-order output
+// is not accepted either (the caller must not apply either).
+TEST(HoldMonitor, AFutureOutputHoldsUntilTheNextAcceptedOneAndIsNotApplied)
+{
+  HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);
+  monitor.jointStateArrived(1.0, 1.0);
+  arriveBoth(monitor, 1.0);
+  EXPECT_EQ(monitor.update(1.0).cause, HoldCause::None);
+  EXPECT_FALSE(monitor.guardOutputArrived(GuardOutput::TaskIntervals, 1.001 + 3.0, 1.001));
+  EXPECT_EQ(monitor.update(1.001).cause, HoldCause::ClockSkew);
+  EXPECT_NEAR(monitor.state().skew, 3.0, 1e-12);
+  monitor.jointStateArrived(1.002, 1.002);
+  EXPECT_TRUE(monitor.guardOutputArrived(GuardOutput::TaskIntervals, 1.002, 1.002));
+  EXPECT_TRUE(monitor.guardOutputArrived(GuardOutput::JointCenter, 1.002, 1.002));
+  EXPECT_EQ(monitor.update(1.002).cause, HoldCause::None);
+  EXPECT_FALSE(monitor.guardOutputArrived(GuardOutput::TaskIntervals, 1.0015, 1.003));  // out of order
+  EXPECT_NEAR(monitor.guardAge(1.003), 0.001, 1e-12);
+}
+
 TEST(HoldMonitor, JointStatesComeFirst)
 {
   HoldMonitor monitor(kJointStateTimeout, kGuardTimeout, true);

@@ -22,8 +22,9 @@ void toSelfDistanceMsg(const KinematicModel& model, const SelfDistanceResult& re
 // The message back to the core result the collision avoidance steps on. `result` must come from
 // SelfDistanceCalculator::makeResult() (or have `max_pairs` reserved); nothing is allocated
 // while the message has at most `max_pairs` pairs. Refuses (false, `error` naming the field) an
-// unknown link, more pairs than the model has (`max_pairs`), an unknown layer or zone, and a
-// min_distance that is not that of `minimum`. Values are copied as they are: their finiteness is
+// unknown link, more pairs than the model has (`max_pairs`), an unknown layer or zone, a
+// minimum that names no pair while the model has pairs, and a min_distance that is not that of
+// `minimum`. Values are copied as they are: their finiteness is
 // the core's check (CollisionAvoidance::step refuses and holds).
 bool fromSelfDistanceMsg(const KinematicModel& model, const SelfDistance& msg, std::size_t max_pairs,
                          SelfDistanceResult& result, std::string& error);
