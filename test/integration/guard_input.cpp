@@ -95,6 +95,13 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     spoil_ = std::move(spoil);
   }
+  // Stamps of joint states (and so of everything computed from them) `offset` s off this clock,
+  // as from a driver on a host whose clock differs.
+  void setClockOffset(double offset)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    clock_offset_ = ros::Duration(offset);
+  }
   // true: no self_distance at all (the avoidance falls silent; joint states go on).
   void silenceDistances(bool silent)
   {
@@ -188,7 +195,7 @@ private:
     {
       std::lock_guard<std::mutex> lock(mutex_);
       toJointStateMsg(*model_, q_, js);
-      js.header.stamp = ros::Time::now();
+      js.header.stamp = ros::Time::now() + clock_offset_;
       if (js.header.stamp <= last_stamp_)
         return;
       last_stamp_ = js.header.stamp;
@@ -250,6 +257,7 @@ private:
   ros::Time last_stamp_;
   std::function<void(SelfDistance&)> spoil_;
   bool silent_ = false;
+  ros::Duration clock_offset_;
   std::vector<Command> commands_;
   bool last_hold_ = false;
   std::vector<rosgraph_msgs::Log> log_;
@@ -412,26 +420,20 @@ TEST(GuardInput, ForeignTaskIntervalsAndJointCentersAreRefused)
   }
 }
 
-// Avoidance outputs stamped in the future by more than guard_timeout (within the input checks'
-// max_stamp_offset, as from a host whose clock runs ahead): the control cannot age its guard, so
-// it holds while they come and says clock skew; it moves again once they stop.
+// A driver whose clock runs ahead of this host's by more than guard_timeout (within the input
+// checks' max_stamp_offset): its joint states, and the avoidance outputs computed from them, are
+// stamped in the future. The control cannot age its guard, so it holds and says clock skew; it
+// moves again once the clocks agree (after the stamps, which went back, are newer again).
 TEST(GuardInput, FutureStampsHoldAsClockSkew)
 {
   startMoving(0);
   const std::size_t log_from = robot->logSize();
   const ros::WallTime start = ros::WallTime::now();
-  const ros::Duration ahead(2.0);
-  while (ros::WallTime::now() < start + ros::WallDuration(kSettle + kCaseTime))
-  {
-    TaskIntervals intervals = robot->validIntervals();
-    intervals.header.stamp += ahead;
-    sensor_msgs::JointState center = robot->validCenter();
-    center.header.stamp += ahead;
-    robot->publish(intervals);
-    robot->publish(center);
-    ros::WallDuration(0.002).sleep();
-  }
+  const double ahead = 1.0;
+  robot->setClockOffset(ahead);
+  ros::WallDuration(kSettle + kCaseTime).sleep();
   const std::vector<Command> held = robot->commandsSince(start + ros::WallDuration(kSettle));
+  robot->setClockOffset(0.0);
   ASSERT_GT(held.size(), 100u);
   for (const Command& c : held)
     ASSERT_EQ(c.velocity.cwiseAbs().maxCoeff(), 0.0) << "moving on outputs stamped in the future";
