@@ -379,9 +379,19 @@ void CollisionAvoidance::addPair(const KinematicState& state, const PairDistance
 
 void CollisionAvoidance::holdOutputs(AvoidanceOutput& out) const
 {
+  // The joint center and the intervals as they were (nothing jumps when motion resumes); no
+  // force this cycle, and no interval for the motion control to track.
   out.joint_center = center_;
   for (std::size_t e = 0; e < effectors_.size(); ++e)
+  {
     out.intervals[e] = intervals_[e];
+    out.interval_active[e] = false;
+  }
+  out.pushing_pairs = 0;
+  out.delta_x.setZero();
+  out.virtual_force.setZero();
+  out.delta_q.setZero();
+  out.delta_q_norm = 0.0;
 }
 
 bool CollisionAvoidance::checkInput(const KinematicState& state, const SelfDistanceResult& distances,
@@ -440,13 +450,6 @@ void CollisionAvoidance::refuseCycle(const char* reason, AvoidanceOutput& out) c
   out.mode = mode();
   out.emergency_stop = stopped_;
   out.zone = Zone::Red;  // an unknown distance: the worst zone, never free
-  out.pushing_pairs = 0;
-  out.delta_x.setZero();
-  out.virtual_force.setZero();
-  out.delta_q.setZero();
-  out.delta_q_norm = 0.0;
-  for (std::size_t e = 0; e < effectors_.size(); ++e)
-    out.interval_active[e] = false;
 }
 
 void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceResult& distances,
@@ -508,15 +511,8 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     // were so that nothing jumps at the reset.
     holdOutputs(out);
     out.mode = AvoidanceMode::Stopped;
-    out.delta_x.setZero();
-    out.virtual_force.setZero();
-    out.delta_q.setZero();
-    out.delta_q_norm = 0.0;
     for (std::size_t e = 0; e < effectors_.size(); ++e)
-    {
-      out.interval_active[e] = false;
       out.commanded_targets[e] = targets[e].position;
-    }
     return;
   }
 

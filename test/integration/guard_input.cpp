@@ -338,6 +338,27 @@ TEST(GuardInput, BadSelfDistanceHoldsEveryDof)
   }
 }
 
+// While the arm moves (toward target k), `publish_one` sends a bad message as a foreign node
+// would, 20 times: the motion control must refuse it with a message naming `message`, and every
+// command stays finite.
+void expectForeignRefused(int k, const std::string& name, const std::string& message,
+                          const std::function<void()>& publish_one)
+{
+  SCOPED_TRACE(name);
+  startMoving(k);
+  const std::size_t log_from = robot->logSize();
+  const ros::WallTime start = ros::WallTime::now();
+  for (int i = 0; i < 20; ++i)
+  {
+    publish_one();
+    ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_TRUE(robot->waitFor([&] { return robot->logged("motion_control", message, log_from); }, 2.0))
+      << name << ": no refusal naming '" << message << "'";
+  for (const Command& cmd : robot->commandsSince(start))
+    ASSERT_TRUE(cmd.position.allFinite() && cmd.velocity.allFinite()) << name;
+}
+
 TEST(GuardInput, ForeignTaskIntervalsAndJointCentersAreRefused)
 {
   const std::string left = robot->config().effectors[0].name;
@@ -368,23 +389,11 @@ TEST(GuardInput, ForeignTaskIntervalsAndJointCentersAreRefused)
   };
   int k = 0;
   for (const IntervalCase& c : interval_cases)
-  {
-    SCOPED_TRACE(c.name);
-    startMoving(k++);
-    const std::size_t log_from = robot->logSize();
-    const ros::WallTime start = ros::WallTime::now();
-    for (int i = 0; i < 20; ++i)
-    {
+    expectForeignRefused(k++, c.name, c.message, [&] {
       TaskIntervals msg = robot->validIntervals();
       c.spoil(msg);
       robot->publish(msg);
-      ros::WallDuration(0.05).sleep();
-    }
-    EXPECT_TRUE(robot->waitFor([&] { return robot->logged("motion_control", c.message, log_from); }, 2.0))
-        << c.name << ": no refusal naming '" << c.message << "'";
-    for (const Command& cmd : robot->commandsSince(start))
-      ASSERT_TRUE(cmd.position.allFinite() && cmd.velocity.allFinite()) << c.name;
-  }
+    });
 
   struct CenterCase
   {
@@ -401,23 +410,11 @@ TEST(GuardInput, ForeignTaskIntervalsAndJointCentersAreRefused)
        [](sensor_msgs::JointState& m) { m.header.stamp += ros::Duration(3600.0); }},
   };
   for (const CenterCase& c : center_cases)
-  {
-    SCOPED_TRACE(c.name);
-    startMoving(k++);
-    const std::size_t log_from = robot->logSize();
-    const ros::WallTime start = ros::WallTime::now();
-    for (int i = 0; i < 20; ++i)
-    {
+    expectForeignRefused(k++, c.name, c.message, [&] {
       sensor_msgs::JointState msg = robot->validCenter();
       c.spoil(msg);
       robot->publish(msg);
-      ros::WallDuration(0.05).sleep();
-    }
-    EXPECT_TRUE(robot->waitFor([&] { return robot->logged("motion_control", c.message, log_from); }, 2.0))
-        << c.name << ": no refusal naming '" << c.message << "'";
-    for (const Command& cmd : robot->commandsSince(start))
-      ASSERT_TRUE(cmd.position.allFinite() && cmd.velocity.allFinite()) << c.name;
-  }
+    });
 }
 
 // A driver whose clock runs ahead of this host's by more than guard_timeout (within the input
