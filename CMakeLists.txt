@@ -35,63 +35,87 @@ add_message_files(DIRECTORY msg)
 add_service_files(DIRECTORY srv)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 
-# Run-time reconfiguration: every config/*.cfg.
-file(GLOB SCA_CFG_FILES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.cfg)
+# Run-time reconfiguration: every cfg/*.cfg.
+file(GLOB SCA_CFG_FILES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
 if(SCA_CFG_FILES)
   generate_dynamic_reconfigure_options(${SCA_CFG_FILES})
 endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES sca_core sca_nodelets
+  LIBRARIES sca_algorithms sca_simulation sca_experiments sca_fitting sca_ros sca_nodelets
   CATKIN_DEPENDS roscpp nodelet std_msgs sensor_msgs geometry_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
-# The ROS-free core: kinematics, capsule model, self distance, avoidance, motion control.
-# Depends on Eigen, FCL, urdfdom and yaml-cpp only.
-file(GLOB SCA_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
-add_library(sca_core ${SCA_CORE_SOURCES})
-target_include_directories(sca_core PUBLIC include)
-target_include_directories(sca_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
+# ROS-free libraries, one per concern (src/FOLDER/*.cpp, headers in include/.../FOLDER/ except
+# the algorithms', which are the package's top-level headers). They depend on Eigen, FCL,
+# urdfdom and yaml-cpp only.
+function(sca_library name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${folder}/*.cpp)
+  add_library(${name} ${sources})
+  target_include_directories(${name} PUBLIC include)
+  target_link_libraries(${name} PUBLIC ${ARGN})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+# The paper's algorithms: kinematics, capsule model, self distance, avoidance, motion control,
+# and the pipeline's input checks and hold decisions.
+sca_library(sca_algorithms algorithms fcl ${urdfdom_LIBRARIES} yaml-cpp)
+target_include_directories(sca_algorithms SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
-target_link_libraries(sca_core PUBLIC fcl ${urdfdom_LIBRARIES} yaml-cpp)
-set_target_properties(sca_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The kinematic simulation: the simulator and the closed loop of the cores.
+sca_library(sca_simulation simulation sca_algorithms)
+# The experiment and its measurements: target runs, latency statistics.
+sca_library(sca_experiments experiment sca_algorithms)
+# The offline capsule fitting.
+sca_library(sca_fitting fitting sca_algorithms)
 
 # ---------------------------------------------------------------------------------------------
-# The nodelets: thin adapters over the core (src/nodelets), plus the shared ROS glue (src/ros).
-file(GLOB SCA_NODELET_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/src/nodelets/*.cpp ${PROJECT_SOURCE_DIR}/src/ros/*.cpp)
-add_library(sca_nodelets ${SCA_NODELET_SOURCES})
-target_include_directories(sca_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(sca_nodelets PUBLIC sca_core ${catkin_LIBRARIES})
-add_dependencies(sca_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+# The ROS adapters (src/ros: conversions, message checks, markers, the robot loader) and the
+# nodelets over them. The production pipeline (sca_nodelets) links only the algorithms and the
+# adapters; the simulator and the benchmark probe have libraries of their own
+# (nodelet_plugins.xml).
+file(GLOB SCA_ROS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ros/*.cpp)
+add_library(sca_ros ${SCA_ROS_SOURCES})
+target_include_directories(sca_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(sca_ros PUBLIC sca_algorithms ${catkin_LIBRARIES})
+add_dependencies(sca_ros ${PROJECT_NAME}_generate_messages_cpp)
 if(SCA_CFG_FILES)
-  add_dependencies(sca_nodelets ${PROJECT_NAME}_gencfg)
+  add_dependencies(sca_ros ${PROJECT_NAME}_gencfg)
 endif()
+add_library(sca_nodelets src/nodelets/self_distance_nodelet.cpp src/nodelets/collision_avoidance_nodelet.cpp
+  src/nodelets/motion_control_nodelet.cpp)
+target_link_libraries(sca_nodelets PUBLIC sca_ros)
+add_library(sca_sim_nodelets src/nodelets/kinematic_sim_nodelet.cpp)
+target_link_libraries(sca_sim_nodelets PUBLIC sca_ros sca_simulation)
+file(GLOB SCA_BENCHMARK_LIBRARY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/benchmark/*.cpp)
+add_library(sca_benchmark ${SCA_BENCHMARK_LIBRARY_SOURCES})
+target_link_libraries(sca_benchmark PUBLIC sca_ros sca_experiments)
 
 # Command-line tools: one executable per src/tools/*.cpp (rosrun self_collision_avoidance NAME).
 file(GLOB SCA_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp)
 foreach(tool_source ${SCA_TOOL_SOURCES})
   get_filename_component(tool ${tool_source} NAME_WE)
   add_executable(${tool} ${tool_source})
-  target_link_libraries(${tool} sca_nodelets)
+  target_link_libraries(${tool} sca_ros sca_simulation sca_experiments)
   if(tool STREQUAL "fit_capsules")
     # Mesh files (STL, COLLADA, OBJ) through assimp; package:// through roslib.
-    target_link_libraries(${tool} assimp roslib)
+    target_link_libraries(${tool} sca_fitting assimp roslib)
   endif()
   install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
 
-install(TARGETS sca_core sca_nodelets
+install(TARGETS sca_algorithms sca_simulation sca_experiments sca_fitting sca_ros sca_nodelets
+  sca_sim_nodelets sca_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_GLOBAL_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config urdf rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-file(GLOB SCA_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
-install(PROGRAMS ${SCA_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Of scripts/, only the user tools (rosrun): the rest builds, tests and measures a checkout.
+install(PROGRAMS scripts/plot_bag scripts/random_targets scripts/check_model
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Benchmarks: one Google Benchmark binary (rosrun self_collision_avoidance sca_benchmarks).
@@ -99,7 +123,7 @@ find_package(benchmark QUIET)
 file(GLOB SCA_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/benchmark/*.cpp)
 if(benchmark_FOUND AND SCA_BENCHMARK_SOURCES)
   add_executable(sca_benchmarks ${SCA_BENCHMARK_SOURCES})
-  target_link_libraries(sca_benchmarks sca_core benchmark::benchmark)
+  target_link_libraries(sca_benchmarks sca_algorithms sca_simulation benchmark::benchmark)
   target_compile_definitions(sca_benchmarks PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(sca_benchmarks PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -117,7 +141,8 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_source ${SCA_UNIT_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(${test_name} ${test_source})
-    target_link_libraries(${test_name} sca_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES})
+    target_link_libraries(${test_name} sca_algorithms sca_simulation sca_experiments sca_fitting
+      ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES})
     target_include_directories(${test_name} SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS}
       ${orocos_kdl_INCLUDE_DIRS})
     target_compile_definitions(${test_name} PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -134,9 +159,9 @@ if(CATKIN_ENABLE_TESTING)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/integration/${test_name}.cpp)
       add_rostest_gtest(${test_name}_node test/integration/${test_name}.test
         test/integration/${test_name}.cpp)
-      target_link_libraries(${test_name}_node sca_nodelets)
+      target_link_libraries(${test_name}_node sca_ros sca_simulation sca_experiments)
       target_compile_definitions(${test_name}_node PRIVATE SCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-      add_dependencies(${test_name}_node sca_nodelets)
+      add_dependencies(${test_name}_node sca_nodelets sca_sim_nodelets sca_benchmark)
       list(APPEND SCA_TEST_NODES ${test_name}_node)
     endif()
   endforeach()

@@ -1,4 +1,4 @@
-# The performance probe (LatencyProbeNodelet, src/nodelets/latency_probe_nodelet.cpp) of
+# The performance probe (LatencyProbeNodelet, src/benchmark/latency_probe_nodelet.cpp) of
 # scripts/bench and launch/bench.launch. Units: s.
 warmup: 5.0               # s from the probe's start to the measurement window (start-up, first targets)
 duration: 60.0            # s, the measurement window (scripts/bench --duration overrides)

@@ -200,7 +200,7 @@ input_checks:
 
 # Collision avoidance (paper Section III.B-C; include/self_collision_avoidance/collision_avoidance.h
 # documents the equations and the equilibrium). Run-time adjustable through dynamic_reconfigure
-# (config/CollisionAvoidance.cfg), except red_zone_stop and marker_rate; a private parameter of
+# (cfg/CollisionAvoidance.cfg), except red_zone_stop and marker_rate; a private parameter of
 # the nodelet with the same name overrides the value here. The zones above are start-up values
 # only: the self distance and the avoidance judge every pair by the same zones.
 # Where the arm settles: eq. 3 tracks the commanded target exactly, so the hand stops where the
@@ -340,7 +340,7 @@ motion_control:
     stall_progress: 0.001      # m, a hand that gets closer by less than this ...
     stall_time: 1.0            # s, ... over this long has stalled
 
-# Kinematic simulator (KinematicSimNodelet, include/self_collision_avoidance/kinematic_sim.h).
+# Kinematic simulator (KinematicSimNodelet, include/self_collision_avoidance/simulation/kinematic_sim.h).
 simulation:
   rate: 1000.0                 # Hz, integration step and joint_states rate
   command_timeout: 0.1         # s, joint_command older than this: the joints hold

@@ -2,7 +2,7 @@
   <!-- The performance run of scripts/bench: the pipeline of bringup.launch (with the kinematic
        simulator at the control rate) plus a LatencyProbeNodelet, which moves the targets through
        the cases of config/demo_cases.yaml and reports latencies, missed control deadlines, CPU
-       and zero-copy evidence (src/nodelets/latency_probe_nodelet.cpp).
+       and zero-copy evidence (src/benchmark/latency_probe_nodelet.cpp).
        standalone:=false: everything in one manager, the probe too (zero-copy).
        standalone:=true: every nodelet in its own process, the probe too (TCPROS). -->
   <arg name="robot" default="humanoid"/>

@@ -3,7 +3,7 @@
 export PATH=/usr/bin:$PATH
 SCA_REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 SCA_BUILD_DIR=${SCA_BUILD_DIR:-$SCA_REPO/build}
-SCA_WS=$SCA_BUILD_DIR/ws
+SCA_WS=$SCA_BUILD_DIR/.ws  # hidden: see scripts/build
 export ROS_HOME=${ROS_HOME:-$SCA_BUILD_DIR/ros_home}
 sca_source_devel() {
   # catkin's setup.bash reads unset variables

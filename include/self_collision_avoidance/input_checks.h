@@ -1,5 +1,5 @@
 // Checks of the inputs every nodelet receives (issue 8, "bad input"): what is refused, with a
-// message naming the field. ROS-free; the nodelets call them through src/ros/input_checks.cpp.
+// message naming the field. ROS-free; the nodelets call them through src/ros/message_checks.cpp.
 //
 // A refused input never reaches the algorithm: the last valid value stays in force (targets,
 // joint center) or the component holds (joint states: the motion control commands from the last

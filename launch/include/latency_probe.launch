@@ -1,5 +1,5 @@
 <launch>
-  <!-- One LatencyProbeNodelet (src/nodelets/latency_probe_nodelet.cpp), in the manager or in a
+  <!-- One LatencyProbeNodelet (src/benchmark/latency_probe_nodelet.cpp), in the manager or in a
        process of its own. Used by launch/bench.launch and test/integration/latency_probe.test. -->
   <arg name="name" default="latency_probe"/>
   <arg name="standalone" default="false" doc="true: its own process (sees the pipeline over TCPROS)"/>

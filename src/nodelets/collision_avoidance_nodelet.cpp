@@ -39,7 +39,7 @@
 // simulator re-publishing a step whose joint_command it did not get) is answered with that
 // cycle's joint_center, task_intervals and avoidance_state again, not refused as a repeated
 // stamp: the message lost may be one of them. dynamic_reconfigure
-// (config/CollisionAvoidance.cfg) on the private namespace, validated by the core: an invalid
+// (cfg/CollisionAvoidance.cfg) on the private namespace, validated by the core: an invalid
 // set (e.g. spring_constant 0) is refused and the previous values stay. The zones are not
 // reconfigurable: the self distance judges the pairs by the same zones.
 #include <self_collision_avoidance/AvoidanceState.h>
@@ -49,9 +49,10 @@
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/joint_name_map.h>
+#include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
-#include <self_collision_avoidance/ros/input_checks.h>
-#include <self_collision_avoidance/ros/publish_registry.h>
+#include <self_collision_avoidance/ros/message_checks.h>
+#include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/target_listener.h>
@@ -191,9 +192,8 @@ void CollisionAvoidanceNodelet::onInit()
     readPrivateOverrides(pnh, params);
     pnh.param("lockstep", lockstep_, false);
     validateCollisionAvoidanceParams(params, *model_, pnh.getNamespace());
-    const YAML::Node motion = robot.yaml["motion_control"];
-    if (motion.IsMap() && motion["tf_timeout"].IsScalar())
-      tf_timeout_ = motion["tf_timeout"].as<double>();  // validated by the motion control's parser
+    // The targets' transform wait, as the motion control's (its parser validates the section).
+    tf_timeout_ = parseMotionControlConfig(robot.yaml["motion_control"], *model_, "motion_control").tf_timeout;
     avoidance_ = std::make_unique<CollisionAvoidance>(*model_, robot_, params);
   }
   catch (const std::exception& e)
@@ -396,7 +396,7 @@ void CollisionAvoidanceNodelet::publishOutputs(const ros::Time& stamp)
   center->header.stamp = stamp;
   toJointStateMsg(*model_, out_.joint_center, *center);
   const sensor_msgs::JointStateConstPtr published(center);
-  publish_registry::notePublished(names::kJointCenter, published);  // zero-copy evidence (scripts/bench)
+  publish_hook::published(names::kJointCenter, published);  // zero-copy evidence, when scripts/bench is on
   joint_center_pub_.publish(published);
   last_center_ = published;
 

@@ -1,5 +1,5 @@
 // KinematicSimNodelet: the robot without hardware. A thin adapter over KinematicSim
-// (include/self_collision_avoidance/kinematic_sim.h): integrates joint_command and publishes
+// (include/self_collision_avoidance/simulation/kinematic_sim.h): integrates joint_command and publishes
 // joint_states at simulation.rate; robot_state_publisher turns them into tf, including the base
 // pose (the walking DOFs are joints below the world-fixed root frame odom).
 //
@@ -17,7 +17,7 @@
 // fast as the pipeline computes. No such command within simulation.lockstep_grace (wall clock):
 // the joint states (and /clock) are re-published and a throttled warning names the step.
 #include <self_collision_avoidance/joint_name_map.h>
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/robot_loader.h>

@@ -56,8 +56,8 @@
 #include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
-#include <self_collision_avoidance/ros/input_checks.h>
-#include <self_collision_avoidance/ros/publish_registry.h>
+#include <self_collision_avoidance/ros/message_checks.h>
+#include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
@@ -605,7 +605,7 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
     last_walk_ = walk;
   }
   const sensor_msgs::JointStateConstPtr published(command);
-  publish_registry::notePublished(names::kJointCommand, published);  // zero-copy evidence (scripts/bench)
+  publish_hook::published(names::kJointCommand, published);  // zero-copy evidence, when scripts/bench is on
   joint_command_pub_.publish(published);
   walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
 }

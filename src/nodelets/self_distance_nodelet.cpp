@@ -25,8 +25,8 @@
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/ros/conversions.h>
-#include <self_collision_avoidance/ros/input_checks.h>
-#include <self_collision_avoidance/ros/publish_registry.h>
+#include <self_collision_avoidance/ros/message_checks.h>
+#include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/self_distance_markers.h>
@@ -226,7 +226,7 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
       last_published_ = out;  // complete: it is never changed after this
   }
   const SelfDistanceConstPtr published(out);
-  publish_registry::notePublished(names::kSelfDistance, published);  // zero-copy evidence (scripts/bench)
+  publish_hook::published(names::kSelfDistance, published);  // zero-copy evidence, when scripts/bench is on
   distance_pub_.publish(published);
 }
 

@@ -1,5 +1,5 @@
 #include <self_collision_avoidance/ros/conversions.h>
-#include <self_collision_avoidance/ros/input_checks.h>
+#include <self_collision_avoidance/ros/message_checks.h>
 #include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 

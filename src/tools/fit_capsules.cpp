@@ -13,10 +13,10 @@
 //
 // Bad geometry (a missing mesh file, an unsupported format, an element without geometry) is
 // reported per link on stderr and in the YAML; the other links are still fitted.
-#include <self_collision_avoidance/capsule_fit.h>
+#include <self_collision_avoidance/fitting/capsule_fit.h>
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/config_util.h>
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/robot_config.h>

@@ -23,16 +23,16 @@
 // see why a target failed (e.g. one replayed alone with --n 0 --cases).
 #include <self_collision_avoidance/AvoidanceState.h>
 #include <self_collision_avoidance/TaskIntervals.h>
-#include <self_collision_avoidance/closed_loop.h>
+#include <self_collision_avoidance/simulation/closed_loop.h>
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
-#include <self_collision_avoidance/target_run.h>
+#include <self_collision_avoidance/experiment/target_run.h>
 
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>

@@ -10,7 +10,7 @@
 //   deadline_missed_in_stalls, largest_gap_us, lateness_us {p50, p99, max}
 // Set the CPU and scheduling from outside (taskset -c N chrt -f P timer_floor ...).
 #include <self_collision_avoidance/config_util.h>
-#include <self_collision_avoidance/latency_stats.h>
+#include <self_collision_avoidance/experiment/latency_stats.h>
 
 #include <yaml-cpp/yaml.h>
 

@@ -19,27 +19,26 @@ find_package(yaml-cpp REQUIRED)
 set(SCA_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_compile_options(-g -O1 ${SCA_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
 
-# The core without the capsule fitting tool's library (assimp, not needed by any target).
-file(GLOB SCA_CORE_SOURCES CONFIGURE_DEPENDS ${SCA_ROOT}/src/core/*.cpp)
-list(FILTER SCA_CORE_SOURCES EXCLUDE REGEX "capsule_fit\\.cpp$")
+# The algorithms and the simulation (fuzz_robot_yaml builds the simulator from an accepted config).
+file(GLOB SCA_CORE_SOURCES CONFIGURE_DEPENDS ${SCA_ROOT}/src/algorithms/*.cpp ${SCA_ROOT}/src/simulation/*.cpp)
 # The message adapters read this package's generated message headers: the devel space of the
 # catkin build (scripts/fuzz runs after scripts/build and passes it).
 if(NOT SCA_MSG_INCLUDE_DIR OR NOT EXISTS ${SCA_MSG_INCLUDE_DIR}/self_collision_avoidance/SelfDistance.h)
   message(FATAL_ERROR "SCA_MSG_INCLUDE_DIR: the generated message headers (devel/include of the catkin build)")
 endif()
-add_library(sca_core_fuzz STATIC ${SCA_CORE_SOURCES} ${SCA_ROOT}/src/ros/input_checks.cpp
+add_library(sca_fuzz_core STATIC ${SCA_CORE_SOURCES} ${SCA_ROOT}/src/ros/message_checks.cpp
   ${SCA_ROOT}/src/ros/conversions.cpp ${SCA_ROOT}/src/ros/self_distance_conversions.cpp)
-target_include_directories(sca_core_fuzz PUBLIC ${SCA_ROOT}/include ${SCA_MSG_INCLUDE_DIR})
+target_include_directories(sca_fuzz_core PUBLIC ${SCA_ROOT}/include ${SCA_MSG_INCLUDE_DIR})
 # Debian's ROS 1 headers (sensor_msgs, geometry_msgs, ros/time.h) live in /usr/include.
-target_include_directories(sca_core_fuzz SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
+target_include_directories(sca_fuzz_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
-target_link_libraries(sca_core_fuzz PUBLIC fcl ${urdfdom_LIBRARIES} yaml-cpp rostime cpp_common roscpp_serialization)
-target_compile_definitions(sca_core_fuzz PUBLIC SCA_SOURCE_DIR="${SCA_ROOT}")
+target_link_libraries(sca_fuzz_core PUBLIC fcl ${urdfdom_LIBRARIES} yaml-cpp rostime cpp_common roscpp_serialization)
+target_compile_definitions(sca_fuzz_core PUBLIC SCA_SOURCE_DIR="${SCA_ROOT}")
 
 file(GLOB SCA_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(source ${SCA_FUZZ_TARGETS})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} sca_core_fuzz)
+  target_link_libraries(${name} sca_fuzz_core)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${SCA_FUZZ_FLAGS})
 endforeach()

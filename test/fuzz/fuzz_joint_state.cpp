@@ -5,7 +5,7 @@
 // command is finite, inside the limits and does not jump.
 #include "fuzz_common.h"
 
-#include <self_collision_avoidance/ros/input_checks.h>
+#include <self_collision_avoidance/ros/message_checks.h>
 
 #include <sensor_msgs/JointState.h>
 

@@ -5,7 +5,7 @@
 #include "fuzz_common.h"
 
 #include <self_collision_avoidance/collision_avoidance.h>
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 
 #include <stdexcept>
 

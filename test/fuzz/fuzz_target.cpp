@@ -6,7 +6,7 @@
 #include "fuzz_common.h"
 
 #include <self_collision_avoidance/ros/conversions.h>
-#include <self_collision_avoidance/ros/input_checks.h>
+#include <self_collision_avoidance/ros/message_checks.h>
 
 #include <geometry_msgs/PointStamped.h>
 

@@ -8,7 +8,7 @@
 //   millimetres and OBJ through package://, file:// and the unit handling;
 // - the command line: usage errors, unknown files and links.
 #include <self_collision_avoidance/collision_avoidance.h>
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/robot_config.h>

@@ -5,7 +5,7 @@
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
-#include <self_collision_avoidance/target_run.h>
+#include <self_collision_avoidance/experiment/target_run.h>
 
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TwistStamped.h>

@@ -12,7 +12,7 @@
 //     closer at a posture outside the yellow zone (the issue: "reaches ... every target outside
 //     the yellow zone that its joint limits allow"; README, the joint limit avoidance).
 #include <self_collision_avoidance/robot_config.h>
-#include <self_collision_avoidance/target_run.h>
+#include <self_collision_avoidance/experiment/target_run.h>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>

@@ -1,11 +1,11 @@
-// Capsule fitting (include/self_collision_avoidance/capsule_fit.h): every fitted primitive
+// Capsule fitting (include/self_collision_avoidance/fitting/capsule_fit.h): every fitted primitive
 // contains its geometry (points sampled on the TRUE surfaces, not on the fitter's tessellation,
 // within 1e-6 m), the fits are tight (against a brute-force minimum enclosing sphere and the
 // analytic capsule of a cylinder), bad geometry gets one message per element, and the
 // robot-level part (rigid pairs, contact sampling, rest posture, effectors) does what the
 // header says. The fitted model of urdf/humanoid.urdf is compared with the hand-written
 // config/humanoid.yaml and the differences are printed.
-#include <self_collision_avoidance/capsule_fit.h>
+#include <self_collision_avoidance/fitting/capsule_fit.h>
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/segment_distance.h>
 

@@ -3,7 +3,7 @@
 // eq. 10 against the cost function H of eq. 4, the filters, the red-zone stop and its reset,
 // the `enabled` switch, the `all` option, the YAML errors and the absence of allocation.
 #include "allocation_counter.h"
-#include <self_collision_avoidance/closed_loop.h>
+#include <self_collision_avoidance/simulation/closed_loop.h>
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>

@@ -1,6 +1,6 @@
 // The kinematic simulator's integrator: an exact, limit-respecting first-order position servo
 // that holds on emergency stop, before the first command and when commands stop arriving.
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/robot_config.h>
 
 #include <gtest/gtest.h>

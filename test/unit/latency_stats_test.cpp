@@ -1,6 +1,6 @@
 // The statistics of the performance probe (latency_stats.h): nearest-rank percentiles, missed
 // periods of a periodic stream, CPU percentage, the timer floor.
-#include <self_collision_avoidance/latency_stats.h>
+#include <self_collision_avoidance/experiment/latency_stats.h>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // and no heap allocation per cycle.
 #include "allocation_counter.h"
 #include <self_collision_avoidance/motion_control.h>
-#include <self_collision_avoidance/target_run.h>
+#include <self_collision_avoidance/experiment/target_run.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The classification of one experiment target (reached, walked, interval, out of reach,
 // failed) on synthetic motions whose class is known by construction.
-#include <self_collision_avoidance/target_run.h>
+#include <self_collision_avoidance/experiment/target_run.h>
 
 #include <self_collision_avoidance/config_util.h>
 

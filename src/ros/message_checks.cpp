@@ -1,4 +1,4 @@
-#include <self_collision_avoidance/ros/input_checks.h>
+#include <self_collision_avoidance/ros/message_checks.h>
 
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/task_interval.h>

@@ -1,5 +1,5 @@
 // The whole stack in closed loop without ROS (see closed_loop.h).
-#include <self_collision_avoidance/closed_loop.h>
+#include <self_collision_avoidance/simulation/closed_loop.h>
 
 #include <stdexcept>
 #include <string>

@@ -1,5 +1,5 @@
 // Kinematic simulation: an exact, limit-respecting position servo per DOF (see kinematic_sim.h).
-#include <self_collision_avoidance/kinematic_sim.h>
+#include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/config_util.h>
 
 #include <algorithm>

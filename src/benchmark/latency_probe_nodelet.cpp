@@ -21,7 +21,8 @@
 //     each node over its XML-RPC API, getPid; read from /proc/PID/stat) over the window, as a
 //     percentage of one core.
 //   - zero-copy: whether each received message is one that a publisher in this process noted
-//     just before publishing it (publish_registry.h: by shared_ptr ownership).
+//     just before publishing it (benchmark/publish_registry.h: by shared_ptr ownership; the
+//     probe installs the registry as the nodelets' publish hook while it is loaded).
 // While measuring it moves the targets: every ~target_period seconds the next case of
 // ~targets_file (config/demo_cases.yaml format: effector, target) goes out on
 // <effector>/target in frame ~target_frame.
@@ -35,9 +36,9 @@
 // control period from sca_config/motion_control/control_rate, the simulator's from
 // sca_config/simulation/rate.
 #include <self_collision_avoidance/config_util.h>
-#include <self_collision_avoidance/latency_stats.h>
+#include <self_collision_avoidance/experiment/latency_stats.h>
 #include <self_collision_avoidance/robot_config.h>
-#include <self_collision_avoidance/ros/publish_registry.h>
+#include <self_collision_avoidance/benchmark/publish_registry.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/SelfDistance.h>
 
@@ -158,6 +159,11 @@ private:
   };
 
   void onInit() override;
+
+public:
+  ~LatencyProbeNodelet() override { publish_registry::uninstall(); }
+
+private:
   void tick(const ros::WallTimerEvent& event);
   void startWindow();
   void finishWindow();
@@ -214,6 +220,9 @@ void LatencyProbeNodelet::record(const char* topic, const boost::shared_ptr<cons
 
 void LatencyProbeNodelet::onInit()
 {
+  // From now on the nodelets of this process note what they publish (the warm-up lets messages
+  // published before pass).
+  publish_registry::install();
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   auto require = [&](const char* name, double& value) {

@@ -1,4 +1,4 @@
-#include <self_collision_avoidance/target_run.h>
+#include <self_collision_avoidance/experiment/target_run.h>
 
 #include <self_collision_avoidance/config_util.h>
 

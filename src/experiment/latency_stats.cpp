@@ -1,4 +1,4 @@
-#include <self_collision_avoidance/latency_stats.h>
+#include <self_collision_avoidance/experiment/latency_stats.h>
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,5 @@
-#include <self_collision_avoidance/ros/publish_registry.h>
+#include <self_collision_avoidance/benchmark/publish_registry.h>
+#include <self_collision_avoidance/ros/publish_hook.h>
 
 #include <array>
 #include <cstddef>
@@ -47,6 +48,18 @@ void note(const std::string& topic, const boost::weak_ptr<const void>& message)
   recent.messages[recent.next] = message;
   recent.next = (recent.next + 1) % kRecent;
 }
+
+namespace
+{
+void noteHook(const char* topic, const boost::shared_ptr<const void>& message)
+{
+  note(topic, boost::weak_ptr<const void>(message));
+}
+}  // namespace
+
+void install() { publish_hook::install(&noteHook); }
+
+void uninstall() { publish_hook::install(nullptr); }
 
 bool contains(const std::string& topic, const boost::shared_ptr<const void>& message)
 {

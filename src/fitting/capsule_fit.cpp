@@ -1,5 +1,5 @@
 // Fitting capsule models to link geometry (see capsule_fit.h for what and why).
-#include <self_collision_avoidance/capsule_fit.h>
+#include <self_collision_avoidance/fitting/capsule_fit.h>
 
 #include <self_collision_avoidance/self_distance.h>
 
