@@ -529,9 +529,9 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     }
     else
     {
+      // (checkInput has refused any pair with an unknown link or a value that is not finite.)
       for (const PairDistance& pair : distances.pairs)
-        if (pair.distance < zones.yellow_zone && pair.link_a >= 0 && pair.link_b >= 0 &&
-            pair.normal.allFinite() && !std::isnan(pair.distance))
+        if (pair.distance < zones.yellow_zone)
         {
           addPair(state, pair);
           ++out.pushing_pairs;

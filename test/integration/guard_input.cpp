@@ -290,7 +290,6 @@ void expectHeld(const std::string& what, const ros::WallTime& start)
 
 TEST(GuardInput, BadSelfDistanceHoldsEveryDof)
 {
-  const KinematicModel& model = robot->model();
   const std::size_t pairs = robot->config().capsules.pairs.size();
   struct Case
   {
@@ -318,7 +317,6 @@ TEST(GuardInput, BadSelfDistanceHoldsEveryDof)
        [](SelfDistance& m) { m.header.stamp += ros::Duration(0.5); }},
       {"zone out of range", "zone", [](SelfDistance& m) { m.zone = 7; }},
   };
-  (void)model;
   int k = 0;
   for (const Case& c : cases)
   {
