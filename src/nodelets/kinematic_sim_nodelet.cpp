@@ -1,21 +1,7 @@
 // KinematicSimNodelet: the robot without hardware. A thin adapter over KinematicSim
-// (include/self_collision_avoidance/simulation/kinematic_sim.h): integrates joint_command and publishes
-// joint_states at simulation.rate; robot_state_publisher turns them into tf, including the base
-// pose (the walking DOFs are joints below the world-fixed root frame odom).
-//
-// Subscribes: joint_command (sensor_msgs/JointState, positions by name; velocities are not
-// used), emergency_stop (std_msgs/Bool, latched: true holds every joint).
-// Publishes: joint_states (sensor_msgs/JointState: position and velocity of every DOF, model
-// order).
-//   /clock (rosgraph_msgs/Clock) in lockstep mode only.
-// Parameters: robot_description, sca_config (robot YAML, section simulation); private
-// ~initial_posture ({joint: position}, default the rest posture of the robot YAML),
-// ~control_rate (Hz, overrides simulation.rate; bringup.launch passes the same value to the
-// motion control) and ~lockstep (bool, default false): instead of a timer, simulated time
-// (/use_sim_time must be true) advances by one period only when the joint_command stamped with
-// the current step has arrived (include/self_collision_avoidance/lockstep.h); the robot runs as
-// fast as the pipeline computes. No such command within simulation.lockstep_grace (wall clock):
-// the joint states (and /clock) are re-published and a throttled warning names the step.
+// (simulation/kinematic_sim.h): integrates joint_command and publishes joint_states at
+// simulation.rate, on a timer or in lockstep with the pipeline (lockstep.h). Topics and
+// parameters: docs/ros_api.md.
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/lockstep.h>
@@ -24,7 +10,6 @@
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
 
-#include <boost/function.hpp>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -87,7 +72,7 @@ private:
 
 KinematicSimNodelet::~KinematicSimNodelet()
 {
-  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Unloaded from a running manager (unload_nodelet): stop every callback source first.
   // Each shutdown waits for its callback in flight, so none runs while the members it uses are
   // destroyed (members go in reverse order of declaration, the state before the handles).
   timer_.stop();
@@ -134,15 +119,9 @@ void KinematicSimNodelet::onInit()
   }
 
   joint_states_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointStates, names::kRecordedQueueSize);
-  command_sub_ = nh.subscribe<sensor_msgs::JointState>(
-      names::kJointCommand, 1,
-      boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
-          [this](const sensor_msgs::JointState::ConstPtr& m) { commandCallback(m); }),
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-  emergency_stop_sub_ = nh.subscribe<std_msgs::Bool>(
-      names::kEmergencyStop, 1,
-      boost::function<void(const std_msgs::Bool::ConstPtr&)>(
-          [this](const std_msgs::Bool::ConstPtr& m) { emergencyStopCallback(m); }));
+  command_sub_ = nh.subscribe(names::kJointCommand, 1, &KinematicSimNodelet::commandCallback, this,
+                              ros::TransportHints().tcpNoDelay());
+  emergency_stop_sub_ = nh.subscribe(names::kEmergencyStop, 1, &KinematicSimNodelet::emergencyStopCallback, this);
   if (lockstep_)
   {
     // One period in whole nanoseconds; the clock starts one period after zero (a zero time

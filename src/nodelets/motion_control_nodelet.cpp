@@ -1,55 +1,9 @@
 // MotionControlNodelet: the whole-body motion control (paper Section III.A, IV) at the control
-// rate. A thin adapter over MotionController (include/self_collision_avoidance/motion_control.h):
-// messages in, core inputs; core outputs, messages out.
-//
-// Subscribes (relative names, in the launch namespace):
-//   joint_states               sensor_msgs/JointState   the measured joints (any order, by name)
-//   <effector>/target          geometry_msgs/PointStamped, any tf frame: transformed into the
-//                              root frame once, on arrival (the target then stays fixed in the
-//                              world, also while the robot walks)
-//   <effector>/clear_target    std_msgs/Empty: drop the target (the arm returns to the joint
-//                              center, Fig. 5a)
-//   joint_center               sensor_msgs/JointState   q~ of eq. 4 (default: the rest posture)
-//   task_intervals             self_collision_avoidance/TaskIntervals (root frame): refused whole
-//                              (naming the field) unless one valid entry per effector, a root
-//                              frame and a plausible stamp; carries the stop state
-//                              (emergency_stop, hold), which holds every DOF at the measured
-//                              posture, so the stop is known whenever the guard lets it move
-//   emergency_stop             std_msgs/Bool (latched): a second source of the stop (an operator's
-//                              true stops as well)
-// Publishes:
-//   joint_command              sensor_msgs/JointState, position + velocity, every DOF in model
-//                              order, every control cycle; stamp: that of the joint state it
-//                              was computed from (the current time while holding)
-//   walk_request               geometry_msgs/TwistStamped, root frame: the walking DOF
-//                              velocities (linear.x, linear.y, angular.z); zero when not walking
-//   sca/markers                visualization_msgs/MarkerArray: targets (yellow spheres, namespace
-//                              targets) and commanded targets (namespace commanded_targets)
-// Parameters: robot_description, sca_config (robot YAML, section motion_control); private
-// ~control_rate (Hz, validated: > 0) overrides motion_control.control_rate; bringup.launch passes
-// the same value to the kinematic simulator. Private ~lockstep (bool, default false):
-// the control cycle (the same code) runs not on the timer but once the joint state, the joint
-// center and the task intervals of one stamp have arrived, i.e. on the avoidance outputs
-// computed from the very joint state it controls from (include/self_collision_avoidance/
-// lockstep.h; the kinematic simulator in lockstep mode advances simulated time on its command).
-// In lockstep each effector's target comes from the task intervals of the step (has_target,
-// target), so each step uses the target its interval was computed for; <effector>/target and
-// clear_target are still checked and logged but do not set it.
-// Private ~cycle_on_joint_state (bool, default false; real time only): true runs the cycle as
-// soon as a joint state arrives (no wait for the next timer tick: the latency from measurement
-// to command is the computation alone); the timer then only holds the last command when the
-// joint states stop. True expects joint states at the control rate (dt = 1 / control_rate
-// either way); the timer then runs at twice per motion_control.joint_state_timeout.
-// Private ~require_guard (bool, default true): the control holds (the last command, zero
-// velocity) while the newest avoidance output (task_intervals and joint_center) was computed
-// from a joint state older than motion_control.guard_timeout, or none arrived for that long, and
-// before any arrived: it must not move without a working self-collision guard; outputs stamped
-// off this host's clock hold it as clock skew (include/self_collision_avoidance/hold_monitor.h). False is for testing the motion control alone (test/integration/
-// motion_control.test), without the avoidance nodelets.
-// Diagnostics (diagnostic_updater, on a ros::Timer): ERROR while holding for stale joint states,
-// a stale guard (naming which, with its age), clock skew (with its size) or an avoidance hold
-// (with its reason), WARN on an emergency stop, else OK with the mode (tracking, walking,
-// holding).
+// rate, on a timer, on each joint state (~cycle_on_joint_state) or in lockstep. A thin adapter
+// over MotionController (motion_control.h) and HoldMonitor (hold_monitor.h): messages in, core
+// inputs; core outputs, messages out (ros/motion_control_messages.h). It never moves without a
+// fresh guard (task_intervals and joint_center), and holds every DOF while any stop source says
+// so. Topics, services and parameters: docs/ros_api.md.
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/hold_monitor.h>
 #include <self_collision_avoidance/joint_name_map.h>
@@ -57,13 +11,13 @@
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/message_checks.h>
+#include <self_collision_avoidance/ros/motion_control_messages.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/target_listener.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
 
-#include <boost/function.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nodelet/nodelet.h>
@@ -85,11 +39,6 @@
 
 namespace self_collision_avoidance
 {
-namespace
-{
-constexpr double kCommandedMarkerRatio = 0.6;  // commanded-target sphere vs target sphere (looks only)
-}  // namespace
-
 class MotionControlNodelet : public nodelet::Nodelet
 {
 public:
@@ -104,8 +53,6 @@ private:
   void jointCenterCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void taskIntervalsCallback(const TaskIntervals::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
-  // input_.emergency_stop from its three sources (mutex_ held).
-  void updateStopInput();
   // The time an avoidance output arrived, for the guard (mutex_ held).
   double arrivalTime() const;
   void controlCallback(const ros::TimerEvent& event);
@@ -115,9 +62,7 @@ private:
   // Lockstep: what the trigger said, acted on (outside mutex_).
   void lockstepAction(LockstepTrigger::Action action);
   void markerCallback(const ros::TimerEvent& event);
-  void reportRefusals(const MotionControlOutput& out);
-  // Logs entering and leaving a hold (mutex_ held).
-  void reportHold(const HoldState& hold);
+  void log(const LogLine& line);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   std::shared_ptr<const KinematicModel> model_;
@@ -150,10 +95,7 @@ private:
   std::unique_ptr<HoldMonitor> monitor_;  // joint states and guard: hold or move
   ros::Time joint_state_stamp_;  // the header stamp of the last valid joint state
   bool was_stopped_ = false;
-  bool topic_stop_ = false;   // emergency_stop topic
-  bool guard_stop_ = false;   // task_intervals.emergency_stop
-  bool guard_hold_ = false;   // task_intervals.hold: the avoidance refused its input
-  std::string guard_reason_;  // task_intervals.reason
+  StopSources stop_sources_;
   MotionControlStatus last_status_ = MotionControlStatus::NoState;  // of the last cycle
   bool last_walking_ = false;
   bool lockstep_ = false;
@@ -167,7 +109,7 @@ private:
 
 MotionControlNodelet::~MotionControlNodelet()
 {
-  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Unloaded from a running manager (unload_nodelet): stop every callback source first.
   // Each shutdown waits for its callback in flight, so none runs while the members it uses are
   // destroyed (members go in reverse order of declaration, the state before the handles).
   target_listener_.reset();  // its thread first: it calls into the members below
@@ -234,23 +176,11 @@ void MotionControlNodelet::onInit()
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
 
   // --- Subscribe. ------------------------------------------------------------------------------
-  subscribers_.push_back(nh.subscribe<sensor_msgs::JointState>(
-      names::kJointStates, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
-                                  [this](const sensor_msgs::JointState::ConstPtr& m) { jointStateCallback(m); }),
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
-  subscribers_.push_back(nh.subscribe<sensor_msgs::JointState>(
-      names::kJointCenter, 1, boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
-                                  [this](const sensor_msgs::JointState::ConstPtr& m) { jointCenterCallback(m); })));
-  subscribers_.push_back(nh.subscribe<TaskIntervals>(
-      names::kTaskIntervals, 1,
-      boost::function<void(const TaskIntervals::ConstPtr&)>([this](const TaskIntervals::ConstPtr& m) {
-        taskIntervalsCallback(m);
-      })));
-  subscribers_.push_back(nh.subscribe<std_msgs::Bool>(
-      names::kEmergencyStop, 1,
-      boost::function<void(const std_msgs::Bool::ConstPtr&)>([this](const std_msgs::Bool::ConstPtr& m) {
-        emergencyStopCallback(m);
-      })));
+  subscribers_.push_back(nh.subscribe(names::kJointStates, 1, &MotionControlNodelet::jointStateCallback, this,
+                                       ros::TransportHints().tcpNoDelay()));
+  subscribers_.push_back(nh.subscribe(names::kJointCenter, 1, &MotionControlNodelet::jointCenterCallback, this));
+  subscribers_.push_back(nh.subscribe(names::kTaskIntervals, 1, &MotionControlNodelet::taskIntervalsCallback, this));
+  subscribers_.push_back(nh.subscribe(names::kEmergencyStop, 1, &MotionControlNodelet::emergencyStopCallback, this));
   // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
   // holds up the control cycle (include/self_collision_avoidance/ros/target_listener.h).
   for (int e = 0; e < controller_->effectorCount(); ++e)
@@ -279,9 +209,7 @@ void MotionControlNodelet::onInit()
                                  [this](const ros::TimerEvent& ev) { markerCallback(ev); });
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   diagnostics_->setHardwareID(root_frame_);
-  diagnostics_->add("motion control",
-                    boost::function<void(diagnostic_updater::DiagnosticStatusWrapper&)>(
-                        [this](diagnostic_updater::DiagnosticStatusWrapper& status) { diagnose(status); }));
+  diagnostics_->add("motion control", this, &MotionControlNodelet::diagnose);
   // ros::Timer: follows simulated time (the updater itself limits to its ~diagnostic_period).
   diagnostic_timer_ = nh.createTimer(ros::Duration(diagnostics_->getPeriod()),
                                      [this](const ros::TimerEvent&) { diagnostics_->update(); });
@@ -402,32 +330,11 @@ void MotionControlNodelet::taskIntervalsCallback(const TaskIntervals::ConstPtr& 
     // stop, and one from the future is clock skew (the guard holds).
     if (!monitor_->guardOutputArrived(GuardOutput::TaskIntervals, msg->header.stamp.toSec(), arrivalTime()))
       return;
-    for (const EffectorTaskInterval& m : msg->intervals)
-    {
-      const int e = controller_->effectorIndex(m.effector);
-      EffectorInput& in = input_.effectors[static_cast<std::size_t>(e)];
-      in.interval.lower = toEigen(m.lower);
-      in.interval.upper = toEigen(m.upper);
-      in.interval.displacement = toEigen(m.displacement);
-      // Lockstep: the step takes the target this interval was computed for, and drops it with
-      // the interval (the target listener's own accepts and clears are ignored). The target
-      // listeners of the avoidance and of this nodelet are two threads, and simulated time runs
-      // as fast as the pipeline computes: a target taken by one before the other would leave
-      // the arm standing still for simulated time. In recovery the avoidance reports no target,
-      // so the arm follows the joint center without a task.
-      if (lockstep_)
-      {
-        in.has_target = m.has_target;
-        if (m.has_target)
-          in.target = toEigen(m.target);
-      }
-    }
     // The stop and the hold travel with the intervals, under the same guard: the control knows
-    // the stop state whenever it may move.
-    guard_stop_ = msg->emergency_stop;
-    guard_hold_ = msg->hold;
-    guard_reason_ = msg->reason;
-    updateStopInput();
+    // the stop state whenever it may move. Lockstep: the step takes the target this interval was
+    // computed for (the target listener's own accepts and clears are ignored).
+    applyTaskIntervals(*msg, *controller_, lockstep_, input_, stop_sources_);
+    input_.emergency_stop = stop_sources_.any();
     if (lockstep_)
       action = trigger_.taskIntervals(static_cast<std::int64_t>(msg->header.stamp.toNSec()));
   }
@@ -440,112 +347,32 @@ double MotionControlNodelet::arrivalTime() const
   return (lockstep_ && !joint_state_stamp_.isZero() ? joint_state_stamp_ : ros::Time::now()).toSec();
 }
 
-void MotionControlNodelet::updateStopInput()
-{
-  input_.emergency_stop = topic_stop_ || guard_stop_ || guard_hold_;
-}
-
 void MotionControlNodelet::emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg)
 {
   // A second source of the stop (e.g. an operator's): either one stops.
   std::lock_guard<std::mutex> lock(mutex_);
-  topic_stop_ = msg->data;
-  updateStopInput();
+  stop_sources_.topic = msg->data;
+  input_.emergency_stop = stop_sources_.any();
 }
 
-void MotionControlNodelet::reportRefusals(const MotionControlOutput& out)
+void MotionControlNodelet::log(const LogLine& line)
 {
-  if (out.refused == 0)
-    return;
-  std::string what;
-  const std::string effector =
-      out.refused_effector >= 0 ? controller_->effector(out.refused_effector).name : std::string();
-  if (out.refused & kRefusedJointState)
-    what += " joint_states (not finite);";
-  if (out.refused & kRefusedDt)
-    what += " control period;";
-  if (out.refused & kRefusedJointCenter)
-    what += " joint_center (not finite);";
-  if (out.refused & kRefusedTarget)
-    what += " " + effector + "/target (not finite);";
-  if (out.refused & kRefusedTargetDistance)
-    what += " " + effector + "/target (further than input_checks.max_target_distance from the effector);";
-  if (out.refused & kRefusedInterval)
-    what += " task_intervals of " + effector + " (not finite, or not lower <= 0 <= upper);";
-  SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "refused:%s keeping the last valid values", what.c_str());
-}
-
-void MotionControlNodelet::reportHold(const HoldState& hold)
-{
-  if (!hold.changed())
-    return;
-  if (hold.cause == HoldCause::JointStates)
-    NODELET_ERROR("%s: no joint state for %.3f s (joint_state_timeout %.3f s): holding the last command",
-                  names::kJointStates, hold.age, hold.timeout);
-  else if (hold.cause == HoldCause::Guard && std::isinf(hold.age))
-    NODELET_INFO("waiting for the first avoidance output (%s, %s) before moving (no motion without the "
-                 "self-collision guard; the diagnostics say ERROR until it comes)",
-                 names::kTaskIntervals, names::kJointCenter);
-  else if (hold.cause == HoldCause::Guard)
-    NODELET_ERROR("guard stale: the newest avoidance output (%s, %s) is %.3f s old (guard_timeout %.3f s): holding "
-                  "the last command (no motion without a working self-collision guard)",
-                  names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
-  else if (hold.cause == HoldCause::ClockSkew)
-    NODELET_ERROR("clock skew: the avoidance outputs (%s, %s) are stamped %.3f s %s this host's clock, more than "
-                  "guard_timeout %.3f s: holding. The stamps are the joint state publisher's: synchronise the "
-                  "clocks of the hosts (chrony or NTP), or find what delays the joint states",
-                  names::kTaskIntervals, names::kJointCenter, std::abs(hold.skew),
-                  hold.skew > 0.0 ? "ahead of" : "behind", hold.timeout);
-  if (hold.previous == HoldCause::JointStates && hold.cause != HoldCause::JointStates)
-    NODELET_INFO("%s: joint states back%s", names::kJointStates,
-                 hold.cause == HoldCause::None ? ", resuming from the measured state" : "");
-  else if ((hold.previous == HoldCause::Guard || hold.previous == HoldCause::ClockSkew) &&
-           hold.cause == HoldCause::None)
-    NODELET_INFO("guard up (%s, %s): moving from the measured state", names::kTaskIntervals, names::kJointCenter);
+  if (line.level == LogLine::Level::Error)
+    NODELET_ERROR("%s", line.text.c_str());
+  else if (line.level == LogLine::Level::Warn)
+    NODELET_WARN("%s", line.text.c_str());
+  else
+    NODELET_INFO("%s", line.text.c_str());
 }
 
 void MotionControlNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  const double now = (lockstep_ && !joint_state_stamp_.isZero() ? joint_state_stamp_ : ros::Time::now()).toSec();
+  const double now = arrivalTime();
   // The state the control cycle last acted on; before any cycle (no joint state yet) the
   // decision at this moment.
   const HoldState hold = monitor_->haveJointState() ? monitor_->state() : monitor_->evaluate(now);
-  const char* mode = last_status_ == MotionControlStatus::Ok ? (last_walking_ ? "walking" : "tracking")
-                     : last_status_ == MotionControlStatus::EmergencyStop ? "emergency stop"
-                                                                           : "holding";
-  if (hold.cause == HoldCause::JointStates)
-    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
-                    "holding: joint states stale (%s: none for %.3f s, joint_state_timeout %.3f s)",
-                    names::kJointStates, hold.age, hold.timeout);
-  else if (hold.cause == HoldCause::Guard && guard_hold_)
-    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
-                    "holding: the avoidance refused its input (%s); its outputs are %.3f s old", guard_reason_.c_str(),
-                    hold.age);
-  else if (hold.cause == HoldCause::Guard)
-    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
-                    "holding: guard stale (avoidance output %s, %s %.3f s old, guard_timeout %.3f s)",
-                    names::kTaskIntervals, names::kJointCenter, hold.age, hold.timeout);
-  else if (hold.cause == HoldCause::ClockSkew)
-    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
-                    "holding: clock skew (avoidance outputs stamped %.3f s %s this host's clock, guard_timeout "
-                    "%.3f s): synchronise the hosts' clocks",
-                    std::abs(hold.skew), hold.skew > 0.0 ? "ahead of" : "behind", hold.timeout);
-  else if (guard_hold_)
-    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "holding: the avoidance refused its input: " + guard_reason_);
-  else if (last_status_ == MotionControlStatus::EmergencyStop)
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "emergency stop: every DOF holds");
-  else
-    status.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s", mode);
-  status.add("mode", mode);
-  status.add("hold cause", holdCauseName(hold.cause));
-  status.add("guard required", monitor_->requireGuard());
-  status.add("guard age (s)", monitor_->guardAge(now));
-  status.add("guard_timeout (s)", monitor_->guardTimeout());
-  status.add("joint_state_timeout (s)", monitor_->jointStateTimeout());
-  status.add("emergency stop", input_.emergency_stop);
-  status.add("clock skew (s)", hold.skew);
-  status.add("avoidance hold", guard_hold_);
+  diagnoseMotionControl(hold, *monitor_, now, stop_sources_, last_status_, last_walking_, status);
 }
 
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
@@ -563,20 +390,14 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
     if (!monitor_->haveJointState())
       return;  // nothing to command from yet
     const HoldState& hold = monitor_->update(now.toSec());
-    reportHold(hold);
+    for (const LogLine& line : holdChangeLog(hold))
+      log(line);
     const bool stale = hold.cause != HoldCause::None;
     if (cycle_on_joint_state_ && !on_joint_state && hold.cause != HoldCause::JointStates)
       return;  // the joint-state callback runs the cycle; the timer only holds
     if (input_.emergency_stop != was_stopped_)
     {
-      if (guard_hold_ && !guard_stop_ && !topic_stop_)
-        NODELET_ERROR("holding every DOF at the measured posture: the avoidance refused its input (%s)",
-                      guard_reason_.c_str());
-      else if (input_.emergency_stop)
-        NODELET_WARN("emergency stop: every DOF holds at the measured posture%s%s", guard_reason_.empty() ? "" : ": ",
-                     guard_reason_.c_str());
-      else
-        NODELET_INFO("emergency stop released");
+      log(stopChangeLog(stop_sources_));
       was_stopped_ = input_.emergency_stop;
     }
     const MotionControlOutput& out = stale ? controller_->hold() : controller_->step(input_);
@@ -586,7 +407,9 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
     // to command can be read off the messages); a hold carries the current time.
     if (!stale && !joint_state_stamp_.isZero())
       stamp = joint_state_stamp_;
-    reportRefusals(out);
+    if (out.refused != 0)
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "refused:%s keeping the last valid values",
+          refusalText(out, *controller_).c_str());
     if (out.status == MotionControlStatus::NoState)
       return;
     command.reset(new sensor_msgs::JointState);
@@ -614,39 +437,10 @@ void MotionControlNodelet::markerCallback(const ros::TimerEvent&)
 {
   if (marker_pub_.getNumSubscribers() == 0)
     return;
-  visualization_msgs::MarkerArrayPtr markers(new visualization_msgs::MarkerArray);
-  const ros::Time now = ros::Time::now();
+  visualization_msgs::MarkerArrayPtr markers;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const MotionControlOutput& out = controller_->output();
-    for (int e = 0; e < controller_->effectorCount(); ++e)
-    {
-      const EffectorInput& in = input_.effectors[static_cast<std::size_t>(e)];
-      // The user's target (yellow, as in Fig. 7) and the target actually tracked, moved by the
-      // task interval (orange, smaller; where it differs the avoidance holds the hand off).
-      for (int kind = 0; kind < 2; ++kind)
-      {
-        visualization_msgs::Marker m;
-        m.header.frame_id = root_frame_;
-        m.header.stamp = now;
-        m.ns = kind == 0 ? "targets" : "commanded_targets";
-        m.id = e;
-        m.type = visualization_msgs::Marker::SPHERE;
-        const bool shown = in.has_target && (kind == 0 || out.effectors[static_cast<std::size_t>(e)].has_target);
-        m.action = shown ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
-        const Eigen::Vector3d p =
-            kind == 0 ? in.target : out.effectors[static_cast<std::size_t>(e)].commanded_target;
-        m.pose.position = toPointMsg(p);
-        m.pose.orientation.w = 1.0;
-        const double scale = kind == 0 ? config_.marker_scale : kCommandedMarkerRatio * config_.marker_scale;
-        m.scale.x = m.scale.y = m.scale.z = scale;
-        m.color.r = 1.0f;
-        m.color.g = kind == 0 ? 0.9f : 0.5f;
-        m.color.b = 0.0f;
-        m.color.a = kind == 0 ? 0.8f : 0.6f;
-        markers->markers.push_back(m);
-      }
-    }
+    markers = targetMarkers(input_, controller_->output(), config_.marker_scale, root_frame_, ros::Time::now());
   }
   marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
 }

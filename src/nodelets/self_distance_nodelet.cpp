@@ -1,26 +1,7 @@
 // SelfDistanceNodelet: the self distance of paper Section II once per joint state. A thin adapter
-// over SelfDistanceCalculator (include/self_collision_avoidance/self_distance.h): joint states in,
-// forward kinematics and the two-layer distance computation in the core, messages out.
-//
-// Subscribes (relative names, in the launch namespace):
-//   joint_states          sensor_msgs/JointState: by name, any order; a message missing a DOF of
-//                         the model (or with a non-finite position) is refused with a throttled
-//                         error naming it
-// Publishes:
-//   self_distance         self_collision_avoidance/SelfDistance, one per joint state, stamped
-//                         with the joint state's stamp, frame = the root link
-//   sca/markers           visualization_msgs/MarkerArray, at most self_distance.marker_rate and
-//                         only while subscribed: namespaces coarse, fine, distances
-//   /diagnostics          cycle time, pairs evaluated coarse and fine, minimum distance, zone
-// Services:
-//   check_configuration   self_collision_avoidance/CheckConfiguration: the same computation on a
-//                         given joint state (the minimum distance, its pair, the zone)
-// Parameters: robot_description, sca_config (robot YAML: zones, segments, exclusions; section
-// self_distance); private ~marker_rate overrides self_distance.marker_rate. Private ~lockstep
-// (bool, default false; lockstep.h): a joint state repeating the stamp of the last one computed
-// (the simulator re-publishing a step whose joint_command it did not get) is answered with the
-// same self_distance message again, not refused as a repeated stamp: the message lost may be
-// this nodelet's output, and every stage must answer a re-publish for the step to complete.
+// over SelfDistanceCalculator (self_distance.h): joint states in, forward kinematics and the
+// two-layer distance computation in the core, messages out (ros/self_distance_conversions.h,
+// ros/self_distance_markers.h). Topics, services and parameters: docs/ros_api.md.
 #include <self_collision_avoidance/CheckConfiguration.h>
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
@@ -34,7 +15,6 @@
 #include <self_collision_avoidance/ros/wall_throttle.h>
 #include <self_collision_avoidance/self_distance.h>
 
-#include <boost/function.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -125,7 +105,7 @@ private:
 
 SelfDistanceNodelet::~SelfDistanceNodelet()
 {
-  // Unloaded from a running manager (unload_nodelet, issue 8): stop every callback source first.
+  // Unloaded from a running manager (unload_nodelet): stop every callback source first.
   // Each shutdown waits for its callback in flight, so none runs while the members it uses are
   // destroyed (members go in reverse order of declaration, the state before the handles).
   timer_.stop();
@@ -175,11 +155,8 @@ void SelfDistanceNodelet::onInit()
   check_service_ = nh.advertiseService(names::kCheckConfiguration, &SelfDistanceNodelet::checkConfiguration, this);
 
   // --- Subscribe. ------------------------------------------------------------------------------
-  joint_state_sub_ = nh.subscribe<sensor_msgs::JointState>(
-      names::kJointStates, 1,
-      boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
-          [this](const sensor_msgs::JointState::ConstPtr& m) { jointStateCallback(m); }),
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  joint_state_sub_ = nh.subscribe(names::kJointStates, 1, &SelfDistanceNodelet::jointStateCallback, this,
+                                  ros::TransportHints().tcpNoDelay());
   // Markers and diagnostics; ros::Timer so that it follows simulated time too.
   timer_ = nh.createTimer(ros::Duration(1.0 / params_.marker_rate),
                           [this](const ros::TimerEvent& ev) { timerCallback(ev); });

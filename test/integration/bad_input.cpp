@@ -15,6 +15,7 @@
 #include <self_collision_avoidance/TaskIntervals.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/motion_control.h>
+#include <self_collision_avoidance/ros/avoidance_parameters.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
@@ -548,6 +549,40 @@ TEST(BadInput, ReconfigureEnumsTakeTheirNamesAndRefuseOthers)
   // Back to the values of the start.
   for (const char* name : {"approach_limit", "pairs"})
     EXPECT_EQ(reconfigureString(name, start.at(name))[name], start.at(name)) << name;
+}
+
+// The parameter table (ros/avoidance_parameters.h) has a row for every reconfigure entry, and
+// each row maps its entry to its own member: a set of values unlike the defaults comes back the
+// same through the core's parameters.
+TEST(BadInput, EveryReconfigureEntryIsOneRowOfTheParameterTable)
+{
+  std::vector<std::string> entries;
+  for (const auto& description : CollisionAvoidanceConfig::__getParamDescriptions__())
+    entries.push_back(description->name);
+  std::vector<std::string> rows = avoidanceParameterNames(true);
+  std::sort(entries.begin(), entries.end());
+  std::sort(rows.begin(), rows.end());
+  EXPECT_EQ(rows, entries);
+
+  CollisionAvoidanceConfig config = CollisionAvoidanceConfig::__getDefault__();
+  dynamic_reconfigure::Config values;
+  config.__toMessage__(values);
+  for (std::size_t i = 0; i < values.doubles.size(); ++i)
+    values.doubles[i].value = 0.125 * static_cast<double>(i + 1);  // each its own value
+  for (dynamic_reconfigure::BoolParameter& b : values.bools)
+    b.value = !b.value;
+  for (dynamic_reconfigure::StrParameter& s : values.strs)
+    s.value = s.name == "pairs" ? (s.value == "all" ? "smallest" : "all") : (s.value == "against" ? "all" : "against");
+  ASSERT_TRUE(config.__fromMessage__(values));
+  CollisionAvoidanceParams params;
+  fromReconfigureConfig(config, params);
+  CollisionAvoidanceConfig back = CollisionAvoidanceConfig::__getDefault__();
+  toReconfigureConfig(params, back);
+  dynamic_reconfigure::Config round_trip;
+  back.__toMessage__(round_trip);
+  EXPECT_EQ(round_trip.doubles, values.doubles);
+  EXPECT_EQ(round_trip.bools, values.bools);
+  EXPECT_EQ(round_trip.strs, values.strs);
 }
 
 }  // namespace
