@@ -31,31 +31,6 @@
 
 namespace self_collision_avoidance
 {
-namespace
-{
-struct NodeletParams
-{
-  double marker_rate;  // Hz
-  SelfDistanceMarkerStyle style;
-};
-
-// The self_distance section of the robot YAML, every entry validated (errors name the entry).
-NodeletParams parseParams(const YAML::Node& root, double marker_rate_override)
-{
-  const std::string path = std::string(names::kConfigParam) + ".self_distance";
-  const YAML::Node section = requireNode(root, "self_distance", names::kConfigParam);
-  NodeletParams params;
-  params.marker_rate = marker_rate_override > 0.0 ? marker_rate_override : requirePositive(section, "marker_rate", path);
-  const double alpha = requirePositive(section, "marker_alpha", path);
-  if (alpha > 1.0)
-    throw ConfigError(joinPath(path, "marker_alpha") + ": must be in (0, 1], got " + std::to_string(alpha));
-  params.style.alpha = static_cast<float>(alpha);
-  params.style.arrow_diameter = requirePositive(section, "arrow_diameter", path);
-  params.style.text_height = requirePositive(section, "text_height", path);
-  return params;
-}
-}  // namespace
-
 class SelfDistanceNodelet : public nodelet::Nodelet
 {
 public:
@@ -70,7 +45,7 @@ private:
 
   std::shared_ptr<const KinematicModel> model_;
   RobotConfig config_;
-  NodeletParams params_;
+  SelfDistanceDisplay params_;
   std::string root_frame_;
 
   ros::Publisher distance_pub_;
@@ -127,7 +102,7 @@ void SelfDistanceNodelet::onInit()
     double marker_rate_override = 0.0;
     readRateOverride(pnh, "marker_rate", marker_rate_override);
     pnh.param("lockstep", lockstep_, false);
-    params_ = parseParams(robot.yaml, marker_rate_override);
+    params_ = parseSelfDistanceDisplay(robot.yaml, marker_rate_override);
     calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones);
   }
   catch (const std::exception& e)

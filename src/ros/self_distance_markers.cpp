@@ -1,6 +1,8 @@
 #include <self_collision_avoidance/ros/self_distance_markers.h>
 
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/topic_names.h>
 
 #include <Eigen/Geometry>
 
@@ -9,6 +11,21 @@
 
 namespace self_collision_avoidance
 {
+SelfDistanceDisplay parseSelfDistanceDisplay(const YAML::Node& root, double marker_rate_override)
+{
+  const std::string path = std::string(names::kConfigParam) + ".self_distance";
+  const YAML::Node section = requireNode(root, "self_distance", names::kConfigParam);
+  SelfDistanceDisplay params;
+  params.marker_rate = marker_rate_override > 0.0 ? marker_rate_override : requirePositive(section, "marker_rate", path);
+  const double alpha = requirePositive(section, "marker_alpha", path);
+  if (alpha > 1.0)
+    throw ConfigError(joinPath(path, "marker_alpha") + ": must be in (0, 1], got " + std::to_string(alpha));
+  params.style.alpha = static_cast<float>(alpha);
+  params.style.arrow_diameter = requirePositive(section, "arrow_diameter", path);
+  params.style.text_height = requirePositive(section, "text_height", path);
+  return params;
+}
+
 namespace
 {
 constexpr double kMillimetresPerMetre = 1000.0;

@@ -14,6 +14,7 @@
 
 #include <ros/time.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <yaml-cpp/yaml.h>
 
 #include <memory>
 #include <string>
@@ -26,6 +27,17 @@ struct SelfDistanceMarkerStyle
   double arrow_diameter;  // m, shaft of the distance arrows
   double text_height;     // m, distance labels
 };
+
+// The robot YAML's self_distance section: how the nodelet shows the distances.
+struct SelfDistanceDisplay
+{
+  double marker_rate;  // Hz
+  SelfDistanceMarkerStyle style;
+};
+
+// Every entry validated (a ConfigError names it); `marker_rate_override` > 0 replaces
+// self_distance.marker_rate (the private ~marker_rate).
+SelfDistanceDisplay parseSelfDistanceDisplay(const YAML::Node& root, double marker_rate_override);
 
 class SelfDistanceMarkers
 {
