@@ -65,8 +65,9 @@ target_include_directories(sca_algorithms SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} $
   ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 # The kinematic simulation: the simulator and the closed loop of the cores.
 sca_library(sca_simulation simulation sca_algorithms)
-# The experiment and its measurements: target runs, latency statistics.
-sca_library(sca_experiments experiment sca_algorithms)
+# The experiment and its measurements: target runs, the experiment's set-up, cases, results and
+# core mode (the closed loop of the simulation), latency statistics.
+sca_library(sca_experiments experiment sca_simulation sca_algorithms)
 # The offline capsule fitting.
 sca_library(sca_fitting fitting sca_algorithms)
 
@@ -96,7 +97,9 @@ target_link_libraries(sca_benchmark PUBLIC sca_ros sca_experiments)
 file(GLOB SCA_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp)
 foreach(tool_source ${SCA_TOOL_SOURCES})
   get_filename_component(tool ${tool_source} NAME_WE)
-  add_executable(${tool} ${tool_source})
+  # A tool's own further sources, if any: src/tools/NAME/*.cpp.
+  file(GLOB tool_parts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/${tool}/*.cpp)
+  add_executable(${tool} ${tool_source} ${tool_parts})
   target_link_libraries(${tool} sca_ros sca_simulation sca_experiments)
   if(tool STREQUAL "fit_capsules")
     # Mesh files (STL, COLLADA, OBJ) through assimp; package:// through roslib.

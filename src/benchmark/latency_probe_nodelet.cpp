@@ -1,4 +1,4 @@
-// LatencyProbeNodelet: the measuring end of scripts/bench (issue 7, the performance suite). Load
+// LatencyProbeNodelet: the measuring end of scripts/bench (the performance suite). Load
 // it into the pipeline's nodelet manager (launch/bench.launch) to measure the pipeline as it runs;
 // load it standalone to measure the pipeline split over processes (TCPROS).
 //
@@ -129,6 +129,13 @@ int nodePid(const std::string& node, std::string& error)
   return static_cast<int>(pid_result[2]);
 }
 
+// A private parameter that must be a number >= 0.
+void readNonNegative(const ros::NodeHandle& pnh, const char* name, double& value)
+{
+  if (!pnh.getParam(name, value) || !std::isfinite(value) || value < 0.0)
+    throw ConfigError(pnh.resolveName(name) + ": missing or not a number >= 0 (defaults: config/bench.yaml)");
+}
+
 void emitLatency(YAML::Emitter& out, const std::vector<double>& samples)
 {
   const LatencySummary s = summarizeLatencies(samples);
@@ -164,6 +171,9 @@ public:
   ~LatencyProbeNodelet() override { publish_registry::uninstall(); }
 
 private:
+  void readParameters();
+  void loadTargets();
+  void subscribe();
   void tick(const ros::WallTimerEvent& event);
   void startWindow();
   void finishWindow();
@@ -223,60 +233,10 @@ void LatencyProbeNodelet::onInit()
   // From now on the nodelets of this process note what they publish (the warm-up lets messages
   // published before pass).
   publish_registry::install();
-  ros::NodeHandle& nh = getNodeHandle();
-  ros::NodeHandle& pnh = getPrivateNodeHandle();
-  auto require = [&](const char* name, double& value) {
-    if (!pnh.getParam(name, value) || !std::isfinite(value) || value < 0.0)
-      throw ConfigError(pnh.resolveName(name) + ": missing or not a number >= 0 (defaults: config/bench.yaml)");
-  };
   try
   {
-    require("warmup", warmup_);
-    require("duration", duration_);
-    require("deadline_tolerance", tolerance_);
-    require("stall_tolerance", stall_tolerance_);
-    require("target_period", target_period_);
-    if (!(duration_ > 0.0))
-      throw ConfigError(pnh.resolveName("duration") + ": must be > 0");
-    checkPeriodTolerances(tolerance_, pnh.resolveName("deadline_tolerance"), stall_tolerance_,
-                          pnh.resolveName("stall_tolerance"));
-    if (!pnh.getParam("repeat", repeat_))
-      throw ConfigError(pnh.resolveName("repeat") + ": missing or not a bool (defaults: config/bench.yaml)");
-    double control_rate = 0.0, sim_rate = 0.0;
-    const std::string control_param = std::string(names::kConfigParam) + "/motion_control/control_rate";
-    const std::string sim_param = std::string(names::kConfigParam) + "/simulation/rate";
-    if (!nh.getParam(control_param, control_rate) || !(control_rate > 0.0))
-      throw ConfigError(nh.resolveName(control_param) + ": missing or not > 0");
-    if (!nh.getParam(sim_param, sim_rate) || !(sim_rate > 0.0))
-      throw ConfigError(nh.resolveName(sim_param) + ": missing or not > 0");
-    control_period_ = 1.0 / control_rate;
-    sim_period_ = 1.0 / sim_rate;
-    if (!pnh.getParam("cpu_nodes", cpu_nodes_) || cpu_nodes_.empty())
-      throw ConfigError(pnh.resolveName("cpu_nodes") + ": missing or empty (list of node names)");
-    pnh.param<std::string>("report_file", report_file_, "");
-    pnh.param<std::string>("target_frame", target_frame_, "");
-    std::string targets_file;
-    pnh.param<std::string>("targets_file", targets_file, "");
-    if (!targets_file.empty())
-    {
-      if (target_frame_.empty() || !(target_period_ > 0.0))
-        throw ConfigError(pnh.resolveName("targets_file") + ": needs target_frame and target_period > 0");
-      const YAML::Node cases = requireNode(loadYamlFile(targets_file), "cases", targets_file);
-      for (std::size_t i = 0; i < cases.size(); ++i)
-      {
-        const std::string path = targets_file + ": cases[" + std::to_string(i) + "]";
-        Target t;
-        t.effector = requireString(cases[i], "effector", path);
-        const Eigen::Vector3d p = requireVector3(cases[i], "target", path);
-        t.point.x = p.x();
-        t.point.y = p.y();
-        t.point.z = p.z();
-        targets_.push_back(t);
-        if (!target_pubs_.count(t.effector))
-          target_pubs_[t.effector] =
-              nh.advertise<geometry_msgs::PointStamped>(t.effector + "/" + names::kTargetSuffix, 1, true);
-      }
-    }
+    readParameters();
+    loadTargets();
     resetStats();
   }
   catch (const std::exception& e)
@@ -288,35 +248,104 @@ void LatencyProbeNodelet::onInit()
   for (TopicStats* t : { &joint_states_, &self_distance_, &joint_center_, &joint_command_ })
     t->latency_us.reserve(expected);
 
-  report_pub_ = pnh.advertise<std_msgs::String>("report", 1, true);
+  report_pub_ = getPrivateNodeHandle().advertise<std_msgs::String>("report", 1, true);
+  subscribe();
+  started_ = ros::WallTime::now();
+  timer_ = getNodeHandle().createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent& ev) { tick(ev); });
+  NODELET_INFO("LatencyProbeNodelet: %.1f s warm-up, then %.1f s of measurement; CPU of %zu node(s)", warmup_,
+               duration_, cpu_nodes_.size());
+}
+
+// The window, the tolerances, the control and simulator periods, the nodes to measure.
+void LatencyProbeNodelet::readParameters()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  readNonNegative(pnh, "warmup", warmup_);
+  readNonNegative(pnh, "duration", duration_);
+  readNonNegative(pnh, "deadline_tolerance", tolerance_);
+  readNonNegative(pnh, "stall_tolerance", stall_tolerance_);
+  readNonNegative(pnh, "target_period", target_period_);
+  if (!(duration_ > 0.0))
+    throw ConfigError(pnh.resolveName("duration") + ": must be > 0");
+  checkPeriodTolerances(tolerance_, pnh.resolveName("deadline_tolerance"), stall_tolerance_,
+                        pnh.resolveName("stall_tolerance"));
+  if (!pnh.getParam("repeat", repeat_))
+    throw ConfigError(pnh.resolveName("repeat") + ": missing or not a bool (defaults: config/bench.yaml)");
+  double control_rate = 0.0, sim_rate = 0.0;
+  const std::string control_param = std::string(names::kConfigParam) + "/motion_control/control_rate";
+  const std::string sim_param = std::string(names::kConfigParam) + "/simulation/rate";
+  if (!nh.getParam(control_param, control_rate) || !(control_rate > 0.0))
+    throw ConfigError(nh.resolveName(control_param) + ": missing or not > 0");
+  if (!nh.getParam(sim_param, sim_rate) || !(sim_rate > 0.0))
+    throw ConfigError(nh.resolveName(sim_param) + ": missing or not > 0");
+  control_period_ = 1.0 / control_rate;
+  sim_period_ = 1.0 / sim_rate;
+  if (!pnh.getParam("cpu_nodes", cpu_nodes_) || cpu_nodes_.empty())
+    throw ConfigError(pnh.resolveName("cpu_nodes") + ": missing or empty (list of node names)");
+  pnh.param<std::string>("report_file", report_file_, "");
+  pnh.param<std::string>("target_frame", target_frame_, "");
+}
+
+// ~targets_file, if set: the cases to move the targets through, and a publisher per effector.
+void LatencyProbeNodelet::loadTargets()
+{
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  std::string targets_file;
+  pnh.param<std::string>("targets_file", targets_file, "");
+  if (targets_file.empty())
+    return;
+  if (target_frame_.empty() || !(target_period_ > 0.0))
+    throw ConfigError(pnh.resolveName("targets_file") + ": needs target_frame and target_period > 0");
+  const YAML::Node cases = requireNode(loadYamlFile(targets_file), "cases", targets_file);
+  for (std::size_t i = 0; i < cases.size(); ++i)
+  {
+    const std::string path = targets_file + ": cases[" + std::to_string(i) + "]";
+    Target t;
+    t.effector = requireString(cases[i], "effector", path);
+    const Eigen::Vector3d p = requireVector3(cases[i], "target", path);
+    t.point.x = p.x();
+    t.point.y = p.y();
+    t.point.z = p.z();
+    targets_.push_back(t);
+    if (!target_pubs_.count(t.effector))
+      target_pubs_[t.effector] =
+          nh.advertise<geometry_msgs::PointStamped>(t.effector + "/" + names::kTargetSuffix, 1, true);
+  }
+}
+
+void LatencyProbeNodelet::subscribe()
+{
   // The multi-threaded queue: a message is taken by the first free worker thread of the manager.
   ros::NodeHandle& mt = getMTNodeHandle();
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   // Every subscription of the probe is load on the process it measures (two more callbacks per
   // cycle each): joint_states and self_distance only with ~stage_topics.
-  pnh.param("stage_topics", stage_topics_, false);
+  getPrivateNodeHandle().param("stage_topics", stage_topics_, false);
   if (stage_topics_)
   {
-  subscribers_.push_back(mt.subscribe<sensor_msgs::JointState>(
-      names::kJointStates, 10,
-      boost::function<void(const sensor_msgs::JointState::ConstPtr&)>([this](const sensor_msgs::JointState::ConstPtr& m) {
-        const ros::Time now = ros::Time::now();
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (phase_ != Phase::Measuring)
-          return;
-        record(names::kJointStates, m, joint_states_, now);
-        sim_steps_->add(m->header.stamp.toSec());
-      }),
-      ros::VoidConstPtr(), hints));
-  subscribers_.push_back(mt.subscribe<SelfDistance>(
-      names::kSelfDistance, 10,
-      boost::function<void(const SelfDistance::ConstPtr&)>([this](const SelfDistance::ConstPtr& m) {
-        const ros::Time now = ros::Time::now();
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (phase_ == Phase::Measuring)
-          record(names::kSelfDistance, m, self_distance_, now);
-      }),
-      ros::VoidConstPtr(), hints));
+    subscribers_.push_back(mt.subscribe<sensor_msgs::JointState>(
+        names::kJointStates, 10,
+        boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
+            [this](const sensor_msgs::JointState::ConstPtr& m) {
+              const ros::Time now = ros::Time::now();
+              std::lock_guard<std::mutex> lock(mutex_);
+              if (phase_ != Phase::Measuring)
+                return;
+              record(names::kJointStates, m, joint_states_, now);
+              sim_steps_->add(m->header.stamp.toSec());
+            }),
+        ros::VoidConstPtr(), hints));
+    subscribers_.push_back(mt.subscribe<SelfDistance>(
+        names::kSelfDistance, 10,
+        boost::function<void(const SelfDistance::ConstPtr&)>([this](const SelfDistance::ConstPtr& m) {
+          const ros::Time now = ros::Time::now();
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (phase_ == Phase::Measuring)
+            record(names::kSelfDistance, m, self_distance_, now);
+        }),
+        ros::VoidConstPtr(), hints));
   }
   subscribers_.push_back(mt.subscribe<sensor_msgs::JointState>(
       names::kJointCenter, 10,
@@ -339,11 +368,6 @@ void LatencyProbeNodelet::onInit()
         command_stamps_->add(m->header.stamp.toSec());
       }),
       ros::VoidConstPtr(), hints));
-
-  started_ = ros::WallTime::now();
-  timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent& ev) { tick(ev); });
-  NODELET_INFO("LatencyProbeNodelet: %.1f s warm-up, then %.1f s of measurement; CPU of %zu node(s)", warmup_,
-               duration_, cpu_nodes_.size());
 }
 
 double LatencyProbeNodelet::cpuSeconds() const

@@ -26,6 +26,14 @@ const char* targetOutcomeName(TargetOutcome outcome)
   return "?";
 }
 
+TargetOutcome targetOutcomeFromName(const std::string& name, const std::string& path)
+{
+  for (TargetOutcome o : kTargetOutcomes)
+    if (name == targetOutcomeName(o))
+      return o;
+  throw ConfigError(path + ": unknown outcome '" + name + "'");
+}
+
 TargetRun::TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target,
                      NearestReachableDistance nearest_reachable)
   : config_(config), target_(target), nearest_reachable_(std::move(nearest_reachable))

@@ -2,7 +2,7 @@
 // samples of the robot's motion while it goes for one effector target, and the class of the
 // outcome once the motion has settled or the time limit has passed.
 //
-// Classes (issue 7):
+// Classes:
 //   reached      the effector settled within reach_tolerance of the target, without walking
 //   walked       the same, after the walking DOFs moved the robot
 //   interval     settled away from the target with the avoidance active and a non-zero task
@@ -40,11 +40,18 @@ enum class TargetOutcome
   Failed
 };
 
+// Every outcome, in the order of the experiment's summary.
+inline constexpr TargetOutcome kTargetOutcomes[] = {TargetOutcome::Reached, TargetOutcome::Walked,
+                                                    TargetOutcome::Interval, TargetOutcome::OutOfReach,
+                                                    TargetOutcome::Failed};
+
 const char* targetOutcomeName(TargetOutcome outcome);
+// The outcome targetOutcomeName gives `name`; throws ConfigError naming `path` for another name.
+TargetOutcome targetOutcomeFromName(const std::string& name, const std::string& path);
 
 struct TargetRunConfig
 {
-  double reach_tolerance;  // m: "reached" below this error (issue 7: 1 mm)
+  double reach_tolerance;  // m: "reached" below this error
   double settle_speed;     // m/s: settled when the effector moved slower than this ...
   double settle_window;    // s: ... over this long, and the base stopped walking
   double walk_distance;    // m: the base moved more than this: the robot walked
