@@ -276,8 +276,18 @@ private:
   // False (out.reason naming the field) unless every value step() uses is finite and consistent.
   bool checkInput(const KinematicState& state, const SelfDistanceResult& distances,
                   const std::vector<EffectorTarget>& targets, AvoidanceOutput& out) const;
+  // The steps of step(), in their order (see the top of this file).
+  void latchRedZoneStop(const PairDistance& minimum, Zone zone);
+  void addVirtualForces(const KinematicState& state, const SelfDistanceResult& distances, AvoidanceOutput& out);
   // Adds the force of one pair inside the yellow zone to dq_, dx_sum_, f_sum_.
   void addPair(const KinematicState& state, const PairDistance& pair);
+  void updateJointCenter(const Eigen::VectorXd& q, bool pushing, double dt);
+  // False (the cycle refused) if a displacement is not finite.
+  bool updateTaskIntervals(const KinematicState& state, const std::vector<EffectorTarget>& targets, bool pushing,
+                           double dt, AvoidanceOutput& out);
+  Eigen::Vector3d jointCenterDisplacement(const KinematicState& state, std::size_t effector);
+  // offset: target - effector.
+  void limitTargetPull(const Eigen::Vector3d& offset, Eigen::Vector3d& displacement) const;
   void computeInverseCompliance();
   void holdOutputs(AvoidanceOutput& out) const;
 

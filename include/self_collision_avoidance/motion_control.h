@@ -379,10 +379,33 @@ private:
 
   // positions_known: kin_ holds the forward kinematics of the measured q (else new targets wait).
   void acceptInputs(const MotionControlInput& input, bool positions_known);
-  void slowNullspaceNearSingularities();
   void restartMotion();
+  // Steps 2-6 of the top of this file, in their order (motion_control_solve.cpp).
   void solve(double dt);
+  // True if any effector has a target.
+  bool trackTrajectories(double dt);
+  // The effector's walk demand.
+  bool updateWalkTriggers(EffectorState& s, EffectorOutput& o, double dt) const;
+  double jointLimitTermShare() const;
+  void computeNullspaceMotion();
+  void addWalkingBias();
+  void computeVelocityBounds(double dt);
+  void solveWithinLimits();
+  void solveFreeDofs();
+  void slowNullspaceNearSingularities();
+  // The uniform scale applied for the velocity limits.
+  double scaleToVelocityLimits();
+  // True if a DOF was locked, respectively released.
+  bool lockViolators();
+  bool releaseWronglyLocked();
+  void correctFiniteStep(double dt);
+  void writeCommand(double dt);
+  void stopWalkingWhenSettled();
   bool isWalkingDof(int dof) const;
+  // A walking DOF while not walking: outside the IK.
+  bool excludedFromIk(int dof) const;
+  // q - center, the short way round for continuous joints.
+  static double jointDifference(double q, double center, bool continuous);
 
   std::shared_ptr<const KinematicModel> model_;
   MotionControlConfig config_;

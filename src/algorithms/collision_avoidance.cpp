@@ -1,8 +1,8 @@
 // Collision avoidance: virtual force, joint center, task interval, red-zone stop (paper Section
-// III.B-C, eqs. 5-10). See the header for the equations and the equilibrium analysis.
+// III.B-C, eqs. 5-10). See the header for the equations and the equilibrium analysis. The
+// parameters and their parsing: collision_avoidance_params.cpp.
 #include <self_collision_avoidance/collision_avoidance.h>
 #include <self_collision_avoidance/config_util.h>
-#include <self_collision_avoidance/motion_control.h>
 
 #include <Eigen/Cholesky>
 
@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <sstream>
 #include <string>
 
 namespace self_collision_avoidance
@@ -23,11 +22,6 @@ constexpr std::size_t kReasonCapacity = 512;  // reserved so step() never alloca
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kUnitTolerance = 1e-6;  // |normal| - 1 of a self-distance normal
 constexpr double kMaxPointNorm = 1e6;    // m from the root: no closest point of a robot is further
-
-[[noreturn]] void fail(const std::string& path, const std::string& what)
-{
-  throw ConfigError(path + ": " + what);
-}
 
 // Weight of the new sample in a first-order low-pass filter of time constant tau (exact
 // discretization of  tau y' = u - y  with u held over dt): the per-cycle change of y is at most
@@ -48,51 +42,6 @@ Eigen::Vector3d beyondReach(const Eigen::Vector3d& pull, double reach)
   const double length = pull.norm();
   return length > reach ? Eigen::Vector3d(pull * (1.0 - reach / length)) : Eigen::Vector3d::Zero();
 }
-
-// Refuses keys the section does not know: a misspelt key would otherwise be ignored silently.
-void requireKnownKeys(const YAML::Node& node, const std::string& path,
-                      const std::vector<std::string>& known)
-{
-  for (const std::string& key : mapKeys(node, path))
-  {
-    if (std::find(known.begin(), known.end(), key) != known.end())
-      continue;
-    std::string list;
-    for (const std::string& name : known)
-      list += (list.empty() ? "" : ", ") + name;
-    fail(joinPath(path, key), "unknown key (expected one of " + list + ")");
-  }
-}
-
-// A per-DOF vector from {default: v, joints: {name: v, ...}}; every value > 0 (or >= 0).
-Eigen::VectorXd perJointVector(const YAML::Node& section, const std::string& key,
-                               const std::string& path, const KinematicModel& model,
-                               bool allow_zero)
-{
-  const std::string here = joinPath(path, key);
-  const YAML::Node node = requireNode(section, key, path);
-  if (key == "compliance")
-    requireKnownKeys(node, here, {"default", "joints", "locked"});
-  else
-    requireKnownKeys(node, here, {"default", "joints"});
-  const double fallback = allow_zero ? requireNonNegative(node, "default", here)
-                                     : requirePositive(node, "default", here);
-  Eigen::VectorXd values = Eigen::VectorXd::Constant(model.dofCount(), fallback);
-  const YAML::Node joints = node["joints"];
-  if (joints.IsDefined() && !joints.IsNull())
-  {
-    const std::string joints_path = joinPath(here, "joints");
-    for (const std::string& name : mapKeys(joints, joints_path))
-    {
-      const int dof = model.dofIndex(name);
-      if (dof < 0)
-        fail(joinPath(joints_path, name), "no such joint (DOF) in the URDF");
-      values[dof] = allow_zero ? requireNonNegative(joints, name, joints_path)
-                               : requirePositive(joints, name, joints_path);
-    }
-  }
-  return values;
-}
 }  // namespace
 
 const char* avoidanceModeName(AvoidanceMode mode)
@@ -109,186 +58,6 @@ const char* avoidanceModeName(AvoidanceMode mode)
       return "disabled";
   }
   return "unknown";
-}
-
-namespace
-{
-// Every value of the enums, in the order the error texts list them.
-constexpr PairSelection kPairSelections[] = {PairSelection::Smallest, PairSelection::All};
-constexpr ApproachLimit kApproachLimits[] = {ApproachLimit::All, ApproachLimit::Against, ApproachLimit::Separate};
-
-// "'a', 'b' or 'c'" from the names of `values`.
-template <typename Enum, std::size_t N>
-std::string quotedChoices(const Enum (&values)[N], const char* (*name)(Enum))
-{
-  std::string text;
-  for (std::size_t i = 0; i < N; ++i)
-  {
-    if (i > 0)
-      text += i + 1 == N ? " or " : ", ";
-    text += std::string("'") + name(values[i]) + "'";
-  }
-  return text;
-}
-}  // namespace
-
-const char* pairSelectionName(PairSelection pairs)
-{
-  return pairs == PairSelection::All ? "all" : "smallest";
-}
-
-std::string pairSelectionChoices()
-{
-  return quotedChoices(kPairSelections, pairSelectionName);
-}
-
-std::string approachLimitChoices()
-{
-  return quotedChoices(kApproachLimits, approachLimitName);
-}
-
-bool parsePairSelection(const std::string& name, PairSelection& pairs)
-{
-  for (const PairSelection value : kPairSelections)
-    if (name == pairSelectionName(value))
-    {
-      pairs = value;
-      return true;
-    }
-  return false;
-}
-
-const char* approachLimitName(ApproachLimit limit)
-{
-  switch (limit)
-  {
-    case ApproachLimit::All:
-      return "all";
-    case ApproachLimit::Against:
-      return "against";
-    case ApproachLimit::Separate:
-      return "separate";
-  }
-  return "unknown";
-}
-
-bool parseApproachLimit(const std::string& name, ApproachLimit& limit)
-{
-  for (const ApproachLimit value : kApproachLimits)
-    if (name == approachLimitName(value))
-    {
-      limit = value;
-      return true;
-    }
-  return false;
-}
-
-CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
-                                                       const KinematicModel& model,
-                                                       const RobotConfig& robot)
-{
-  const std::string path = "collision_avoidance";
-  const YAML::Node section = requireNode(root, path, "");
-  requireKnownKeys(section, path,
-                   {"enabled", "pairs", "spring_constant", "compliance", "compliance_scale",
-                    "step_width", "max_displacement",
-                    "joint_center_time_constant", "interval_time_constant",
-                    "recovery_tolerance", "approach_distance", "approach_limit", "marker_rate",
-                    "red_zone_stop"});
-  CollisionAvoidanceParams params;
-  params.zones = robot.zones;
-  params.rest_posture = robot.rest_posture;
-  params.enabled = requireBool(section, "enabled", path);
-  // Optional, true when absent: only a start-up entry can switch the stop off, never `enabled`.
-  params.red_zone_stop = section["red_zone_stop"].IsDefined() ? requireBool(section, "red_zone_stop", path) : true;
-
-  const std::string pairs = requireString(section, "pairs", path);
-  if (!parsePairSelection(pairs, params.pairs))
-    fail(joinPath(path, "pairs"), "must be " + pairSelectionChoices() + ", got '" + pairs + "'");
-
-  params.spring_constant = requirePositive(section, "spring_constant", path);
-  params.compliance = perJointVector(section, "compliance", path, model, false);
-  params.locked.assign(model.dofCount(), false);
-  const YAML::Node compliance = section["compliance"];
-  const YAML::Node locked = compliance["locked"];
-  const std::string locked_path = joinPath(joinPath(path, "compliance"), "locked");
-  if (locked.IsDefined() && !locked.IsNull())
-  {
-    if (!locked.IsSequence())
-      fail(locked_path, "must be a list of joint names");
-    for (std::size_t i = 0; i < locked.size(); ++i)
-    {
-      const std::string entry = locked_path + "[" + std::to_string(i) + "]";
-      if (!locked[i].IsScalar())
-        fail(entry, "must be a joint name");
-      const int dof = model.dofIndex(locked[i].Scalar());
-      if (dof < 0)
-        fail(entry, "no such joint (DOF) in the URDF: '" + locked[i].Scalar() + "'");
-      params.locked[dof] = true;
-    }
-  }
-  params.compliance_scale = requirePositive(section, "compliance_scale", path);
-  params.step_width = requirePositive(section, "step_width", path);
-  // H and J# of eq. 10 are the motion control's (see the header).
-  const MotionControlConfig motion =
-      parseMotionControlConfig(root["motion_control"], model, "motion_control");
-  params.cost_weights = motion.joint_center_weights;
-  params.ik_weights = motion.ik_weights;
-  params.damping = motion.damping;
-  params.max_displacement = requirePositive(section, "max_displacement", path);
-  params.joint_center_time_constant =
-      requireNonNegative(section, "joint_center_time_constant", path);
-  params.interval_time_constant = requireNonNegative(section, "interval_time_constant", path);
-  params.recovery_tolerance = requireNonNegative(section, "recovery_tolerance", path);
-  params.approach_distance = requireNonNegative(section, "approach_distance", path);
-  const std::string limit = requireString(section, "approach_limit", path);
-  if (!parseApproachLimit(limit, params.approach_limit))
-    fail(joinPath(path, "approach_limit"), "must be " + approachLimitChoices() + ", got '" + limit + "'");
-  params.marker_rate = requireNonNegative(section, "marker_rate", path);
-  validateCollisionAvoidanceParams(params, model, path);
-  return params;
-}
-
-void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
-                                      const KinematicModel& model, const std::string& path)
-{
-  const auto n = static_cast<Eigen::Index>(model.dofCount());
-  validateZones(params.zones, joinPath(path, "zones"));
-  auto positive = [&](double value, const char* name) {
-    if (!(value > 0.0) || !std::isfinite(value))
-      fail(joinPath(path, name), "must be > 0, got " + formatNumber(value));
-  };
-  auto non_negative = [&](double value, const char* name) {
-    if (!(value >= 0.0) || !std::isfinite(value))
-      fail(joinPath(path, name), "must be >= 0, got " + formatNumber(value));
-  };
-  positive(params.spring_constant, "spring_constant");
-  positive(params.compliance_scale, "compliance_scale");
-  positive(params.step_width, "step_width");
-  non_negative(params.damping, "damping");
-  positive(params.max_displacement, "max_displacement");
-  non_negative(params.joint_center_time_constant, "joint_center_time_constant");
-  non_negative(params.interval_time_constant, "interval_time_constant");
-  non_negative(params.recovery_tolerance, "recovery_tolerance");
-  non_negative(params.approach_distance, "approach_distance");
-  non_negative(params.marker_rate, "marker_rate");
-  auto per_dof = [&](const Eigen::VectorXd& v, const std::string& name, bool allow_zero) {
-    if (v.size() != n)
-      fail(name, "must have " + std::to_string(n) + " entries (one per DOF), got " +
-                     std::to_string(v.size()));
-    for (Eigen::Index i = 0; i < n; ++i)
-      if (!(allow_zero ? v[i] >= 0.0 : v[i] > 0.0) || !std::isfinite(v[i]))
-        fail(name + "." + model.dofs()[i].name,
-             std::string(allow_zero ? "must be >= 0" : "must be > 0") + ", got " +
-                 formatNumber(v[i]));
-  };
-  per_dof(params.compliance, joinPath(path, "compliance"), false);
-  per_dof(params.cost_weights, "motion_control.joint_center_weights", true);
-  per_dof(params.ik_weights, "motion_control.ik_weights", false);
-  if (static_cast<Eigen::Index>(params.locked.size()) != n)
-    fail(joinPath(path, "compliance.locked"), "must have one flag per DOF");
-  if (params.rest_posture.size() != n)
-    fail("rest_posture", "must have " + std::to_string(n) + " entries");
 }
 
 CollisionAvoidance::CollisionAvoidance(const KinematicModel& model, const RobotConfig& robot,
@@ -456,10 +225,8 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
                               const std::vector<EffectorTarget>& targets, double dt,
                               AvoidanceOutput& out)
 {
-  const Eigen::VectorXd& q = state.q;
   const PairDistance& minimum = distances.minimum;
   const double d = minimum.distance;
-  const Zones& zones = params_.zones;
 
   if (!checkInput(state, distances, targets, out))
   {
@@ -470,7 +237,7 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   out.hold = false;
 
   out.min_distance = d;
-  out.zone = zones.classify(d);
+  out.zone = params_.zones.classify(d);
   out.link_a = minimum.link_a;
   out.link_b = minimum.link_b;
   out.point_b = minimum.point_b;
@@ -478,26 +245,7 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   last_min_distance_ = d;
   last_zone_ = out.zone;
 
-  // Red zone: stop in this very cycle, latched until resetEmergencyStop(). In force also with
-  // the avoidance disabled (`enabled: false`); only the start-up entry red_zone_stop removes it.
-  if (params_.red_zone_stop && !stopped_)
-  {
-    bool red = out.zone == Zone::Red;
-    if (recovery_)  // pushing out after a reset inside the red zone: only a worsening stops
-      red = red && d < std::min(zones.red_zone, recovery_reference_ - params_.recovery_tolerance);
-    if (red)
-    {
-      stopped_ = true;
-      recovery_ = false;
-      char buffer[kReasonCapacity];
-      std::snprintf(buffer, sizeof buffer,
-                    "emergency stop: red zone entered, %s - %s at %.4f m < red zone %.4f m",
-                    minimum.link_a >= 0 ? model_.linkName(minimum.link_a).c_str() : "?",
-                    minimum.link_b >= 0 ? model_.linkName(minimum.link_b).c_str() : "?", d,
-                    zones.red_zone);
-      stop_reason_.assign(buffer);
-    }
-  }
+  latchRedZoneStop(minimum, out.zone);
   out.emergency_stop = stopped_;
   out.reason.assign(stopped_ ? stop_reason_.c_str() : "");
   dq_.setZero();
@@ -516,28 +264,8 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     return;
   }
 
-  // Virtual force (eqs. 5-9) of the smallest pair, or of every pair inside the yellow zone.
   if (params_.enabled)
-  {
-    if (params_.pairs == PairSelection::Smallest)
-    {
-      if (d < zones.yellow_zone && minimum.link_a >= 0 && minimum.link_b >= 0)
-      {
-        addPair(state, minimum);
-        ++out.pushing_pairs;
-      }
-    }
-    else
-    {
-      // (checkInput has refused any pair with an unknown link or a value that is not finite.)
-      for (const PairDistance& pair : distances.pairs)
-        if (pair.distance < zones.yellow_zone)
-        {
-          addPair(state, pair);
-          ++out.pushing_pairs;
-        }
-    }
-  }
+    addVirtualForces(state, distances, out);
   const bool pushing = out.pushing_pairs > 0;
   if (!dq_.allFinite())
   {
@@ -546,11 +274,73 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     refuseCycle("virtual force: joint center shift not finite", out);
     return;
   }
-  if (recovery_ && d >= zones.yellow_zone)
+  if (recovery_ && d >= params_.zones.yellow_zone)
     recovery_ = false;  // out of the yellow zone: targets count again
 
-  // Joint center: q + dq inside the yellow zone, the rest posture outside; inside the joint
-  // limits; low-pass filtered so that zone changes and pair switches (Fig. 6, t3) do not jump.
+  updateJointCenter(state.q, pushing, dt);
+  if (!updateTaskIntervals(state, targets, pushing, dt, out))
+    return;
+
+  out.joint_center = center_;
+  out.delta_q = dq_;
+  out.delta_q_norm = dq_.norm();
+  out.delta_x = dx_sum_;
+  out.virtual_force = f_sum_;
+  out.mode = mode();
+}
+
+// Red zone (Section III: the robot freezes): stop in this very cycle, latched until
+// resetEmergencyStop(). In force also with the avoidance disabled (`enabled: false`); only the
+// start-up entry red_zone_stop removes it.
+void CollisionAvoidance::latchRedZoneStop(const PairDistance& minimum, Zone zone)
+{
+  if (!params_.red_zone_stop || stopped_)
+    return;
+  const Zones& zones = params_.zones;
+  const double d = minimum.distance;
+  bool red = zone == Zone::Red;
+  if (recovery_)  // pushing out after a reset inside the red zone: only a worsening stops
+    red = red && d < std::min(zones.red_zone, recovery_reference_ - params_.recovery_tolerance);
+  if (!red)
+    return;
+  stopped_ = true;
+  recovery_ = false;
+  char buffer[kReasonCapacity];
+  std::snprintf(buffer, sizeof buffer, "emergency stop: red zone entered, %s - %s at %.4f m < red zone %.4f m",
+                minimum.link_a >= 0 ? model_.linkName(minimum.link_a).c_str() : "?",
+                minimum.link_b >= 0 ? model_.linkName(minimum.link_b).c_str() : "?", d, zones.red_zone);
+  stop_reason_.assign(buffer);
+}
+
+// Virtual force (eqs. 5-9) of the smallest pair, or of every pair inside the yellow zone.
+void CollisionAvoidance::addVirtualForces(const KinematicState& state, const SelfDistanceResult& distances,
+                                          AvoidanceOutput& out)
+{
+  const double d_yz = params_.zones.yellow_zone;
+  if (params_.pairs == PairSelection::Smallest)
+  {
+    const PairDistance& minimum = distances.minimum;
+    if (minimum.distance < d_yz && minimum.link_a >= 0 && minimum.link_b >= 0)
+    {
+      addPair(state, minimum);
+      ++out.pushing_pairs;
+    }
+    return;
+  }
+  // (checkInput has refused any pair with an unknown link or a value that is not finite.)
+  for (const PairDistance& pair : distances.pairs)
+    if (pair.distance < d_yz)
+    {
+      addPair(state, pair);
+      ++out.pushing_pairs;
+    }
+}
+
+// Joint center q~ of eq. 4: q + dq (eq. 9) inside the yellow zone, the rest posture outside;
+// inside the joint limits; low-pass filtered so that zone changes and pair switches (Fig. 6, t3)
+// do not jump.
+void CollisionAvoidance::updateJointCenter(const Eigen::VectorXd& q, bool pushing, double dt)
+{
   if (pushing)
     raw_center_ = (q + dq_).cwiseMax(lower_).cwiseMin(upper_);
   else
@@ -564,8 +354,13 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   {
     center_ += filterGain(dt, params_.joint_center_time_constant) * (raw_center_ - center_);
   }
+}
 
-  // Task intervals (eq. 10), one per effector with a target.
+// Task intervals (eq. 10, Fig. 3), one per effector with a target, low-pass filtered (Section
+// IV). False if a displacement is not finite: the cycle is refused.
+bool CollisionAvoidance::updateTaskIntervals(const KinematicState& state, const std::vector<EffectorTarget>& targets,
+                                             bool pushing, double dt, AvoidanceOutput& out)
+{
   const double interval_gain = filterGain(dt, params_.interval_time_constant);
   for (std::size_t e = 0; e < effectors_.size(); ++e)
   {
@@ -584,66 +379,17 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
     if (pushing)
     {
-      // grad H of eq. 4 around the center q + dq: W (q - (q + dq)) = -W dq.
-      gradient_ = -params_.cost_weights.cwiseProduct(dq_);
-      model_.pointJacobian(state, effectors_[e].link_index,
-                           state.link_poses[effectors_[e].link_index].translation(), jacobian_e_);
-      // J# = M J^T (J M J^T + lambda^2 I)^-1, so J#^T grad = (J M J^T + lambda^2 I)^-1 J M grad.
-      Eigen::Matrix3d a = Eigen::Matrix3d::Identity() * (params_.damping * params_.damping);
-      for (Eigen::Index i = 0; i < jacobian_e_.cols(); ++i)
-        a.noalias() += metric_[i] * jacobian_e_.col(i) * jacobian_e_.col(i).transpose();
-      tau_ = metric_.cwiseProduct(gradient_);
-      const Eigen::Vector3d jm_gradient = jacobian_e_ * tau_;
-      // Eq. 10 with the sign that lowers H: x_disp = -alpha J#^T grad H.
-      displacement = -params_.step_width * a.ldlt().solve(jm_gradient);
-      displacement = displacement.cwiseMax(-params_.max_displacement)
-                         .cwiseMin(params_.max_displacement);
-      // Inside the yellow zone the target may pull the effector by at most approach_distance
-      // (`approach_limit: all`; `against`: only its pull against this displacement is limited,
-      // across it the target pulls freely; `separate`: against it and across it, each on its
-      // own); in recovery not at all (the target is ignored).
-      // Without this a target deep inside the body would pull the arm through it whatever
-      // eq. 10 says, since eq. 10's displacement is bounded by g d_yz.
+      displacement = jointCenterDisplacement(state, e);
       const Eigen::Vector3d offset =
           targets[e].position - state.link_poses[effectors_[e].link_index].translation();
-      const double reach = params_.approach_distance;
-      if (recovery_)
-      {
-        displacement -= offset;
-      }
-      else if (params_.approach_limit == ApproachLimit::All)
-      {
-        displacement -= beyondReach(offset, reach);
-      }
-      else
-      {
-        const double length = displacement.norm();
-        if (length > 0.0)
-        {
-          const Eigen::Vector3d away = displacement / length;
-          const double along = away.dot(offset);
-          if (-along > reach)  // the target lies further than reach against the displacement
-            displacement += (-along - reach) * away;
-          if (params_.approach_limit == ApproachLimit::Separate)
-          {
-            // Across the displacement, i.e. along the body: its own limit, so that a hand
-            // held off a deep target can still glide toward it at approach_distance per
-            // trajectory time constant (with `all` the pull into the body uses it up).
-            displacement -= beyondReach(offset - along * away, reach);
-          }
-        }
-        else if (params_.approach_limit == ApproachLimit::Separate)
-        {
-          displacement -= beyondReach(offset, reach);  // no direction to split along: as `all`
-        }
-      }
+      limitTargetPull(offset, displacement);
     }
     if (!displacement.allFinite())
     {
       // (The joint center and the intervals of the effectors before this one have taken this
       // cycle's finite values; they are held as they are.)
       refuseCycle("task interval: displacement not finite", out);
-      return;
+      return false;
     }
     // The box spans from the target to the displacement (Fig. 3); all three filtered.
     const Eigen::Vector3d lower = displacement.cwiseMin(0.0);
@@ -654,13 +400,68 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     out.intervals[e] = interval;
     out.commanded_targets[e] = commandedTarget(targets[e].position, interval);
   }
+  return true;
+}
 
-  out.joint_center = center_;
-  out.delta_q = dq_;
-  out.delta_q_norm = dq_.norm();
-  out.delta_x = dx_sum_;
-  out.virtual_force = f_sum_;
-  out.mode = mode();
+// Eq. 10 for effector e: where the joint center wants it, x_disp = -alpha J#^T grad H, clamped
+// to max_displacement per axis.
+Eigen::Vector3d CollisionAvoidance::jointCenterDisplacement(const KinematicState& state, std::size_t e)
+{
+  // grad H of eq. 4 around the center q + dq: W (q - (q + dq)) = -W dq.
+  gradient_ = -params_.cost_weights.cwiseProduct(dq_);
+  model_.pointJacobian(state, effectors_[e].link_index, state.link_poses[effectors_[e].link_index].translation(),
+                       jacobian_e_);
+  // J# = M J^T (J M J^T + lambda^2 I)^-1, so J#^T grad = (J M J^T + lambda^2 I)^-1 J M grad.
+  Eigen::Matrix3d a = Eigen::Matrix3d::Identity() * (params_.damping * params_.damping);
+  for (Eigen::Index i = 0; i < jacobian_e_.cols(); ++i)
+    a.noalias() += metric_[i] * jacobian_e_.col(i) * jacobian_e_.col(i).transpose();
+  tau_ = metric_.cwiseProduct(gradient_);
+  const Eigen::Vector3d jm_gradient = jacobian_e_ * tau_;
+  // Eq. 10 with the sign that lowers H: x_disp = -alpha J#^T grad H.
+  Eigen::Vector3d displacement = -params_.step_width * a.ldlt().solve(jm_gradient);
+  displacement = displacement.cwiseMax(-params_.max_displacement).cwiseMin(params_.max_displacement);
+  return displacement;
+}
+
+// Inside the yellow zone the target may pull the effector by at most approach_distance
+// (`approach_limit: all`; `against`: only its pull against this displacement is limited, across
+// it the target pulls freely; `separate`: against it and across it, each on its own); in
+// recovery not at all (the target is ignored). Without this a target deep inside the body would
+// pull the arm through it whatever eq. 10 says, since eq. 10's displacement is bounded by g d_yz.
+// `offset`: target - effector.
+void CollisionAvoidance::limitTargetPull(const Eigen::Vector3d& offset, Eigen::Vector3d& displacement) const
+{
+  const double reach = params_.approach_distance;
+  if (recovery_)
+  {
+    displacement -= offset;
+  }
+  else if (params_.approach_limit == ApproachLimit::All)
+  {
+    displacement -= beyondReach(offset, reach);
+  }
+  else
+  {
+    const double length = displacement.norm();
+    if (length > 0.0)
+    {
+      const Eigen::Vector3d away = displacement / length;
+      const double along = away.dot(offset);
+      if (-along > reach)  // the target lies further than reach against the displacement
+        displacement += (-along - reach) * away;
+      if (params_.approach_limit == ApproachLimit::Separate)
+      {
+        // Across the displacement, i.e. along the body: its own limit, so that a hand
+        // held off a deep target can still glide toward it at approach_distance per
+        // trajectory time constant (with `all` the pull into the body uses it up).
+        displacement -= beyondReach(offset - along * away, reach);
+      }
+    }
+    else if (params_.approach_limit == ApproachLimit::Separate)
+    {
+      displacement -= beyondReach(offset, reach);  // no direction to split along: as `all`
+    }
+  }
 }
 
 namespace
