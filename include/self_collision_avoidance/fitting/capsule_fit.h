@@ -257,6 +257,22 @@ struct ContactSampling
 ContactSampling sampleContacts(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                                int samples, std::uint32_t seed);
 
+// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except the rigid
+// ones and those whose fine models are in contact in every one of `samples` random postures
+// (sampleContacts over the non-rigid pairs). No pair is excluded because sampling never saw it
+// close.
+struct FittedPairs
+{
+  CapsuleModel checked;                     // the segments, pairs: the checked ones
+  std::vector<SegmentPair> adjacent;        // makeCapsuleModel's exclusions (the loader's too)
+  std::vector<SegmentPair> rigid;           // rigidPairs
+  std::vector<SegmentPair> always_contact;  // excluded
+  std::vector<SegmentPair> always_yellow;   // inside the yellow zone in every sample: checked
+  ContactSampling sampling;                 // over the non-rigid pairs
+};
+FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
+                        int samples, std::uint32_t seed);
+
 // The rest posture: every DOF at the middle of its range (the joint-limit-avoiding centre of
 // eq. 4; 0 clamped into the limits where a range is unbounded or wider than `max_mid_range`),
 // then, while the smallest pair is closer than yellow_zone + margin, moved by the virtual-force

@@ -1,0 +1,321 @@
+// The robot level of the fit: the checked pairs, the exclusions, contact sampling and the rest
+// posture (see capsule_fit.h).
+#include <self_collision_avoidance/fitting/capsule_fit.h>
+#include <self_collision_avoidance/fitting/detail.h>
+
+#include <self_collision_avoidance/self_distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace self_collision_avoidance
+{
+using namespace fitting_detail;
+
+CapsuleModel makeCapsuleModel(const KinematicModel& model, const std::vector<Segment>& segments)
+{
+  CapsuleModel capsules;
+  capsules.segments = segments;
+  for (Segment& s : capsules.segments)
+  {
+    s.link_index = model.linkIndex(s.link);
+    if (s.link_index < 0)
+      throw std::invalid_argument("makeCapsuleModel: unknown link '" + s.link + "'");
+    if (s.fine.empty())
+      s.fine.push_back(s.coarse);
+  }
+  const int n = static_cast<int>(capsules.segments.size());
+  for (int a = 0; a < n; ++a)
+  {
+    for (int b = a + 1; b < n; ++b)
+    {
+      bool adjacent = true;
+      for (int link : model.linksBetween(capsules.segments[a].link_index, capsules.segments[b].link_index))
+        if (capsules.segmentIndex(model.linkName(link)) >= 0)
+          adjacent = false;
+      (adjacent ? capsules.excluded : capsules.pairs).push_back(SegmentPair{a, b});
+    }
+  }
+  return capsules;
+}
+
+std::vector<SegmentPair> rigidPairs(const KinematicModel& model, const CapsuleModel& capsules)
+{
+  std::vector<SegmentPair> out;
+  for (const SegmentPair& pair : capsules.pairs)
+  {
+    const int la = capsules.segments[pair.a].link_index, lb = capsules.segments[pair.b].link_index;
+    bool rigid = true;
+    // A DOF moves one link relative to the other exactly when it moves one and not the other
+    // (a joint on the tree path between them).
+    for (int d = 0; d < model.dofCount() && rigid; ++d)
+      rigid = model.dofMovesLink(d, la) == model.dofMovesLink(d, lb);
+    if (rigid)
+      out.push_back(pair);
+  }
+  return out;
+}
+
+namespace
+{
+void sampleRange(const Dof& dof, double& lo, double& hi)
+{
+  lo = std::isfinite(dof.lower) ? dof.lower : -kPi;
+  hi = std::isfinite(dof.upper) ? dof.upper : kPi;
+}
+
+Eigen::VectorXd middlePosture(const KinematicModel& model, double max_mid_range)
+{
+  Eigen::VectorXd q(model.dofCount());
+  for (int i = 0; i < model.dofCount(); ++i)
+  {
+    const Dof& d = model.dofs()[i];
+    if (std::isfinite(d.lower) && std::isfinite(d.upper) && d.upper - d.lower <= max_mid_range)
+      q[i] = 0.5 * (d.lower + d.upper);
+    else
+      q[i] = std::min(std::max(0.0, d.lower), d.upper);
+  }
+  return q;
+}
+
+Eigen::VectorXd clampToLimits(const KinematicModel& model, Eigen::VectorXd q)
+{
+  for (int i = 0; i < model.dofCount(); ++i)
+    q[i] = std::min(std::max(q[i], model.dofs()[i].lower), model.dofs()[i].upper);
+  return q;
+}
+
+bool contains(const std::vector<SegmentPair>& list, const SegmentPair& p)
+{
+  return std::any_of(list.begin(), list.end(), [&](const SegmentPair& q) { return q.a == p.a && q.b == p.b; });
+}
+
+// The pairs of `capsules` that are in none of the lists.
+CapsuleModel withoutPairs(const CapsuleModel& capsules, const std::vector<const std::vector<SegmentPair>*>& lists)
+{
+  CapsuleModel out = capsules;
+  out.pairs.clear();
+  for (const SegmentPair& p : capsules.pairs)
+    if (std::none_of(lists.begin(), lists.end(), [&](const std::vector<SegmentPair>* l) { return contains(*l, p); }))
+      out.pairs.push_back(p);
+  return out;
+}
+
+// The search of findRestPosture on one model: distances, the push of eq. 9 and the random
+// postures.
+class RestPostureSearch
+{
+public:
+  RestPostureSearch(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
+                    const RestPostureOptions& options)
+    : model_(model)
+    , options_(options)
+    , target_(zones.yellow_zone + options.margin)
+    , distance_(model, capsules, zones)
+    , result_(distance_.makeResult())
+    , state_(model.makeState())
+    , ja_(3, model.dofCount())
+    , jb_(3, model.dofCount())
+  {}
+
+  // The distance a clear posture has at least.
+  double target() const { return target_; }
+
+  // The smallest checked distance at q (the closest pair stays in result_).
+  double evaluate(const Eigen::VectorXd& q)
+  {
+    model_.forwardKinematics(q, state_);
+    distance_.compute(state_, result_);
+    return result_.minimum.distance;
+  }
+
+  // The virtual-force push of eq. 9 with C = I: dq = J_p^T n s, J_p = J_b - J_a, s chosen so the
+  // first-order gap change n^T J_p dq equals the missing distance (plus a little, so it ends
+  // beyond the target rather than on it).
+  Eigen::VectorXd push(Eigen::VectorXd q, int& iterations)
+  {
+    for (iterations = 0; iterations < options_.max_iterations; ++iterations)
+    {
+      const double d = evaluate(q);
+      if (d >= target_)
+        break;
+      const PairDistance& p = result_.minimum;
+      model_.pointJacobian(state_, p.link_a, p.point_a, ja_);
+      model_.pointJacobian(state_, p.link_b, p.point_b, jb_);
+      const Eigen::VectorXd g = (jb_ - ja_).transpose() * p.normal;
+      const double g2 = g.squaredNorm();
+      if (!(g2 > 1e-12))
+        break;  // no DOF moves this pair apart
+      Eigen::VectorXd dq = g * ((target_ - d) * 1.2 + 1e-4) / g2;
+      const double largest = dq.cwiseAbs().maxCoeff();
+      if (largest > options_.max_step)
+        dq *= options_.max_step / largest;
+      const Eigen::VectorXd next = clampToLimits(model_, q + dq);
+      if ((next - q).norm() < 1e-12)
+        break;  // pinned at the limits
+      q = next;
+    }
+    return q;
+  }
+
+  // Random postures around the middle, growing spread: the clear one nearest to the middle (in
+  // range-normalised units); empty if none is clear.
+  Eigen::VectorXd nearestClearRandom(const Eigen::VectorXd& middle)
+  {
+    std::mt19937 rng(options_.seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    Eigen::VectorXd half_range(model_.dofCount());
+    for (int i = 0; i < model_.dofCount(); ++i)
+    {
+      double lo, hi;
+      sampleRange(model_.dofs()[i], lo, hi);
+      half_range[i] = std::min(0.5 * (hi - lo), 0.5 * options_.max_mid_range);
+    }
+    double best_cost = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best;
+    for (int k = 0; k < options_.random_trials; ++k)
+    {
+      const double spread = std::min(1.0, 0.05 + k * 1.0 / options_.random_trials);
+      Eigen::VectorXd candidate(model_.dofCount());
+      for (int i = 0; i < model_.dofCount(); ++i)
+        candidate[i] = middle[i] + spread * half_range[i] * unit(rng);
+      candidate = clampToLimits(model_, candidate);
+      const double cost = (candidate - middle).cwiseQuotient(half_range.cwiseMax(1e-9)).norm();
+      if (cost >= best_cost)
+        continue;
+      if (evaluate(candidate) >= target_)
+      {
+        best_cost = cost;
+        best = candidate;
+      }
+    }
+    return best;
+  }
+
+  // The result for posture q.
+  void finish(const Eigen::VectorXd& q, RestPostureResult& out)
+  {
+    out.q = q;
+    out.min_distance = evaluate(q);
+    out.clear = out.min_distance >= target_;
+    if (result_.minimum.link_a >= 0)
+      out.closest_pair = model_.linkName(result_.minimum.link_a) + " - " + model_.linkName(result_.minimum.link_b);
+  }
+
+private:
+  const KinematicModel& model_;
+  const RestPostureOptions& options_;
+  const double target_;
+  const SelfDistanceCalculator distance_;
+  SelfDistanceResult result_;
+  KinematicState state_;
+  Eigen::MatrixXd ja_, jb_;
+};
+}  // namespace
+
+ContactSampling sampleContacts(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
+                               int samples, std::uint32_t seed)
+{
+  ContactSampling out;
+  out.seed = seed;
+  out.samples = samples;
+  out.contact_count.assign(capsules.pairs.size(), 0);
+  out.yellow_count.assign(capsules.pairs.size(), 0);
+  out.min_distance.assign(capsules.pairs.size(), std::numeric_limits<double>::infinity());
+  if (capsules.pairs.empty())
+    return out;
+  const SelfDistanceCalculator distance(model, capsules, zones);
+  SelfDistanceResult result = distance.makeResult();
+  KinematicState state = model.makeState();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd q(model.dofCount());
+  for (int k = 0; k < samples; ++k)
+  {
+    for (int i = 0; i < model.dofCount(); ++i)
+    {
+      double lo, hi;
+      sampleRange(model.dofs()[i], lo, hi);
+      q[i] = lo + (hi - lo) * unit(rng);
+    }
+    model.forwardKinematics(q, state);
+    distance.compute(state, result);
+    // Every pair in contact is inside the warning zone, so it is in result.pairs.
+    for (const PairDistance& p : result.pairs)
+    {
+      out.min_distance[p.pair] = std::min(out.min_distance[p.pair], p.distance);
+      if (p.distance <= 0.0)
+        ++out.contact_count[p.pair];
+      if (p.distance < zones.yellow_zone)
+        ++out.yellow_count[p.pair];
+    }
+  }
+  return out;
+}
+
+FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
+                        int samples, std::uint32_t seed)
+{
+  FittedPairs out;
+  const CapsuleModel capsules = makeCapsuleModel(model, segments);
+  out.adjacent = capsules.excluded;
+  out.rigid = rigidPairs(model, capsules);
+  const CapsuleModel moving = withoutPairs(capsules, {&out.rigid});  // the pairs whose distance changes
+  out.sampling = sampleContacts(model, moving, zones, samples, seed);
+  for (std::size_t i = 0; i < moving.pairs.size(); ++i)
+  {
+    if (out.sampling.contact_count[i] == out.sampling.samples)
+      out.always_contact.push_back(moving.pairs[i]);
+    else if (out.sampling.yellow_count[i] == out.sampling.samples)
+      out.always_yellow.push_back(moving.pairs[i]);
+  }
+  out.checked = withoutPairs(capsules, {&out.rigid, &out.always_contact});
+  return out;
+}
+
+RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
+                                  const RestPostureOptions& options)
+{
+  RestPostureResult out;
+  const Eigen::VectorXd middle = middlePosture(model, options.max_mid_range);
+  out.q = middle;
+  out.method = "mid-range";
+  if (capsules.pairs.empty())
+  {
+    out.min_distance = std::numeric_limits<double>::infinity();
+    out.clear = true;
+    return out;
+  }
+  RestPostureSearch search(model, capsules, zones, options);
+  if (search.evaluate(middle) >= search.target())
+  {
+    search.finish(middle, out);
+    return out;
+  }
+  int iterations = 0;
+  const Eigen::VectorXd q = search.push(middle, iterations);
+  out.iterations = iterations;
+  if (search.evaluate(q) >= search.target())
+  {
+    out.method = "mid-range, pushed apart by the virtual-force map of eq. 9 (" + std::to_string(iterations) + " steps)";
+    search.finish(q, out);
+    return out;
+  }
+  const Eigen::VectorXd best = search.nearestClearRandom(middle);
+  if (best.size() == 0)
+  {
+    out.method = "mid-range, pushed apart by eq. 9 and " + std::to_string(options.random_trials) +
+                 " random postures: none clear of the yellow zone";
+    search.finish(q, out);
+    return out;
+  }
+  out.method = "random posture nearest to mid-range that is clear (" + std::to_string(options.random_trials) +
+               " tried, seed " + std::to_string(options.seed) + ")";
+  search.finish(best, out);
+  return out;
+}
+
+}  // namespace self_collision_avoidance

@@ -1,0 +1,334 @@
+// The robot YAML of a fit, written with yaml-cpp's emitter (see robot_yaml.h).
+#include <self_collision_avoidance/fitting/robot_yaml.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace self_collision_avoidance
+{
+namespace
+{
+constexpr int kDigits = 4;  // 0.1 mm
+constexpr double kQuantum = 1e-4;
+
+double roundTo(double v) { return std::round(v / kQuantum) * kQuantum; }
+
+// The radius r rounded up to the quantum; "up" tolerates 1e-9 m, far below the 1e-6 m the tests
+// allow, so that 0.07 + rounding noise stays 0.07.
+double roundedUp(double r) { return std::ceil(r / kQuantum - 1e-5) * kQuantum; }
+
+// A joint value for the file: rounded to 0.1 mrad (or 0.1 mm), inside the limits.
+std::string jointValue(double q, const Dof& dof)
+{
+  double r = roundTo(q);
+  if (r > dof.upper)
+    r = std::floor(dof.upper / kQuantum) * kQuantum;
+  if (r < dof.lower)
+    r = std::ceil(dof.lower / kQuantum) * kQuantum;
+  return fixedDecimals(r, kDigits);
+}
+
+std::string metricsComment(const FitMetrics& m)
+{
+  std::ostringstream s;
+  if (std::isfinite(m.geometry_volume) && m.geometry_volume > 0.0)
+    s << "volume " << fixedDecimals(m.volumeRatio(), 2) << " x geometry";
+  else
+    s << "volume " << fixedDecimals(m.primitive_volume * 1e3, 3) << " dm^3 (geometry volume unknown: open mesh)";
+  if (m.volume_estimated)
+    s << " (Monte Carlo)";
+  s << ", max protrusion " << fixedDecimals(m.max_protrusion * 1e3, 1) << " mm";
+  return s.str();
+}
+
+std::string shapeKinds(const LinkGeometry& g)
+{
+  static const char* const kNames[][2] = {
+      {"sphere", "spheres"}, {"box", "boxes"}, {"cylinder", "cylinders"}, {"mesh", "meshes"}};
+  int count[4] = {0, 0, 0, 0};
+  for (const Shape& s : g.shapes)
+    ++count[static_cast<int>(s.type)];
+  std::string out;
+  for (int k = 0; k < 4; ++k)
+    if (count[k] > 0)
+      out += (out.empty() ? "" : ", ") + std::to_string(count[k]) + " " + kNames[k][count[k] > 1 ? 1 : 0];
+  return out;
+}
+
+// A blank line, then the comment (if any) of the next top-level section.
+void startSection(YAML::Emitter& out, const std::string& comment)
+{
+  out << YAML::Newline << YAML::Newline;
+  if (!comment.empty())
+    out << YAML::Comment(comment);
+}
+
+void emitVector(YAML::Emitter& out, const Eigen::Vector3d& v)
+{
+  out << YAML::Flow << YAML::BeginSeq << fixedDecimals(v.x(), kDigits) << fixedDecimals(v.y(), kDigits)
+      << fixedDecimals(v.z(), kDigits) << YAML::EndSeq;
+}
+
+void emitPrimitive(YAML::Emitter& out, const Primitive& p)
+{
+  out << YAML::Flow << YAML::BeginMap;
+  if (p.is_sphere)
+  {
+    out << YAML::Key << "type" << YAML::Value << "sphere" << YAML::Key << "center" << YAML::Value;
+    emitVector(out, p.a);
+  }
+  else
+  {
+    out << YAML::Key << "type" << YAML::Value << "capsule" << YAML::Key << "a" << YAML::Value;
+    emitVector(out, p.a);
+    out << YAML::Key << "b" << YAML::Value;
+    emitVector(out, p.b);
+  }
+  out << YAML::Key << "radius" << YAML::Value << fixedDecimals(p.radius, kDigits) << YAML::EndMap;
+}
+
+std::string headerComment(const RobotYaml& c)
+{
+  std::ostringstream s;
+  s << "Robot configuration of '" << c.robot << "', written by fit_capsules from " << c.urdf << ":\n  "
+    << c.command_line << "\n"
+    << "Schema: include/self_collision_avoidance/robot_config.h (zones .. rest_posture) and the component\n"
+    << "sections copied from " << c.template_yaml << ", which documents them.\n"
+    << "Every primitive contains its link's geometry (coarse contains fine contains geometry); coordinates are\n"
+    << "rounded outwards to 0.1 mm. Metrics: primitive volume / geometry volume, and the largest distance from\n"
+    << "the primitives' surface to the geometry (how far the model stands out of the real body).";
+  for (const std::string& n : c.errors)
+    s << "\nERROR " << n;
+  if (!c.no_geometry.empty())
+  {
+    s << "\nNo geometry (no segment):";
+    for (const std::string& l : c.no_geometry)
+      s << " " << l;
+  }
+  if (!c.ignored_visual.empty())
+  {
+    s << "\nVisual geometry only, not used (the URDF has collision geometry elsewhere):";
+    for (const std::string& l : c.ignored_visual)
+      s << " " << l;
+  }
+  return s.str();
+}
+
+void emitZones(YAML::Emitter& out, const Zones& zones)
+{
+  out << YAML::Comment("Paper Section V (from the template).");
+  out << YAML::Key << "zones" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "warning" << YAML::Value << fixedDecimals(zones.warning_zone);
+  out << YAML::Key << "yellow" << YAML::Value << fixedDecimals(zones.yellow_zone);
+  out << YAML::Key << "red" << YAML::Value << fixedDecimals(zones.red_zone);
+  out << YAML::EndMap;
+}
+
+void emitSegment(YAML::Emitter& out, const FittedSegment& s, double warn_ratio)
+{
+  std::string coarse_comment = metricsComment(s.fit.coarse_metrics);
+  if (coarseTooLarge(s.fit, warn_ratio))
+    coarse_comment += "; WARNING: the coarse primitive is " + fixedDecimals(s.fit.coarse_metrics.volumeRatio(), 1) +
+                      " x the geometry volume (> " + fixedDecimals(warn_ratio, 1) +
+                      "): the coarse layer refines this link often; check its geometry";
+  const std::size_t fine_count = s.fit.fine.size();
+  const std::string fine_comment = std::to_string(fine_count) + (fine_count == 1 ? " primitive: " : " primitives: ") +
+                                   metricsComment(s.fit.fine_metrics);
+  out << YAML::BeginMap;
+  out << YAML::Key << "link" << YAML::Value << s.segment.link << YAML::Comment(s.geometry);
+  out << YAML::Key << "coarse" << YAML::Value;
+  emitPrimitive(out, s.segment.coarse);
+  out << YAML::Comment(coarse_comment);
+  out << YAML::Key << "fine" << YAML::Value << YAML::Comment(fine_comment) << YAML::BeginSeq;
+  for (const Primitive& f : s.segment.fine)
+    emitPrimitive(out, f);
+  out << YAML::EndSeq << YAML::EndMap;
+}
+
+std::string exclusionsComment(const FittedPairs& pairs)
+{
+  const CapsuleModel& capsules = pairs.checked;
+  std::ostringstream s;
+  s << "Pairs never checked.\n"
+    << "Adjacent (the tree path between them passes through no other segment; the loader excludes them\n"
+    << "anyway):";
+  for (const SegmentPair& p : pairs.adjacent)
+    s << " " << pairName(capsules, p);
+  if (!pairs.rigid.empty())
+    s << "\nRigid: no DOF changes their relative pose (every joint between them is fixed), so their distance\n"
+      << "is a constant of the design and the avoidance could not change it.";
+  if (!pairs.always_contact.empty())
+    s << "\nIn contact (fine model) in all " << pairs.sampling.samples
+      << " random configurations within the joint limits (seed " << pairs.sampling.seed << ").";
+  for (const SegmentPair& p : pairs.always_yellow)
+    s << "\nWARNING: " << pairName(capsules, p) << " is inside the yellow zone in all " << pairs.sampling.samples
+      << " configurations but not always in contact: checked";
+  return s.str();
+}
+
+void emitExclusions(YAML::Emitter& out, const FittedPairs& pairs)
+{
+  out << YAML::Key << "exclusions" << YAML::Value;
+  if (pairs.rigid.empty() && pairs.always_contact.empty())
+  {
+    out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
+    return;
+  }
+  out << YAML::BeginSeq;
+  const std::pair<const std::vector<SegmentPair>*, const char*> kinds[] = {
+      {&pairs.rigid, "rigid"}, {&pairs.always_contact, "always in contact"}};
+  for (const auto& kind : kinds)
+    for (const SegmentPair& p : *kind.first)
+      out << YAML::Flow << YAML::BeginSeq << pairs.checked.segments[p.a].link << pairs.checked.segments[p.b].link
+          << YAML::EndSeq << YAML::Comment(kind.second);
+  out << YAML::EndSeq;
+}
+
+void emitEffectors(YAML::Emitter& out, const RobotYaml& c)
+{
+  out << YAML::Comment("Position tasks: " +
+                       (c.effectors_given ? std::string("given with --effector.")
+                                          : "the tips of the two longest chains from the trunk '" + c.trunk + "'."));
+  out << YAML::Key << "effectors" << YAML::Value << YAML::BeginSeq;
+  for (const Effector& e : c.effectors)
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << e.name << YAML::Key << "frame"
+        << YAML::Value << e.frame << YAML::EndMap;
+  out << YAML::EndSeq;
+}
+
+void emitRestPosture(YAML::Emitter& out, const RobotYaml& c)
+{
+  out << YAML::Comment("Rest posture (the joint center of eq. 4 outside the yellow zone): " + c.rest.method +
+                       ".\nClosest checked pair there: " + c.rest.closest_pair + " at " +
+                       fixedDecimals(c.rest.min_distance, 4) + " m" +
+                       (c.rest.clear ? " (clear of the yellow zone + " + fixedDecimals(c.rest_margin, 3) + " m)"
+                                     : " (NOT clear of the yellow zone)") +
+                       ".");
+  out << YAML::Key << "rest_posture" << YAML::Value << YAML::BeginMap;
+  for (std::size_t i = 0; i < c.dofs.size(); ++i)
+    out << YAML::Key << c.dofs[i].name << YAML::Value << jointValue(c.rest.q[static_cast<int>(i)], c.dofs[i]);
+  out << YAML::EndMap;
+}
+
+void emitGains(YAML::Emitter& out, const RobotYaml& c)
+{
+  if (!c.template_notes.empty())
+  {
+    std::string notes = "The sections below are copied from " + c.template_yaml + ", joint names mapped to this robot:";
+    for (const std::string& n : c.template_notes)
+      notes += "\n  " + n;
+    startSection(out, notes);
+  }
+  for (const GainSection& section : c.gains)
+  {
+    startSection(out, "");
+    out << YAML::Key << section.name << YAML::Value;
+    emitAsRead(out, section.value);
+  }
+}
+}  // namespace
+
+std::string fixedDecimals(double v, int digits)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  std::string s = buf;
+  if (s.find('.') != std::string::npos)
+  {
+    while (!s.empty() && s.back() == '0')
+      s.pop_back();
+    if (!s.empty() && s.back() == '.')
+      s.pop_back();
+  }
+  if (s == "-0")
+    s = "0";
+  return s;
+}
+
+Primitive roundedOutwards(const Primitive& p)
+{
+  // The end points move by at most e, so the radius grows by e and is then rounded up.
+  Primitive r = p;
+  r.a = p.a.unaryExpr(&roundTo);
+  r.b = p.is_sphere ? r.a : Eigen::Vector3d(p.b.unaryExpr(&roundTo));
+  const double moved = std::max((r.a - p.a).norm(), (r.b - p.b).norm());
+  r.radius = roundedUp(p.radius + moved);
+  r.is_sphere = p.is_sphere || r.a == r.b;
+  if (r.is_sphere)
+    r.b = r.a;
+  return r;
+}
+
+Primitive grownToContain(Primitive outer, const Primitive& inner)
+{
+  // A capsule contains another when it contains the balls at its ends.
+  for (const Eigen::Vector3d& c : {inner.a, inner.b})
+  {
+    const double excess = primitiveSignedDistance(outer, c) + inner.radius;
+    if (excess > 0.0)
+      outer.radius = roundedUp(outer.radius + excess);
+  }
+  return outer;
+}
+
+FittedSegment fitSegment(const LinkGeometry& geometry, int link_index, bool trunk_link, const LinkFitOptions& options)
+{
+  FittedSegment out;
+  out.fit = fitLink(geometry.shapes, options);
+  Segment& s = out.segment;
+  s.link = geometry.link;
+  s.link_index = link_index;
+  s.fine.clear();
+  for (const Primitive& f : out.fit.fine)
+    s.fine.push_back(roundedOutwards(f));
+  s.coarse = roundedOutwards(out.fit.coarse);
+  for (const Primitive& f : s.fine)
+    s.coarse = grownToContain(s.coarse, f);
+  out.geometry =
+      std::string(geometry.from_visual ? "visual" : "collision") + ": " + shapeKinds(geometry) +
+      (geometry.errors.empty() ? "" : " (" + std::to_string(geometry.errors.size()) + " element(s) unreadable)") +
+      (trunk_link ? "; trunk link" : "");
+  return out;
+}
+
+std::string pairName(const CapsuleModel& c, const SegmentPair& p)
+{
+  return "[" + c.segments[p.a].link + ", " + c.segments[p.b].link + "]";
+}
+
+bool coarseTooLarge(const LinkFit& fit, double warn_ratio)
+{
+  const double ratio = fit.coarse_metrics.volumeRatio();
+  return std::isfinite(ratio) && ratio > warn_ratio;
+}
+
+std::string robotYamlText(const RobotYaml& c)
+{
+  YAML::Emitter out;
+  // The header comment ends its line itself: one newline makes the blank line.
+  out << YAML::Comment(headerComment(c)) << YAML::BeginMap << YAML::Newline;
+  emitZones(out, c.zones);
+  startSection(out, "");
+  out << YAML::Key << "segments" << YAML::Value << YAML::BeginSeq;
+  for (const FittedSegment& s : c.segments)
+    emitSegment(out, s, c.warn_ratio);
+  out << YAML::EndSeq;
+  startSection(out, exclusionsComment(c.pairs));
+  emitExclusions(out, c.pairs);
+  startSection(out, "");
+  emitEffectors(out, c);
+  startSection(out, "");
+  emitRestPosture(out, c);
+  emitGains(out, c);
+  out << YAML::EndMap;
+  if (!out.good())
+    throw std::runtime_error("writing the robot YAML: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace self_collision_avoidance
