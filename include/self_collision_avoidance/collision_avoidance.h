@@ -111,6 +111,8 @@
 
 namespace self_collision_avoidance
 {
+struct MotionControlConfig;  // motion_control.h
+
 // Which pairs push (option `pairs`).
 enum class PairSelection : std::uint8_t
 {
@@ -193,6 +195,12 @@ struct CollisionAvoidanceParams
 CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                                                        const KinematicModel& model,
                                                        const RobotConfig& robot);
+// The same, with the motion control's section already parsed (`motion`: its W, J# weights and
+// damping), for a caller that needs that section too.
+CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
+                                                       const KinematicModel& model,
+                                                       const RobotConfig& robot,
+                                                       const MotionControlConfig& motion);
 // Throws ConfigError naming the parameter unless the values are usable (sizes, signs, zones
 // 0 < red < yellow <= warning). `path` prefixes the names ("collision_avoidance").
 void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,

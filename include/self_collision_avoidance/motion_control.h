@@ -201,9 +201,11 @@ double jointLimitAvoidanceGradient(double q, double center, double lower, double
 // Parses the motion_control section `node` (path: its name for messages, e.g.
 // "motion_control"). Per-DOF maps (ik_weights, joint_center_weights) take a `default` entry and
 // entries named by DOF. Throws ConfigError naming the entry: missing or non-positive numbers,
-// unknown DOF names, walking DOFs of the wrong joint type or repeated.
+// unknown DOF names, walking DOFs of the wrong joint type or repeated. `control_rate_override`
+// > 0 (Hz, a nodelet's private ~control_rate) replaces control_rate before the entries that
+// depend on it are validated.
 MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const KinematicModel& model,
-                                             const std::string& path);
+                                             const std::string& path, double control_rate_override = 0.0);
 
 // The weighted damped pseudo-inverse and the exact weighted nullspace projector of a task
 // Jacobian J (m x n), from one eigen-decomposition A = J W^-1 J^T = U S U^T:

@@ -138,6 +138,15 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                                                        const KinematicModel& model,
                                                        const RobotConfig& robot)
 {
+  return parseCollisionAvoidanceParams(root, model, robot,
+                                       parseMotionControlConfig(root["motion_control"], model, "motion_control"));
+}
+
+CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
+                                                       const KinematicModel& model,
+                                                       const RobotConfig& robot,
+                                                       const MotionControlConfig& motion)
+{
   const std::string path = "collision_avoidance";
   const YAML::Node section = requireNode(root, path, "");
   requireKnownKeys(section, path,
@@ -181,8 +190,6 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
   params.compliance_scale = requirePositive(section, "compliance_scale", path);
   params.step_width = requirePositive(section, "step_width", path);
   // H and J# of eq. 10 are the motion control's (see the header).
-  const MotionControlConfig motion =
-      parseMotionControlConfig(root["motion_control"], model, "motion_control");
   params.cost_weights = motion.joint_center_weights;
   params.ik_weights = motion.ik_weights;
   params.damping = motion.damping;

@@ -48,12 +48,14 @@ int parseDofName(const YAML::Node& node, const std::string& key, const std::stri
 }  // namespace
 
 MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const KinematicModel& model,
-                                             const std::string& path)
+                                             const std::string& path, double control_rate_override)
 {
   if (!node.IsDefined() || node.IsNull())
     throw ConfigError((path.empty() ? std::string("motion_control") : path) + ": missing");
   MotionControlConfig config;
   config.control_rate = requirePositive(node, "control_rate", path);
+  if (control_rate_override > 0.0)
+    config.control_rate = control_rate_override;
   config.joint_state_timeout = requirePositive(node, "joint_state_timeout", path);
   config.guard_timeout = requirePositive(node, "guard_timeout", path);
   config.tf_timeout = requireNonNegative(node, "tf_timeout", path);

@@ -123,12 +123,13 @@ void CollisionAvoidanceNodelet::onInit()
     LoadedRobot robot = loadRobot(nh);
     model_ = robot.model;
     robot_ = robot.config;
-    params = parseCollisionAvoidanceParams(robot.yaml, *model_, robot_);
+    // The motion control's section, for eq. 10's H and J# and the targets' transform wait.
+    const MotionControlConfig motion = parseMotionControlConfig(robot.yaml["motion_control"], *model_, "motion_control");
+    tf_timeout_ = motion.tf_timeout;
+    params = parseCollisionAvoidanceParams(robot.yaml, *model_, robot_, motion);
     readAvoidanceOverrides(pnh, params);
     pnh.param("lockstep", lockstep_, false);
     validateCollisionAvoidanceParams(params, *model_, pnh.getNamespace());
-    // The targets' transform wait, as the motion control's (its parser validates the section).
-    tf_timeout_ = parseMotionControlConfig(robot.yaml["motion_control"], *model_, "motion_control").tf_timeout;
     avoidance_ = std::make_unique<CollisionAvoidance>(*model_, robot_, params);
   }
   catch (const std::exception& e)

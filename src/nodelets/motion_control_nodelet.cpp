@@ -33,7 +33,6 @@
 #include <algorithm>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -132,21 +131,10 @@ void MotionControlNodelet::onInit()
     LoadedRobot robot = loadRobot(nh);
     model_ = robot.model;
     robot_config = robot.config;
-    const std::string path = names::kConfigParam + std::string(".motion_control");
-    const YAML::Node& root = robot.yaml;
-    YAML::Node section = root["motion_control"];
-    double rate = 0.0;
-    if (readRateOverride(pnh, names::kControlRateParam, rate))
-    {
-      if (!section.IsMap())
-        throw ConfigError(path + ": missing");
-      section = YAML::Clone(section);
-      std::ostringstream value;  // all digits: yaml-cpp would keep six
-      value.precision(17);
-      value << rate;
-      section["control_rate"] = value.str();  // validated with the rest below
-    }
-    config_ = parseMotionControlConfig(section, *model_, path);
+    double rate = 0.0;  // validated: > 0
+    readRateOverride(pnh, names::kControlRateParam, rate);
+    config_ = parseMotionControlConfig(robot.yaml["motion_control"], *model_,
+                                       names::kConfigParam + std::string(".motion_control"), rate);
     controller_ = std::make_unique<MotionController>(model_, robot_config, config_);
   }
   catch (const std::exception& e)
@@ -216,11 +204,7 @@ void MotionControlNodelet::onInit()
   if (!require_guard)
     NODELET_WARN("MotionControlNodelet: ~require_guard false: moving without the self-collision guard (for testing "
                  "the motion control alone)");
-  NODELET_INFO("MotionControlNodelet: %d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s, %s, guard %s",
-               model_->dofCount(), controller_->effectorCount(), config_.control_rate, root_frame_.c_str(),
-               config_.walking.enabled ? "enabled" : "disabled",
-               lockstep_ ? "lockstep (one cycle per joint state and its avoidance outputs)" : "timer",
-               require_guard ? "required" : "NOT required");
+  NODELET_INFO("MotionControlNodelet: %s", motionControlSummary(*controller_, config_, lockstep_, require_guard).c_str());
 }
 
 void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg)
@@ -383,7 +367,7 @@ void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
 void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_state)
 {
   sensor_msgs::JointStatePtr command;
-  geometry_msgs::TwistStampedPtr walk(new geometry_msgs::TwistStamped);
+  geometry_msgs::TwistStampedPtr walk;
   ros::Time stamp = now;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -414,13 +398,9 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
       return;
     command.reset(new sensor_msgs::JointState);
     toJointStateMsg(*model_, out.q_cmd, out.qdot_cmd, *command);
-    walk->twist.linear.x = out.walk_velocity.x();
-    walk->twist.linear.y = out.walk_velocity.y();
-    walk->twist.angular.z = out.walk_velocity.z();
+    command->header.stamp = stamp;
+    walk = toWalkRequestMsg(out.walk_velocity, root_frame_, stamp);
   }
-  command->header.stamp = stamp;
-  walk->header.stamp = stamp;
-  walk->header.frame_id = root_frame_;
   if (lockstep_)
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -52,6 +52,29 @@ void applyTaskIntervals(const TaskIntervals& msg, const MotionController& contro
   sources.guard_reason = msg.reason;
 }
 
+geometry_msgs::TwistStampedPtr toWalkRequestMsg(const Eigen::Vector3d& walk_velocity, const std::string& frame,
+                                                const ros::Time& stamp)
+{
+  geometry_msgs::TwistStampedPtr msg(new geometry_msgs::TwistStamped);
+  msg->header.stamp = stamp;
+  msg->header.frame_id = frame;
+  msg->twist.linear.x = walk_velocity.x();
+  msg->twist.linear.y = walk_velocity.y();
+  msg->twist.angular.z = walk_velocity.z();
+  return msg;
+}
+
+std::string motionControlSummary(const MotionController& controller, const MotionControlConfig& config, bool lockstep,
+                                 bool require_guard)
+{
+  const KinematicModel& model = controller.model();
+  return format("%d DOF, %d effectors, %.0f Hz, root frame '%s', walking %s, %s, guard %s", model.dofCount(),
+                controller.effectorCount(), config.control_rate, model.linkName(model.rootLink()).c_str(),
+                config.walking.enabled ? "enabled" : "disabled",
+                lockstep ? "lockstep (one cycle per joint state and its avoidance outputs)" : "timer",
+                require_guard ? "required" : "NOT required");
+}
+
 visualization_msgs::MarkerArrayPtr targetMarkers(const MotionControlInput& input, const MotionControlOutput& out,
                                                  double marker_scale, const std::string& frame,
                                                  const ros::Time& stamp)

@@ -1044,6 +1044,28 @@ TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
 }
 
 // ---------------------------------------------------------------------------------------------
+// A nodelet's ~control_rate replaces the YAML's, and the entries that depend on the rate are
+// validated against the new one.
+TEST(MotionControlConfigTest, ControlRateOverrideIsValidatedWithTheRest)
+{
+  const Humanoid h = loadHumanoid();
+  const YAML::Node node = h.yaml["motion_control"];
+  EXPECT_EQ(parseMotionControlConfig(node, *h.model, "motion_control").control_rate,
+            node["control_rate"].as<double>());
+  EXPECT_EQ(parseMotionControlConfig(node, *h.model, "motion_control", 500.0).control_rate, 500.0);
+  const double gain = node["trajectory"]["tracking_gain"].as<double>();
+  try
+  {
+    parseMotionControlConfig(node, *h.model, "motion_control", 0.5 * gain);
+    ADD_FAILURE() << "a control rate below trajectory.tracking_gain was accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("tracking_gain: must be < control_rate"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 TEST(MotionControlConfigTest, ErrorsNameTheEntry)
 {
   const Humanoid h = loadHumanoid();

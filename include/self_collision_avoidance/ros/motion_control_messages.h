@@ -8,6 +8,7 @@
 #include <self_collision_avoidance/motion_control.h>
 
 #include <diagnostic_updater/DiagnosticStatusWrapper.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <ros/time.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -32,6 +33,14 @@ struct StopSources
 // interval was computed for. `sources` takes the stop state the message carries.
 void applyTaskIntervals(const TaskIntervals& msg, const MotionController& controller, bool take_targets,
                         MotionControlInput& input, StopSources& sources);
+
+// The walking DOF velocities (x, y, yaw rate) as walk_request.
+geometry_msgs::TwistStampedPtr toWalkRequestMsg(const Eigen::Vector3d& walk_velocity, const std::string& frame,
+                                                const ros::Time& stamp);
+
+// The start-up line: DOF, effectors, rate, root frame, walking, the cycle's trigger, the guard.
+std::string motionControlSummary(const MotionController& controller, const MotionControlConfig& config, bool lockstep,
+                                 bool require_guard);
 
 // Namespaces targets (the user's target, yellow as in Fig. 7) and commanded_targets (the target
 // the interval moved it to, orange and smaller), a sphere per effector; deleted while none.
