@@ -1,9 +1,10 @@
-// Fills the joint vector q of a KinematicModel from name/position arrays (the layout of
-// sensor_msgs/JointState) given in any order, possibly naming more joints than the model has.
-//
-// ROS-free. The mapping from array positions to DOFs is cached while the name order repeats, so
-// that a steady stream of messages with the same layout costs a few string comparisons and no
-// allocation.
+/// @file
+/// Fills the joint vector q of a KinematicModel from name/position arrays (the layout of
+/// sensor_msgs/JointState) given in any order, possibly naming more joints than the model has.
+///
+/// ROS-free. The mapping from array positions to DOFs is cached while the name order repeats, so
+/// that a steady stream of messages with the same layout costs a few string comparisons and no
+/// allocation.
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
@@ -21,22 +22,22 @@ class JointNameMap
 public:
   explicit JointNameMap(const KinematicModel& model);
 
-  // Fills q (resized to dofCount() if needed) from names[i] -> positions[i]. Returns false and
-  // leaves q unchanged, with `error` naming the problem, when a DOF of the model is missing, a
-  // name repeats, names and positions differ in length, or a position of a model DOF is not
-  // finite. Entries for joints the model does not have are ignored.
+  /// Fills q (resized to dofCount() if needed) from names[i] -> positions[i]. Returns false and
+  /// leaves q unchanged, with `error` naming the problem, when a DOF of the model is missing, a
+  /// name repeats, names and positions differ in length, or a position of a model DOF is not
+  /// finite. Entries for joints the model does not have are ignored.
   bool read(const std::vector<std::string>& names, const std::vector<double>& positions,
             Eigen::VectorXd& q, std::string& error);
-  // As read(), and (issue 8) refuses a message stamped (s) not after the last accepted one: an
-  // out-of-order or repeated stamp. A zero stamp is not checked and not remembered.
+  /// As read(), and refuses a message stamped (s) not after the last accepted one: an
+  /// out-of-order or repeated stamp. A zero stamp is not checked and not remembered.
   bool read(const std::vector<std::string>& names, const std::vector<double>& positions, double stamp,
             Eigen::VectorXd& q, std::string& error);
 
-  // From now on read() also refuses a position of a DOF with limits that lies more than
-  // `tolerance` (>= 0; rad or m) outside [lower, upper] (a measurement that far off is a
-  // fault, not noise). Default: off (positions are only required to be finite).
+  /// From now on read() also refuses a position of a DOF with limits that lies more than
+  /// `tolerance` (>= 0; rad or m) outside [lower, upper] (a measurement that far off is a
+  /// fault, not noise). Default: off (positions are only required to be finite).
   void setLimitTolerance(double tolerance);
-  // Forget the last accepted stamp (e.g. after the clock jumped back).
+  /// Forget the last accepted stamp (e.g. after the clock jumped back).
   void resetStamp() { last_stamp_ = 0.0; }
 
   int dofCount() const { return static_cast<int>(dof_names_.size()); }

@@ -1,8 +1,9 @@
-// Kinematic tree of a robot read from URDF (urdfdom): forward kinematics of every link and the
-// Jacobians of points fixed on links, all in the frame of the URDF's root link.
-//
-// ROS-free. The per-cycle calls (forwardKinematics, pointJacobian, spatialJacobian) do not
-// allocate: all storage lives in a KinematicState made once by makeState().
+/// @file
+/// Kinematic tree of a robot read from URDF (urdfdom): forward kinematics of every link and the
+/// Jacobians of points fixed on links, all in the frame of the URDF's root link.
+///
+/// ROS-free. The per-cycle calls (forwardKinematics, pointJacobian, spatialJacobian) do not
+/// allocate: all storage lives in a KinematicState made once by makeState().
 #pragma once
 
 #include <Eigen/Geometry>
@@ -19,7 +20,7 @@ class ModelInterface;
 
 namespace self_collision_avoidance
 {
-// A URDF the kinematics cannot use (no root, a loop, a floating or planar joint, a parse error).
+/// A URDF the kinematics cannot use (no root, a loop, a floating or planar joint, a parse error).
 class ModelError : public std::runtime_error
 {
 public:
@@ -34,52 +35,52 @@ enum class JointType
   Prismatic
 };
 
-// An independent degree of freedom: a movable, non-mimic URDF joint. Position in rad or m.
+/// An independent degree of freedom: a movable, non-mimic URDF joint. Position in rad or m.
 struct Dof
 {
   std::string name;
   JointType type;
-  double lower;         // rad or m; -inf for continuous joints
-  double upper;         // rad or m; +inf for continuous joints
-  double max_velocity;  // rad/s or m/s (URDF <limit velocity>)
+  double lower;         ///< rad or m; -inf for continuous joints
+  double upper;         ///< rad or m; +inf for continuous joints
+  double max_velocity;  ///< rad/s or m/s (URDF <limit velocity>)
 };
 
-// Every URDF joint, movable or not, in a parent-before-child order.
+/// Every URDF joint, movable or not, in a parent-before-child order.
 struct Joint
 {
   std::string name;
   JointType type;
-  int parent_link;                // index into links
-  int child_link;                 // index into links
-  Eigen::Isometry3d origin;       // child joint frame in the parent link frame (URDF <origin>)
-  Eigen::Vector3d axis;           // unit axis in the joint frame (URDF <axis>)
-  int dof;                        // index of the Dof that drives it, -1 if fixed
-  double multiplier;              // mimic: joint position = multiplier * q[dof] + offset
+  int parent_link;                ///< index into links
+  int child_link;                 ///< index into links
+  Eigen::Isometry3d origin;       ///< child joint frame in the parent link frame (URDF <origin>)
+  Eigen::Vector3d axis;           ///< unit axis in the joint frame (URDF <axis>)
+  int dof;                        ///< index of the Dof that drives it, -1 if fixed
+  double multiplier;              ///< mimic: joint position = multiplier * q[dof] + offset
   double offset;
 };
 
 using Isometry3dVector = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>;
 
-// Everything forwardKinematics() computes for one joint vector; made by KinematicModel::makeState().
+/// Everything forwardKinematics() computes for one joint vector; made by KinematicModel::makeState().
 struct KinematicState
 {
-  Eigen::VectorXd q;                        // the joint vector it was computed at (dofCount())
-  Isometry3dVector link_poses;              // pose of each link in the root frame
-  std::vector<Eigen::Vector3d> joint_axes;  // axis of each joint in the root frame
-  std::vector<Eigen::Vector3d> joint_positions;  // origin of each joint frame in the root frame
+  Eigen::VectorXd q;                        ///< the joint vector it was computed at (dofCount())
+  Isometry3dVector link_poses;              ///< pose of each link in the root frame
+  std::vector<Eigen::Vector3d> joint_axes;  ///< axis of each joint in the root frame
+  std::vector<Eigen::Vector3d> joint_positions;  ///< origin of each joint frame in the root frame
 };
 
 class KinematicModel
 {
 public:
-  // Throws ModelError with a message naming the offending element.
+  /// Throws ModelError with a message naming the offending element.
   static KinematicModel fromUrdfString(const std::string& urdf_xml);
   static KinematicModel fromUrdfFile(const std::string& path);
   explicit KinematicModel(const urdf::ModelInterface& model);
 
   int dofCount() const { return static_cast<int>(dofs_.size()); }
   const std::vector<Dof>& dofs() const { return dofs_; }
-  // Index of the Dof named `name`, -1 if there is none (mimic and fixed joints have none).
+  /// Index of the Dof named `name`, -1 if there is none (mimic and fixed joints have none).
   int dofIndex(const std::string& name) const;
   Eigen::VectorXd lowerLimits() const;
   Eigen::VectorXd upperLimits() const;
@@ -88,29 +89,29 @@ public:
   int linkCount() const { return static_cast<int>(link_names_.size()); }
   const std::vector<std::string>& linkNames() const { return link_names_; }
   const std::string& linkName(int link) const { return link_names_[link]; }
-  // Index of the link named `name`, -1 if there is none.
+  /// Index of the link named `name`, -1 if there is none.
   int linkIndex(const std::string& name) const;
   int rootLink() const { return 0; }
-  // Index of the parent link, -1 for the root.
+  /// Index of the parent link, -1 for the root.
   int parentLink(int link) const { return parent_link_[link]; }
-  // Index of the joint between link and its parent, -1 for the root.
+  /// Index of the joint between link and its parent, -1 for the root.
   int parentJoint(int link) const { return parent_joint_[link]; }
   const std::vector<Joint>& joints() const { return joints_; }
-  // True when moving `dof` moves `link` (the Dof drives a joint between the root and the link).
+  /// True when moving `dof` moves `link` (the Dof drives a joint between the root and the link).
   bool dofMovesLink(int dof, int link) const;
-  // The links on the tree path from a to b, both ends excluded.
+  /// The links on the tree path from a to b, both ends excluded.
   std::vector<int> linksBetween(int a, int b) const;
 
-  // A state with all storage allocated, at the zero joint vector clamped into the limits.
+  /// A state with all storage allocated, at the zero joint vector clamped into the limits.
   KinematicState makeState() const;
-  // q has dofCount() entries. No allocation.
+  /// q has dofCount() entries. No allocation.
   void forwardKinematics(const Eigen::VectorXd& q, KinematicState& state) const;
-  // Translational Jacobian (3 x dofCount) of the point fixed on `link` that is at `point` (root
-  // frame) in `state`: d point / d q. J must already be 3 x dofCount. No allocation.
+  /// Translational Jacobian (3 x dofCount) of the point fixed on `link` that is at `point` (root
+  /// frame) in `state`: d point / d q. J must already be 3 x dofCount. No allocation.
   void pointJacobian(const KinematicState& state, int link, const Eigen::Vector3d& point,
                      Eigen::Ref<Eigen::MatrixXd> J) const;
-  // Spatial Jacobian (6 x dofCount) of the same point: rows 0-2 linear velocity, rows 3-5
-  // angular velocity of the link, both in the root frame. J must already be 6 x dofCount.
+  /// Spatial Jacobian (6 x dofCount) of the same point: rows 0-2 linear velocity, rows 3-5
+  /// angular velocity of the link, both in the root frame. J must already be 6 x dofCount.
   void spatialJacobian(const KinematicState& state, int link, const Eigen::Vector3d& point,
                        Eigen::Ref<Eigen::MatrixXd> J) const;
 

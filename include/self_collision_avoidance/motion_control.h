@@ -1,130 +1,130 @@
-// Whole-body motion control with a nullspace criterion (paper Section III.A, eqs. 1-4), the
-// trajectory generation and the walking of Section IV. ROS-free.
-//
-// One control cycle (MotionController::step), for the DOF vector q (rad, m) of a KinematicModel
-// whose root frame is the world (e.g. `odom`):
-//
-//  1. Inputs are checked; a bad one is refused and never propagated: a non-finite or wrongly
-//     sized measured q, or a dt that is not finite and > 0, holds the last command (zero
-//     velocity); a non-finite target, task interval or joint center keeps the last valid one,
-//     as does a target further than input_checks.max_target_distance from the effector's
-//     position at the measured q (a new target waits while q is refused).
-//     The measured q is clamped into the URDF limits before anything uses it. The step starts
-//     from q_ref: after a step that commanded motion, the last command, but never further than
-//     command_lead control periods at the velocity limit from the measurement (per DOF: q_ref =
-//     q + clamp(q_cmd,last - q, +-command_lead * velocity limit * dt)); else the measurement.
-//     A joint state is a cycle or two behind the last command (the loop's latency: the servo
-//     had not received it, or not reported it yet). Stepping from it would send a position
-//     already sent, again, while the trajectory moves on: the hand fell behind by a step per
-//     late joint state, and with the nodelets in separate processes the lag grew past the
-//     50 mm that starts walking in the reachable crossing of Fig. 6. Joints that do not follow
-//     (blocked, a hold) keep the command within the lead of where they are: no run-away, and
-//     no jump when the lead is used up. Every command is within (1 + command_lead) velocity
-//     steps of the measurement it was computed from; command_lead 0: within one.
-//  2. Trajectory (Section IV, "low pass filtering the difference between the target and the
-//     actual position"): per effector with a target, a trajectory point x_traj follows the
-//     commanded target x_c = commandedTarget(target, interval) (Section III.C) through a first-
-//     order low pass, x_traj += (x_c - x_traj)(1 - exp(-dt/tau)), each step at most
-//     max_effector_speed * dt long. x_traj starts at the actual position when a target appears,
-//     so nothing jumps. The task velocity is the trajectory's own velocity plus a feedback of the
-//     tracking error, xdot = xdot_traj + tracking_gain (x_traj - x), bounded to
-//     max_effector_speed.
-//  3. Whole-body inverse kinematics (eqs. 1-4). J stacks the 3 x n position Jacobians of all
-//     configured effectors at their frame origins (rows of an effector without a target are
-//     zero: no task, Fig. 5a). Columns of DOFs outside the IK are zero: the walking DOFs except
-//     while walking, and DOFs locked at a limit (step 4). With W = diag(ik_weights),
-//        J#  = W^-1 J^T (J W^-1 J^T + damping^2 I)^-1        (damped: bounded at singularities)
-//        N   = I - J#_0 J,  J#_0 the undamped weighted pseudo-inverse on the range of J
-//        qdot = J# xdot + N xi,  xi = -nullspace_gain W_c (q - q~)      (eqs. 3 and 4)
-//     with W_c = diag(joint_center_weights) the W of eq. 4 and q~ the joint center (input;
-//     default the rest posture). N is built from the undamped inverse so that J N = 0 exactly:
-//     the nullspace criterion (and thereby the collision avoidance acting on q~) never moves an
-//     effector with a task, as the paper requires ("the task space target is always tracked"),
-//     while the damping keeps the task term bounded near singularities. Both come from one
-//     eigen-decomposition of J W^-1 J^T (WeightedPseudoInverse). Near a singularity the exact
-//     projector's weakest direction turns quickly with q (its derivative grows like 1/sigma),
-//     which makes N xi a high-gain feedback: with the arm stretched toward a target 2 m above
-//     the shoulder it oscillated with period 2 at 1 kHz (step-map eigenvalue -0.99). Fading the
-//     projection there instead lets xi leak into the task and the arm drifted along its reach
-//     boundary at 15-40 mm/s. So the projector stays exact and the nullspace motion of the DOFs
-//     that move an effector fades out instead (xi scaled by smoothstep(s_min,e / damping^2),
-//     s_min,e the smallest eigenvalue of that effector's 3x3 block of J W^-1 J^T): a stretched
-//     arm settles under the damped task term alone; elsewhere (s_min,e >= damping^2) nothing
-//     changes.
-//     The joint limit avoidance of Section III.A ("a joint limit avoidance cost function is
-//     used") adds to eq. 4's H, per DOF with limits (not the walking DOFs), a quadratic that is
-//     zero over the middle of the range and rises in a border next to either limit:
-//        H_limit = 1/2 w sum_i (q_i - clamp(q_i, e_lo,i, e_hi,i))^2,
-//        e_hi,i = max(upper_i - b r_i, q~_i),  e_lo,i = min(lower_i + b r_i, q~_i)
-//     (w = joint_limit_avoidance.weight, b = joint_limit_avoidance.border, r_i the DOF's range),
-//     so xi gains -nullspace_gain dH_limit/dq (jointLimitAvoidanceGradient). The border starts
-//     no nearer the middle than the joint center: at q = q~ the term is zero, so a joint center
-//     (a posture of the avoidance, Fig. 5a's rest) is still reached exactly. It acts in the
-//     nullspace only: the task keeps its motion, and the redundancy is used to keep the DOFs
-//     out of their limits. Without it a task that drives a DOF into its limit early (the
-//     shoulder roll of an arm reaching high to the side) ends at a posture where no feasible
-//     motion brings the hand closer, short of a target another posture reaches (README, the
-//     paper's experiment: about a fifth of the out_of_reach targets). Inside the yellow zone the
-//     joint center is the avoidance's (q + dq, eq. 9) and the border edge follows it, so the
-//     term would stiffen the avoidance's push away from a limit (not toward it) beyond the
-//     compliance C of eq. 8; it therefore fades out linearly as the largest task-interval
-//     displacement of an effector with a target grows to joint_limit_avoidance.fade_displacement
-//     (left on, one target of the experiment's seed 1 glided along the body for 40.9 s instead
-//     of 26.8 s, past the experiment's 40 s limit).
-//  4. Joint limits hold at every step. Each DOF has an admissible velocity interval, the
-//     intersection of |qdot| <= velocity limit and of the approach bound toward its position
-//     limits, qdot <= joint_limit_gain (upper - q_ref) and qdot >= joint_limit_gain
-//     (lower - q_ref) (at most (limit - q_ref) / dt: the limit itself is never passed), so a
-//     DOF slows down smoothly near a limit instead of snapping onto it within one cycle
-//     (walking DOFs: also walking.max_speed / max_yaw_rate). If the solution exceeds a velocity
-//     limit, the whole qdot is scaled down uniformly (keeps the effector's direction of motion);
-//     if it then leaves a position limit, the offending DOFs are locked at the bound of their
-//     interval, removed from J and the IK is solved again for the rest. Once feasible, a locked
-//     DOF whose gradient of the damped least-squares task cost points back inside its interval
-//     (it was locked only because others violated with it) is released and the rest solved
-//     again, each DOF at most once per cycle: the locked set is then that of the constrained
-//     optimum, not of the order the violations came in (at most 3 dofCount() + 1 passes, which
-//     always ends feasible). A final clamp into the interval covers rounding.
-//  5. Second-order correction: eq. 3 is a velocity law, so a finite step through the nullspace
-//     moves a curved task by O(|qdot dt|^2). The effector positions at q_ref + qdot dt are
-//     predicted by forward kinematics and the residual against the linear prediction
-//     x + J qdot dt is removed with J#. This keeps nullspace motion (a changing joint center)
-//     from moving a converged effector: in the unit test 5e-8 m with it, 5e-6 m without.
-//  6. q_cmd = q_ref + qdot dt (clamped into the position limits), qdot_cmd = qdot.
-//
-// Walking (Section IV: "if the target cannot be reached and the position error exceeds a
-// threshold, the robot starts to walk"; Fig. 7: the deviation between trajectory and actual
-// position triggers it). Per effector a reference point follows the user's target through the
-// same low pass as the trajectory (without the task interval); the horizontal part of its
-// deviation from the actual position is the walk deviation (walking moves the robot over the
-// ground; a target too high stays out of reach wherever the robot stands). When it stays above
-// walking.threshold for walking.delay, the robot walks: the walking DOFs (prismatic x, y and
-// revolute yaw of the base, named in the config) join the IK with their ik_weights and speed
-// bounds, so the whole body including the base tracks the task, and their nullspace criterion
-// moves the base toward the user's target
-// (walking.gain times the mean horizontal deviation of the effectors above the threshold), so
-// that the arms can relax toward their joint center while the base carries the effector. The
-// robot stops walking once every deviation is below the threshold and the base has settled
-// (speed below stop_speed, yaw rate below stop_yaw_rate); the arms finish the reach. Stopping
-// at the threshold alone would leave an arm stretched toward a target still up to 50 mm away,
-// which it then could not reach. The walking DOFs' velocities are the walk request (zero when
-// not walking); a kinematic simulator executes them as ordinary joints.
-//
-// The stall trigger (not in the paper). The paper's rule leaves a dead band: a target less than
-// walking.threshold (50 mm) beyond the stretched arm never starts the walk, and the hand settles
-// short of it. So a hand also walks when it has stalled: its horizontal distance to the
-// commanded target stays above walking.stall_threshold and has not shrunk by
-// walking.stall_progress for walking.stall_time, and walking removes most of it (the horizontal
-// part is at least the vertical one). Not while the avoidance holds the hand (the
-// task interval's displacement is larger than stall_threshold): walking must not undo the
-// avoidance. A stalled hand keeps the walk going until it is within stall_threshold.
-//
-// Emergency stop (input): every DOF holds the measured position of the cycle the stop began in
-// (zero velocity, walking stopped) until released; trajectories restart from the actual
-// positions. The nodelet also sets this input while the avoidance holds (its input refused).
-//
-// No allocation per cycle: all storage is made by the constructor (checked by a malloc-counting
-// unit test).
+/// @file
+/// Whole-body motion control with a nullspace criterion (paper Section III.A, eqs. 1-4), the
+/// trajectory generation and the walking of Section IV. ROS-free.
+///
+/// One control cycle (MotionController::step), for the DOF vector q (rad, m) of a KinematicModel
+/// whose root frame is the world (e.g. `odom`):
+///
+///  1. Inputs are checked; a bad one is refused and never propagated: a non-finite or wrongly
+///     sized measured q, or a dt that is not finite and > 0, holds the last command (zero
+///     velocity); a non-finite target, task interval or joint center keeps the last valid one,
+///     as does a target further than input_checks.max_target_distance from the effector's
+///     position at the measured q (a new target waits while q is refused).
+///     The measured q is clamped into the URDF limits before anything uses it. The step starts
+///     from q_ref: after a step that commanded motion, the last command, but never further than
+///     command_lead control periods at the velocity limit from the measurement (per DOF: q_ref =
+///     q + clamp(q_cmd,last - q, +-command_lead * velocity limit * dt)); else the measurement.
+///     A joint state is a cycle or two behind the last command (the loop's latency: the servo
+///     had not received it, or not reported it yet). Stepping from it would send a position
+///     already sent, again, while the trajectory moves on: the hand would fall behind by a step
+///     per late joint state, and with the nodelets in separate processes the lag would grow past
+///     the walking threshold in the reachable crossing of Fig. 6. Joints that do not follow
+///     (blocked, a hold) keep the command within the lead of where they are: no run-away, and
+///     no jump when the lead is used up. Every command is within (1 + command_lead) velocity
+///     steps of the measurement it was computed from; command_lead 0: within one.
+///  2. Trajectory (Section IV, "low pass filtering the difference between the target and the
+///     actual position"): per effector with a target, a trajectory point x_traj follows the
+///     commanded target x_c = commandedTarget(target, interval) (Section III.C) through a first-
+///     order low pass, x_traj += (x_c - x_traj)(1 - exp(-dt/tau)), each step at most
+///     max_effector_speed * dt long. x_traj starts at the actual position when a target appears,
+///     so nothing jumps. The task velocity is the trajectory's own velocity plus a feedback of the
+///     tracking error, xdot = xdot_traj + tracking_gain (x_traj - x), bounded to
+///     max_effector_speed.
+///  3. Whole-body inverse kinematics (eqs. 1-4). J stacks the 3 x n position Jacobians of all
+///     configured effectors at their frame origins (rows of an effector without a target are
+///     zero: no task, Fig. 5a). Columns of DOFs outside the IK are zero: the walking DOFs except
+///     while walking, and DOFs locked at a limit (step 4). With W = diag(ik_weights),
+///        J#  = W^-1 J^T (J W^-1 J^T + damping^2 I)^-1        (damped: bounded at singularities)
+///        N   = I - J#_0 J,  J#_0 the undamped weighted pseudo-inverse on the range of J
+///        qdot = J# xdot + N xi,  xi = -nullspace_gain W_c (q - q~)      (eqs. 3 and 4)
+///     with W_c = diag(joint_center_weights) the W of eq. 4 and q~ the joint center (input;
+///     default the rest posture). N is built from the undamped inverse so that J N = 0 exactly:
+///     the nullspace criterion (and thereby the collision avoidance acting on q~) never moves an
+///     effector with a task, as the paper requires ("the task space target is always tracked"),
+///     while the damping keeps the task term bounded near singularities. Both come from one
+///     eigen-decomposition of J W^-1 J^T (WeightedPseudoInverse). Near a singularity the exact
+///     projector's weakest direction turns quickly with q (its derivative grows like 1/sigma),
+///     which makes N xi a high-gain feedback: with the arm stretched toward an unreachable target
+///     it oscillates with period 2 control cycles (a step-map eigenvalue near -1). Fading the
+///     projection there instead lets xi leak into the task and the arm drifts along its reach
+///     boundary. So the projector stays exact and the nullspace motion of the DOFs
+///     that move an effector fades out instead (xi scaled by smoothstep(s_min,e / damping^2),
+///     s_min,e the smallest eigenvalue of that effector's 3x3 block of J W^-1 J^T): a stretched
+///     arm settles under the damped task term alone; elsewhere (s_min,e >= damping^2) nothing
+///     changes.
+///     The joint limit avoidance of Section III.A ("a joint limit avoidance cost function is
+///     used") adds to eq. 4's H, per DOF with limits (not the walking DOFs), a quadratic that is
+///     zero over the middle of the range and rises in a border next to either limit:
+///        H_limit = 1/2 w sum_i (q_i - clamp(q_i, e_lo,i, e_hi,i))^2,
+///        e_hi,i = max(upper_i - b r_i, q~_i),  e_lo,i = min(lower_i + b r_i, q~_i)
+///     (w = joint_limit_avoidance.weight, b = joint_limit_avoidance.border, r_i the DOF's range),
+///     so xi gains -nullspace_gain dH_limit/dq (jointLimitAvoidanceGradient). The border starts
+///     no nearer the middle than the joint center: at q = q~ the term is zero, so a joint center
+///     (a posture of the avoidance, Fig. 5a's rest) is still reached exactly. It acts in the
+///     nullspace only: the task keeps its motion, and the redundancy is used to keep the DOFs
+///     out of their limits. Without it a task that drives a DOF into its limit early (the
+///     shoulder roll of an arm reaching high to the side) ends at a posture where no feasible
+///     motion brings the hand closer, short of a target another posture reaches (README, the
+///     paper's experiment). Inside the yellow zone the
+///     joint center is the avoidance's (q + dq, eq. 9) and the border edge follows it, so the
+///     term would stiffen the avoidance's push away from a limit (not toward it) beyond the
+///     compliance C of eq. 8; it therefore fades out linearly as the largest task-interval
+///     displacement of an effector with a target grows to joint_limit_avoidance.fade_displacement
+///     (left on, it slows a hand that glides along the body toward its target).
+///  4. Joint limits hold at every step. Each DOF has an admissible velocity interval, the
+///     intersection of |qdot| <= velocity limit and of the approach bound toward its position
+///     limits, qdot <= joint_limit_gain (upper - q_ref) and qdot >= joint_limit_gain
+///     (lower - q_ref) (at most (limit - q_ref) / dt: the limit itself is never passed), so a
+///     DOF slows down smoothly near a limit instead of snapping onto it within one cycle
+///     (walking DOFs: also walking.max_speed / max_yaw_rate). If the solution exceeds a velocity
+///     limit, the whole qdot is scaled down uniformly (keeps the effector's direction of motion);
+///     if it then leaves a position limit, the offending DOFs are locked at the bound of their
+///     interval, removed from J and the IK is solved again for the rest. Once feasible, a locked
+///     DOF whose gradient of the damped least-squares task cost points back inside its interval
+///     (it was locked only because others violated with it) is released and the rest solved
+///     again, each DOF at most once per cycle: the locked set is then that of the constrained
+///     optimum, not of the order the violations came in (at most 3 dofCount() + 1 passes, which
+///     always ends feasible). A final clamp into the interval covers rounding.
+///  5. Second-order correction: eq. 3 is a velocity law, so a finite step through the nullspace
+///     moves a curved task by O(|qdot dt|^2). The effector positions at q_ref + qdot dt are
+///     predicted by forward kinematics and the residual against the linear prediction
+///     x + J qdot dt is removed with J#. This keeps nullspace motion (a changing joint center)
+///     from moving a converged effector (unit-tested).
+///  6. q_cmd = q_ref + qdot dt (clamped into the position limits), qdot_cmd = qdot.
+///
+/// Walking (Section IV: "if the target cannot be reached and the position error exceeds a
+/// threshold, the robot starts to walk"; Fig. 7: the deviation between trajectory and actual
+/// position triggers it). Per effector a reference point follows the user's target through the
+/// same low pass as the trajectory (without the task interval); the horizontal part of its
+/// deviation from the actual position is the walk deviation (walking moves the robot over the
+/// ground; a target too high stays out of reach wherever the robot stands). When it stays above
+/// walking.threshold for walking.delay, the robot walks: the walking DOFs (prismatic x, y and
+/// revolute yaw of the base, named in the config) join the IK with their ik_weights and speed
+/// bounds, so the whole body including the base tracks the task, and their nullspace criterion
+/// moves the base toward the user's target
+/// (walking.gain times the mean horizontal deviation of the effectors above the threshold), so
+/// that the arms can relax toward their joint center while the base carries the effector. The
+/// robot stops walking once every deviation is below the threshold and the base has settled
+/// (speed below stop_speed, yaw rate below stop_yaw_rate); the arms finish the reach. Stopping
+/// at the threshold alone would leave an arm stretched toward a target still up to 50 mm away,
+/// which it then could not reach. The walking DOFs' velocities are the walk request (zero when
+/// not walking); a kinematic simulator executes them as ordinary joints.
+///
+/// The stall trigger (not in the paper). The paper's rule leaves a dead band: a target less than
+/// walking.threshold (50 mm) beyond the stretched arm never starts the walk, and the hand settles
+/// short of it. So a hand also walks when it has stalled: its horizontal distance to the
+/// commanded target stays above walking.stall_threshold and has not shrunk by
+/// walking.stall_progress for walking.stall_time, and walking removes most of it (the horizontal
+/// part is at least the vertical one). Not while the avoidance holds the hand (the
+/// task interval's displacement is larger than stall_threshold): walking must not undo the
+/// avoidance. A stalled hand keeps the walk going until it is within stall_threshold.
+///
+/// Emergency stop (input): every DOF holds the measured position of the cycle the stop began in
+/// (zero velocity, walking stopped) until released; trajectories restart from the actual
+/// positions. The nodelet also sets this input while the avoidance holds (its input refused).
+///
+/// No allocation per cycle: all storage is made by the constructor (checked by a malloc-counting
+/// unit test).
 #pragma once
 
 #include <self_collision_avoidance/config_util.h>
@@ -143,100 +143,100 @@
 
 namespace self_collision_avoidance
 {
-// Section IV walking (YAML motion_control.walking).
+/// Section IV walking (YAML motion_control.walking).
 struct WalkingConfig
 {
   bool enabled = true;
-  int x_dof = -1;             // prismatic DOF moving the robot along the ground (e.g. walk_x)
-  int y_dof = -1;             // prismatic DOF, the other ground direction (walk_y)
-  int yaw_dof = -1;           // revolute DOF turning the robot about the vertical (walk_yaw)
-  double threshold = 0.05;    // m, horizontal walk deviation that starts walking (paper: 50 mm)
-  double delay = 0.5;         // s, how long the deviation must stay above the threshold
-  double gain = 1.0;          // 1/s, base velocity per metre of horizontal deviation (nullspace)
-  double max_speed = 0.3;     // m/s, bound on each of the x and y walking DOFs
-  double max_yaw_rate = 0.3;  // rad/s, bound on the yaw walking DOF
-  double stop_speed = 0.005;  // m/s, base speed below which walking may stop
-  double stop_yaw_rate = 0.02;  // rad/s, base yaw rate below which walking may stop
-  // The stall trigger (beyond the paper; see the header comment):
-  double stall_threshold = 0.002;  // m, horizontal distance to the commanded target of a stalled hand
-  double stall_progress = 0.001;   // m, less progress than this ...
-  double stall_time = 1.0;         // s, ... over this long: the hand has stalled
+  int x_dof = -1;             ///< prismatic DOF moving the robot along the ground (e.g. walk_x)
+  int y_dof = -1;             ///< prismatic DOF, the other ground direction (walk_y)
+  int yaw_dof = -1;           ///< revolute DOF turning the robot about the vertical (walk_yaw)
+  double threshold = 0.05;    ///< m, horizontal walk deviation that starts walking (paper: 50 mm)
+  double delay = 0.5;         ///< s, how long the deviation must stay above the threshold
+  double gain = 1.0;          ///< 1/s, base velocity per metre of horizontal deviation (nullspace)
+  double max_speed = 0.3;     ///< m/s, bound on each of the x and y walking DOFs
+  double max_yaw_rate = 0.3;  ///< rad/s, bound on the yaw walking DOF
+  double stop_speed = 0.005;  ///< m/s, base speed below which walking may stop
+  double stop_yaw_rate = 0.02;  ///< rad/s, base yaw rate below which walking may stop
+  /// The stall trigger (beyond the paper; see the header comment):
+  double stall_threshold = 0.002;  ///< m, horizontal distance to the commanded target of a stalled hand
+  double stall_progress = 0.001;   ///< m, less progress than this ...
+  double stall_time = 1.0;         ///< s, ... over this long: the hand has stalled
 };
 
-// YAML section motion_control (config/humanoid.yaml documents every entry).
+/// YAML section motion_control (config/humanoid.yaml documents every entry).
 struct MotionControlConfig
 {
-  double control_rate = 1000.0;            // Hz, the nodelet's control timer (dt = 1/rate)
-  double joint_state_timeout = 0.05;       // s, older joint states: the nodelet holds
-  double guard_timeout = 0.05;             // s, avoidance outputs from an older joint state (or
-                                           // none yet): the nodelet holds (hold_monitor.h)
-  double tf_timeout = 0.05;                // s, wait for the transform of a target
-  double marker_rate = 10.0;               // Hz, target markers
-  double marker_scale = 0.05;              // m, target marker diameter
-  double trajectory_time_constant = 0.25;  // s, tau of the trajectory low pass
-  double max_effector_speed = 0.5;         // m/s, bound on trajectory and task velocity
-  double tracking_gain = 20.0;             // 1/s, feedback of trajectory - actual position
-  double joint_limit_gain = 50.0;          // 1/s, approach to a position limit (see step 4)
-  double command_lead = 3.0;               // control periods at the velocity limit: how far the
-                                           // step may start ahead of the measurement (step 1)
-  double damping = 0.05;                   // lambda of J# (m per unit weighted joint motion)
-  Eigen::VectorXd ik_weights;              // per DOF, > 0: W of J# (larger: moves less)
-  double nullspace_gain = 4.0;             // 1/s: xi = -nullspace_gain W_c (q - q~)
-  Eigen::VectorXd joint_center_weights;    // per DOF, >= 0: W of eq. 4
-  double joint_limit_border = 0.3;         // joint_limit_avoidance.border: [0, 0.5), fraction of a
-                                           // DOF's range next to each limit where H_limit rises (0: off)
-  double joint_limit_weight = 8.0;         // joint_limit_avoidance.weight: >= 0, w of H_limit
-  double joint_limit_fade = 0.02;          // joint_limit_avoidance.fade_displacement: > 0, m; the
-                                           // term fades out as a task interval's displacement grows to this
+  double control_rate = 1000.0;            ///< Hz, the nodelet's control timer (dt = 1/rate)
+  double joint_state_timeout = 0.05;       ///< s, older joint states: the nodelet holds
+  double guard_timeout = 0.05;             ///< s, avoidance outputs from an older joint state (or
+                                           ///< none yet): the nodelet holds (hold_monitor.h)
+  double tf_timeout = 0.05;                ///< s, wait for the transform of a target
+  double marker_rate = 10.0;               ///< Hz, target markers
+  double marker_scale = 0.05;              ///< m, target marker diameter
+  double trajectory_time_constant = 0.25;  ///< s, tau of the trajectory low pass
+  double max_effector_speed = 0.5;         ///< m/s, bound on trajectory and task velocity
+  double tracking_gain = 20.0;             ///< 1/s, feedback of trajectory - actual position
+  double joint_limit_gain = 50.0;          ///< 1/s, approach to a position limit (see step 4)
+  double command_lead = 3.0;               ///< control periods at the velocity limit: how far the
+                                           ///< step may start ahead of the measurement (step 1)
+  double damping = 0.05;                   ///< lambda of J# (m per unit weighted joint motion)
+  Eigen::VectorXd ik_weights;              ///< per DOF, > 0: W of J# (larger: moves less)
+  double nullspace_gain = 4.0;             ///< 1/s: xi = -nullspace_gain W_c (q - q~)
+  Eigen::VectorXd joint_center_weights;    ///< per DOF, >= 0: W of eq. 4
+  double joint_limit_border = 0.3;         ///< joint_limit_avoidance.border: [0, 0.5), fraction of a
+                                           ///< DOF's range next to each limit where H_limit rises (0: off)
+  double joint_limit_weight = 8.0;         ///< joint_limit_avoidance.weight: >= 0, w of H_limit
+  double joint_limit_fade = 0.02;          ///< joint_limit_avoidance.fade_displacement: > 0, m; the
+                                           ///< term fades out as a task interval's displacement grows to this
   WalkingConfig walking;
 };
 
-// dH_limit/dq_i of the joint limit avoidance (header comment, step 3) for one DOF at q with
-// joint center `center`, limits lower < upper, border fraction `border` and weight `weight`:
-// weight * (q - clamp(q, min(lower + border r, center), max(upper - border r, center))),
-// r = upper - lower. Zero over the middle of the range and at q = center.
+/// dH_limit/dq_i of the joint limit avoidance (header comment, step 3) for one DOF at q with
+/// joint center `center`, limits lower < upper, border fraction `border` and weight `weight`:
+/// weight * (q - clamp(q, min(lower + border r, center), max(upper - border r, center))),
+/// r = upper - lower. Zero over the middle of the range and at q = center.
 double jointLimitAvoidanceGradient(double q, double center, double lower, double upper, double border,
                                    double weight);
 
-// Parses the motion_control section `node` (path: its name for messages, e.g.
-// "motion_control"). Per-DOF maps (ik_weights, joint_center_weights) take a `default` entry and
-// entries named by DOF. Throws ConfigError naming the entry: missing or non-positive numbers,
-// unknown DOF names, walking DOFs of the wrong joint type or repeated. `control_rate_override`
-// > 0 (Hz, a nodelet's private ~control_rate) replaces control_rate before the entries that
-// depend on it are validated.
+/// Parses the motion_control section `node` (path: its name for messages, e.g.
+/// "motion_control"). Per-DOF maps (ik_weights, joint_center_weights) take a `default` entry and
+/// entries named by DOF. Throws ConfigError naming the entry: missing or non-positive numbers,
+/// unknown DOF names, walking DOFs of the wrong joint type or repeated. `control_rate_override`
+/// > 0 (Hz, a nodelet's private ~control_rate) replaces control_rate before the entries that
+/// depend on it are validated.
 MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const KinematicModel& model,
                                              const std::string& path, double control_rate_override = 0.0);
 
-// The weighted damped pseudo-inverse and the exact weighted nullspace projector of a task
-// Jacobian J (m x n), from one eigen-decomposition A = J W^-1 J^T = U S U^T:
-//   pinv      = W^-1 J^T U (S + lambda^2 I)^-1 U^T   = W^-1 J^T (J W^-1 J^T + lambda^2 I)^-1
-//   nullspace = I - sum_i W^-1 b_i^T b_i / (b_i W^-1 b_i^T),  b_i = u_i^T J, over the
-//               directions with s_i > kRankTolerance * max(s_max, 1)
-// The projector removes exactly the task directions (J nullspace = 0 to rounding, also for
-// rank-deficient J, e.g. zero rows of effectors without a target); it is the W-orthogonal
-// projector I - J#_0 J of the undamped pseudo-inverse. Sizes are fixed at construction; compute()
-// does not allocate.
+/// The weighted damped pseudo-inverse and the exact weighted nullspace projector of a task
+/// Jacobian J (m x n), from one eigen-decomposition A = J W^-1 J^T = U S U^T:
+///   pinv      = W^-1 J^T U (S + lambda^2 I)^-1 U^T   = W^-1 J^T (J W^-1 J^T + lambda^2 I)^-1
+///   nullspace = I - sum_i W^-1 b_i^T b_i / (b_i W^-1 b_i^T),  b_i = u_i^T J, over the
+///               directions with s_i > kRankTolerance * max(s_max, 1)
+/// The projector removes exactly the task directions (J nullspace = 0 to rounding, also for
+/// rank-deficient J, e.g. zero rows of effectors without a target); it is the W-orthogonal
+/// projector I - J#_0 J of the undamped pseudo-inverse. Sizes are fixed at construction; compute()
+/// does not allocate.
 class WeightedPseudoInverse
 {
 public:
   static constexpr double kRankTolerance = 1e-12;
-  // The task dimension is bounded at compile time so that the eigen-decomposition keeps all its
-  // temporaries on the stack (with a dynamic size it allocates in every compute()): four 3-D
-  // position tasks.
+  /// The task dimension is bounded at compile time so that the eigen-decomposition keeps all its
+  /// temporaries on the stack (with a dynamic size it allocates in every compute()): four 3-D
+  /// position tasks.
   static constexpr int kMaxTaskDim = 12;
   using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskDim, kMaxTaskDim>;
 
-  // Throws std::invalid_argument if task_dim > kMaxTaskDim.
+  /// Throws std::invalid_argument if task_dim > kMaxTaskDim.
   WeightedPseudoInverse(int task_dim, int dof_count);
-  // J: task_dim x dof_count; inverse_weights: W^-1 diagonal (dof_count, > 0); damping >= 0.
+  /// J: task_dim x dof_count; inverse_weights: W^-1 diagonal (dof_count, > 0); damping >= 0.
   void compute(const Eigen::MatrixXd& J, const Eigen::VectorXd& inverse_weights, double damping);
 
-  const Eigen::MatrixXd& pinv() const { return pinv_; }            // n x m
-  const Eigen::MatrixXd& nullspace() const { return nullspace_; }  // n x n
-  int rank() const { return rank_; }  // task directions the projector removes
-  // J W^-1 J^T of the last compute().
+  const Eigen::MatrixXd& pinv() const { return pinv_; }            ///< n x m
+  const Eigen::MatrixXd& nullspace() const { return nullspace_; }  ///< n x n
+  int rank() const { return rank_; }  ///< task directions the projector removes
+  /// J W^-1 J^T of the last compute().
   const TaskMatrix& taskMetric() const { return A_; }
-  // The eigenvalues s_i of J W^-1 J^T, ascending.
+  /// The eigenvalues s_i of J W^-1 J^T, ascending.
   const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskDim, 1>& eigenvalues() const
   {
     return eigen_.eigenvalues();
@@ -256,102 +256,102 @@ private:
   int rank_ = 0;
 };
 
-// Inputs of one effector, in the order of RobotConfig::effectors.
+/// Inputs of one effector, in the order of RobotConfig::effectors.
 struct EffectorInput
 {
   bool has_target = false;
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // root frame, m
-  TaskInterval interval;                             // all zero: the target is tracked exactly
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< root frame, m
+  TaskInterval interval;                             ///< all zero: the target is tracked exactly
 };
 
 struct MotionControlInput
 {
-  Eigen::VectorXd q;                     // measured joint positions, dofCount()
-  std::vector<EffectorInput> effectors;  // one per configured effector
-  Eigen::VectorXd joint_center;          // q~ (eq. 4), dofCount(); clamped into the limits
+  Eigen::VectorXd q;                     ///< measured joint positions, dofCount()
+  std::vector<EffectorInput> effectors;  ///< one per configured effector
+  Eigen::VectorXd joint_center;          ///< q~ (eq. 4), dofCount(); clamped into the limits
   bool emergency_stop = false;
-  double dt = 0.001;                     // s, the control period
+  double dt = 0.001;                     ///< s, the control period
 };
 
 enum class MotionControlStatus
 {
   Ok,
-  EmergencyStop,  // every DOF holds
-  Holding,        // measured q or dt refused: the last command is held at zero velocity
-  NoState         // no valid measured q yet: there is no command (q_cmd is not meaningful)
+  EmergencyStop,  ///< every DOF holds
+  Holding,        ///< measured q or dt refused: the last command is held at zero velocity
+  NoState         ///< no valid measured q yet: there is no command (q_cmd is not meaningful)
 };
 
 const char* statusName(MotionControlStatus status);
 
-// Bits of MotionControlOutput::refused: inputs refused this cycle (kept at their last valid
-// value, or the cycle held).
+/// Bits of MotionControlOutput::refused: inputs refused this cycle (kept at their last valid
+/// value, or the cycle held).
 enum MotionControlRefusal : unsigned
 {
-  kRefusedJointState = 1u << 0,   // q of the wrong size or not finite
-  kRefusedDt = 1u << 1,           // dt not finite and > 0
-  kRefusedJointCenter = 1u << 2,  // wrong size or not finite
-  kRefusedTarget = 1u << 3,       // a target not finite
-  kRefusedInterval = 1u << 4,     // not finite, or not lower <= 0 <= upper
-  kRefusedEffectors = 1u << 5,    // input.effectors of the wrong length: all targets kept
-  kRefusedTargetDistance = 1u << 6  // a target further than input_checks.max_target_distance
-                                    // from its effector (issue 8)
+  kRefusedJointState = 1u << 0,   ///< q of the wrong size or not finite
+  kRefusedDt = 1u << 1,           ///< dt not finite and > 0
+  kRefusedJointCenter = 1u << 2,  ///< wrong size or not finite
+  kRefusedTarget = 1u << 3,       ///< a target not finite
+  kRefusedInterval = 1u << 4,     ///< not finite, or not lower <= 0 <= upper
+  kRefusedEffectors = 1u << 5,    ///< input.effectors of the wrong length: all targets kept
+  kRefusedTargetDistance = 1u << 6  ///< a target further than input_checks.max_target_distance
+                                    ///< from its effector
 };
 
 struct EffectorOutput
 {
   bool has_target = false;
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();            // the user's target in use
-  Eigen::Vector3d commanded_target = Eigen::Vector3d::Zero();  // target moved by the interval
-  Eigen::Vector3d trajectory = Eigen::Vector3d::Zero();        // x_traj tracked this cycle
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();          // actual, at the measured q
-  Eigen::Vector3d error = Eigen::Vector3d::Zero();             // target - position
-  double walk_deviation = 0.0;  // m, horizontal |reference - position| (vs walking.threshold)
-  bool walk_demand = false;     // deviation above the threshold for at least walking.delay
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();            ///< the user's target in use
+  Eigen::Vector3d commanded_target = Eigen::Vector3d::Zero();  ///< target moved by the interval
+  Eigen::Vector3d trajectory = Eigen::Vector3d::Zero();        ///< x_traj tracked this cycle
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();          ///< actual, at the measured q
+  Eigen::Vector3d error = Eigen::Vector3d::Zero();             ///< target - position
+  double walk_deviation = 0.0;  ///< m, horizontal |reference - position| (vs walking.threshold)
+  bool walk_demand = false;     ///< deviation above the threshold for at least walking.delay
 };
 
 struct MotionControlOutput
 {
   MotionControlStatus status = MotionControlStatus::NoState;
-  unsigned refused = 0;       // MotionControlRefusal bits
-  int refused_effector = -1;  // the first effector whose target or interval was refused
-  Eigen::VectorXd q_cmd;      // within the position limits
-  Eigen::VectorXd qdot_cmd;   // within the velocity limits; (q_cmd - q_ref) / dt
+  unsigned refused = 0;       ///< MotionControlRefusal bits
+  int refused_effector = -1;  ///< the first effector whose target or interval was refused
+  Eigen::VectorXd q_cmd;      ///< within the position limits
+  Eigen::VectorXd qdot_cmd;   ///< within the velocity limits; (q_cmd - q_ref) / dt
   bool walking = false;
-  Eigen::Vector3d walk_velocity = Eigen::Vector3d::Zero();  // walking DOF velocities x, y, yaw
+  Eigen::Vector3d walk_velocity = Eigen::Vector3d::Zero();  ///< walking DOF velocities x, y, yaw
   std::vector<EffectorOutput> effectors;
-  int limit_passes = 0;         // IK solutions this cycle (1 unless a position limit bound)
-  double velocity_scale = 1.0;  // uniform scaling applied for the velocity limits
+  int limit_passes = 0;         ///< IK solutions this cycle (1 unless a position limit bound)
+  double velocity_scale = 1.0;  ///< uniform scaling applied for the velocity limits
 };
 
 class MotionController
 {
 public:
-  // Throws std::invalid_argument if the config does not fit the model (vector sizes) or there
-  // are more than WeightedPseudoInverse::kMaxTaskDim / 3 effectors.
+  /// Throws std::invalid_argument if the config does not fit the model (vector sizes) or there
+  /// are more than WeightedPseudoInverse::kMaxTaskDim / 3 effectors.
   MotionController(std::shared_ptr<const KinematicModel> model, const RobotConfig& robot,
                    const MotionControlConfig& config);
 
-  // An input sized for this controller: q and joint_center at the rest posture, no targets.
+  /// An input sized for this controller: q and joint_center at the rest posture, no targets.
   MotionControlInput makeInput() const;
 
-  // One control cycle (see the top of this file). The reference stays valid until the next call.
+  /// One control cycle (see the top of this file). The reference stays valid until the next call.
   const MotionControlOutput& step(const MotionControlInput& input);
-  // Hold without a measurement (e.g. stale joint states): the last command at zero velocity;
-  // trajectories and walking restart from the actual state on the next step().
+  /// Hold without a measurement (e.g. stale joint states): the last command at zero velocity;
+  /// trajectories and walking restart from the actual state on the next step().
   const MotionControlOutput& hold();
-  // Forget all state (targets in use, trajectories, walking, the last command).
+  /// Forget all state (targets in use, trajectories, walking, the last command).
   void reset();
-  // The output of the last step() or hold().
+  /// The output of the last step() or hold().
   const MotionControlOutput& output() const { return out_; }
 
   const MotionControlConfig& config() const { return config_; }
   const KinematicModel& model() const { return *model_; }
   int effectorCount() const { return static_cast<int>(effectors_.size()); }
   const Effector& effector(int i) const { return effectors_[static_cast<std::size_t>(i)]; }
-  int effectorIndex(const std::string& name) const;  // -1 if unknown
+  int effectorIndex(const std::string& name) const;  ///< -1 if unknown
 
-  // The last IK solve, for tests and diagnostics: the stacked Jacobian as used (zero rows and
-  // columns as described above) and its pseudo-inverse and projector.
+  /// The last IK solve, for tests and diagnostics: the stacked Jacobian as used (zero rows and
+  /// columns as described above) and its pseudo-inverse and projector.
   const Eigen::MatrixXd& taskJacobian() const { return J_masked_; }
   const WeightedPseudoInverse& pseudoInverse() const { return solver_; }
 

@@ -1,7 +1,8 @@
-// The zone of each segment and each fine primitive for display (the self-distance markers):
-// the zone of the nearest reported pair that involves it.
-//
-// ROS-free.
+/// @file
+/// The zone of each segment and each fine primitive for display (the self-distance markers):
+/// the zone of the nearest reported pair that involves it.
+///
+/// ROS-free.
 #pragma once
 
 #include <self_collision_avoidance/robot_config.h>
@@ -14,15 +15,15 @@ namespace self_collision_avoidance
 {
 struct SegmentZones
 {
-  // Per segment (index into CapsuleModel::segments): the zone of the nearest pair inside the
-  // warning zone that involves the segment; Free when it is in none (all its pairs are farther).
+  /// Per segment (index into CapsuleModel::segments): the zone of the nearest pair inside the
+  /// warning zone that involves the segment; Free when it is in none (all its pairs are farther).
   std::vector<Zone> segment;
-  // Per segment and fine primitive: the zone of the nearest such pair whose closest fine
-  // primitive on this segment is this one; Free when it is the closest of none.
+  /// Per segment and fine primitive: the zone of the nearest such pair whose closest fine
+  /// primitive on this segment is this one; Free when it is the closest of none.
   std::vector<std::vector<Zone>> fine;
 };
 
-// Sizes `out` to the model (allocates only when the sizes change).
+/// Sizes `out` to the model (allocates only when the sizes change).
 void segmentZones(const CapsuleModel& capsules, const SelfDistanceResult& result, const Zones& zones,
                   SegmentZones& out);
 

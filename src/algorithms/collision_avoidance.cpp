@@ -36,7 +36,7 @@ double filterGain(double dt, double tau)
 }
 
 // The part of `pull` beyond `reach`: what is taken off a pull of length |pull| to shorten it to
-// reach (zero if it is no longer). Returned by value, fixed size: no allocation in step().
+// reach (zero if it is not longer). Returned by value, fixed size: no allocation in step().
 Eigen::Vector3d beyondReach(const Eigen::Vector3d& pull, double reach)
 {
   const double length = pull.norm();

@@ -9,7 +9,7 @@
 //   generic fcl::distance() dispatches a capsule/sphere pair to the very same routines (with
 //   enable_signed_distance = false) but costs ~3x as much per call (lookup table, traversal
 //   node, request copy: ~100 ns against ~35 ns per capsule pair, test/benchmark), which alone
-//   would exceed the cycle budget of the issue. Neither path touches the heap. With
+//   would exceed the cycle budget. Neither path touches the heap. With
 //   enable_signed_distance = true fcl::distance sends every pair through libccd's GJK/EPA
 //   instead: hundreds of heap allocations per call and an iterative, tolerance-limited answer.
 // - capsule-capsule: FCL returns the signed distance itself (negative = penetration depth) and

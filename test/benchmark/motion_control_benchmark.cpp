@@ -1,7 +1,7 @@
 // One full whole-body control cycle (MotionController::step: trajectories, FK, both effector
 // Jacobians, the weighted damped pseudo-inverse and projector, limits, second-order
 // correction) on the shipped humanoid, with both hands tracking moving targets and the command
-// fed back as the next measurement (a perfect plant). Issue 4 target: under 20 us.
+// fed back as the next measurement (a perfect plant). Budget: under 20 us.
 #include <self_collision_avoidance/motion_control.h>
 
 #include <benchmark/benchmark.h>

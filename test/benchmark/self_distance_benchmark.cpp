@@ -6,7 +6,7 @@
 //   BM_SelfDistanceNarrowPhase/rest, /near  only the FCL narrow-phase calls that cycle makes
 //                                        (same pairs, primitives and poses; FCL's capsule/sphere
 //                                        routines as the core calls them), back to back: the floor
-//                                        the cycle is compared with (issue: cycle <= 1.5x this)
+//                                        the cycle is compared with (budget: cycle <= 1.5x this)
 //   BM_SelfDistanceFclDispatch/rest, /near  the same calls through the generic fcl::distance()
 //                                        (why the core calls the routines directly)
 //   BM_FclCapsulePair                    one fcl::distance call, capsule-capsule

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8), a separate CMake project built with clang by scripts/fuzz (not
+# libFuzzer targets of bad input, a separate CMake project built with clang by scripts/fuzz (not
 # part of the catkin build): the ROS-free core and the message checks of src/ros, instrumented
 # with -fsanitize=fuzzer-no-link,address,undefined, and one executable per fuzz_*.cpp.
 cmake_minimum_required(VERSION 3.16)

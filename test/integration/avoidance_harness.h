@@ -42,8 +42,8 @@ namespace self_collision_avoidance
 {
 namespace test
 {
-constexpr double kReachTolerance = 1e-3;  // m (issue 5: "reached within 1 mm")
-constexpr double kSettleSpeed = 1e-4;     // m/s (issue 5: "velocity < 1e-4 m/s")
+constexpr double kReachTolerance = 1e-3;  // m: reached within 1 mm
+constexpr double kSettleSpeed = 1e-4;     // m/s: settled at a velocity < 1e-4 m/s
 
 // The nodes publishing each topic (resolved names), from the master: where the pipeline runs.
 inline std::map<std::string, std::set<std::string>> topicPublishers()

@@ -1,4 +1,4 @@
-// rostest, red zone (issue 5): no simulator runs; this node publishes joint_states itself. A
+// rostest, red zone: no simulator runs; this node publishes joint_states itself. A
 // jump into a red-zone posture latches the emergency stop in the very cycle computed at it, the
 // joint commands hold; a plain reset is refused while inside the red zone; a forced reset
 // enters recovery and, with this node now integrating joint_command like the simulator, the

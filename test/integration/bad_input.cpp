@@ -1,4 +1,4 @@
-// rostest of bad joint states (issue 8), nodes of bad_input.test (mode pipeline: self distance,
+// rostest of bad joint states, nodes of bad_input.test (mode pipeline: self distance,
 // collision avoidance and motion control get joint_states) and bad_input_avoidance.test (mode
 // avoidance: the collision avoidance alone gets self_distance messages whose joint_state field
 // carries the bad cases). This node is the robot: it publishes valid joint states at 500 Hz

@@ -1,4 +1,4 @@
-// rostest of launch/bringup.launch as a user starts it (issue 6): the four nodelets in the one
+// rostest of launch/bringup.launch as a user starts it: the four nodelets in the one
 // manager (its `list` service), every pipeline topic published by that manager and at its
 // designed rate, and the markers on sca/markers (zone capsules of the self distance, target
 // spheres of the motion control, task-interval boxes of the avoidance).
@@ -31,8 +31,8 @@ namespace
 {
 // A topic counts as at its rate when measured within [kLowest, kHighest] x the expected rate.
 // The upper bound catches a timer at the wrong rate (e.g. the config's instead of the launch
-// argument's), the lower one a dead or stalling topic; both leave room for a loaded machine (on
-// the 2-core CI machine at a load average near 30, tf came at 0.31x and joint_command at 0.36x).
+// argument's), the lower one a dead or stalling topic; both leave room for a heavily loaded
+// machine, on which topics come at a fraction of their rate.
 constexpr double kLowest = 0.1;
 constexpr double kHighest = 1.25;
 constexpr double kWindow = 5.0;           // s of wall time the messages are counted over

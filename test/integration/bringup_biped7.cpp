@@ -1,4 +1,4 @@
-// rostest of the second robot through the whole pipeline (issue 9): bringup.launch robot:=biped7
+// rostest of the second robot through the whole pipeline: bringup.launch robot:=biped7
 // loads the FITTED config/biped7.yaml (fit_capsules' output) and runs:
 // - self_distance publishes, computed on biped7's segments, at the rest posture outside the
 //   yellow zone (the fitter chose it so);

@@ -270,7 +270,7 @@ TEST(FitCapsules, Biped7IsFittedLoadsAndEveryPrimitiveContainsItsMesh)
   ASSERT_EQ(run.status, 0) << run.err;
   const std::string urdf_text = readFile(sourcePath("urdf/biped7.urdf"));
   const sca::KinematicModel model = sca::KinematicModel::fromUrdfString(urdf_text);
-  // The robot is what the issue asks for: 21 DOF, two 7-DOF arms.
+  // The robot has 21 DOF, with two 7-DOF arms.
   EXPECT_EQ(model.dofCount(), 21);
   for (const char* palm : {"LeftPalm", "RightPalm"})
   {

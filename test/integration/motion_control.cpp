@@ -1,4 +1,4 @@
-// rostest of MotionControlNodelet + KinematicSimNodelet over real topics (issue 4). The wrist
+// rostest of MotionControlNodelet + KinematicSimNodelet over real topics. The wrist
 // positions are computed here from the published joint states with the core's forward
 // kinematics. The tests run in order on one robot; each starts from wherever the last left it.
 #include <self_collision_avoidance/kinematics.h>
@@ -36,7 +36,7 @@ namespace self_collision_avoidance
 {
 namespace
 {
-constexpr double kReachTolerance = 1e-3;  // m (issue 4: "reached within 1 mm")
+constexpr double kReachTolerance = 1e-3;  // m: reached within 1 mm
 
 class Harness
 {
@@ -414,7 +414,7 @@ TEST(MotionControl, TargetInTheRobotsBaseFrameLandsInTheRightPlace)
   // (robot_state_publisher) must agree with it before the nodelet can use it. Compared with the
   // joint states of each poll, not of one moment: the body DOFs may still settle after the
   // previous reach below waitForStillness's tolerance, and a pose taken once could then never
-  // match again (a sanitizer run of b055383 waited the 10 s out).
+  // match again (and the wait would time out, e.g. on a slow sanitizer build).
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   Eigen::Vector3d tf_base = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   const bool agreed = h.waitUntil(
@@ -457,7 +457,7 @@ TEST(MotionControl, NonFiniteAndUntransformableTargetsAreRefused)
 
 TEST(MotionControl, InfiniteFarAndBadlyStampedTargetsAreRefused)
 {
-  // Issue 8: +-inf coordinates, a point 100 m away (the robot would walk off), stamps an hour in
+  // Bad targets: +-inf coordinates, a point 100 m away (the robot would walk off), stamps an hour in
   // the past or future (in the root frame, where no transform would catch them): each refused,
   // the last valid target stays, the robot neither moves nor walks.
   Harness& h = *harness;
@@ -485,7 +485,7 @@ TEST(MotionControl, InfiniteFarAndBadlyStampedTargetsAreRefused)
 
 TEST(MotionControl, TargetFloodAt10kHzIsHarmless)
 {
-  // Issue 8: 10000 targets in about a second, alternating between two points: the nodelet keeps
+  // A flood: 10000 targets in about a second, alternating between two points: the nodelet keeps
   // up (queue of one), the command stays within the velocity limits (NoPublishedJointState-
   // ViolatedALimit checks every state) and the last target is reached.
   Harness& h = *harness;

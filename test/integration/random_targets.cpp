@@ -1,5 +1,5 @@
 // rostest of the paper's experiment (Section V: ">100 randomly generated arm targets ... no
-// cases of red zone violation or targets that could not be reached"; issue 7). Runs
+// cases of red zone violation or targets that could not be reached"). Runs
 // sca_experiment (the engine of scripts/random_targets) against the pipeline of
 // random_targets.test and checks its final line and every row of its CSV:
 //   - zero red-zone entries, zero failures;
@@ -9,8 +9,8 @@
 //     reach_tolerance (config/experiment.yaml) closer; nothing else may stop the hand short;
 //   - and no out_of_reach target is a local minimum of the controller: the second search, from
 //     the rest posture with the base where it settled, must not get the hand reach_tolerance
-//     closer at a posture outside the yellow zone (the issue: "reaches ... every target outside
-//     the yellow zone that its joint limits allow"; README, the joint limit avoidance).
+//     closer at a posture outside the yellow zone (the robot reaches every target outside the
+//     yellow zone that its joint limits allow; README, the joint limit avoidance).
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/experiment/target_run.h>
 
@@ -130,7 +130,7 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
   }
   EXPECT_EQ(rows, g_n);
 
-  // The final line, in the format of issue 7.
+  // The final line, in sca_experiment's summary format.
   int targets = -1, reached = -1, walked = -1, interval = -1, out_of_reach = -1, failed = -1, red = -1;
   double min_distance_mm = -1.0;
   const int fields = std::sscanf(last.c_str(),

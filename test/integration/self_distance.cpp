@@ -1,4 +1,4 @@
-// rostest of SelfDistanceNodelet over real topics (issue 3): this node publishes joint_states and
+// rostest of SelfDistanceNodelet over real topics: this node publishes joint_states and
 // checks self_distance, the markers on sca/markers and the check_configuration service.
 #include <self_collision_avoidance/CheckConfiguration.h>
 #include <self_collision_avoidance/SelfDistance.h>
@@ -30,7 +30,7 @@ namespace
 {
 const ros::Duration kAnswerTimeout(20.0);  // s, generous: the machine may be loaded
 
-// The zone colours by name (issue 3: free green, warning orange, yellow yellow, red red); a
+// The zone colours by name (free green, warning orange, yellow yellow, red red); a
 // marker's colour is classified as the nearest of these.
 const char* colourName(const std_msgs::ColorRGBA& c)
 {
@@ -166,7 +166,7 @@ public:
   // Publishes `msg` (with a fresh stamp) until a self_distance message with that stamp arrives.
   bool compute(sensor_msgs::JointState msg, SelfDistance& out)
   {
-    // Each try with a new stamp: the nodelet refuses a repeated stamp (issue 8), and an answer
+    // Each try with a new stamp: the nodelet refuses a repeated stamp, and an answer
     // to an earlier try may have been published before this node's subscription was connected.
     std::set<ros::Time> sent;
     const ros::Time deadline = ros::Time::now() + kAnswerTimeout;

@@ -30,7 +30,7 @@ using Eigen::Vector3d;
 namespace
 {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kContainTolerance = 1e-6;  // the issue's "inside, within 1e-6 m"
+constexpr double kContainTolerance = 1e-6;  // m: inside, within 1e-6 m
 
 std::string sourcePath(const std::string& relative) { return std::string(SCA_SOURCE_DIR) + "/" + relative; }
 
@@ -892,7 +892,7 @@ TEST(CapsuleFit, HumanoidFittedModelIsCloseToTheHandWrittenOne)
     if (!rigid.count(h))
     {
       // Adjacent pairs are excluded in both; everything else the hand-written config drops is a
-      // pair its author found never close, which the fitter keeps (issue 9: never exclude a pair
+      // pair its author found never close, which the fitter keeps (a pair is never excluded
       // merely because sampling never saw it close).
       const int a = all.segmentIndex(h.first), b = all.segmentIndex(h.second);
       const bool adjacent = std::any_of(all.excluded.begin(), all.excluded.end(), [&](const sca::SegmentPair& p) {

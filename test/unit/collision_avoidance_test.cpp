@@ -491,7 +491,7 @@ TEST_F(AvoidanceTest, PlainResetOutsideTheRedZone)
   EXPECT_TRUE(out.emergency_stop);
 }
 
-// A stop latched before a restart (issue 8): a new instance restored from the recorded reason
+// A stop latched before a restart: a new instance restored from the recorded reason
 // starts stopped (outputs held, outside the red zone too) until reset; the recorded reason does
 // not pile up over restarts.
 TEST_F(AvoidanceTest, RestoredStopLatchesUntilReset)

@@ -1,4 +1,4 @@
-// Input checks (issue 8, bad input): the input_checks section, the target and stamp checks and
+// Input checks (bad input): the input_checks section, the target and stamp checks and
 // the joint-state checks of JointNameMap (limits, stamp order). Each refusal names the field.
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/input_checks.h>

@@ -206,7 +206,7 @@ TEST_F(MotionControlTest, JacobianIsTheEffectorPositionDerivativeAndJNIsZero)
     controller_->step(input_);
     const Eigen::MatrixXd& J = controller_->taskJacobian();
     ASSERT_EQ(J.rows(), 6);
-    // J N = 0 (the issue's criterion), on the Jacobian exactly as the controller used it.
+    // J N = 0 (the nullspace criterion), on the Jacobian exactly as the controller used it.
     EXPECT_LT((J * controller_->pseudoInverse().nullspace()).cwiseAbs().maxCoeff(), 1e-10);
     // Its non-zero columns are d(wrist position)/dq by central differences.
     for (int i = 0; i < q.size(); ++i)
@@ -593,7 +593,7 @@ TEST_F(MotionControlTest, NonFiniteInputsAreRefusedAndNeverPropagated)
 
 TEST_F(MotionControlTest, TargetFarFromTheEffectorIsRefusedAndTheCommandNeverJumps)
 {
-  // Issue 8: a target 100 m away (the robot would walk off) is refused; the last valid target
+  // A bad target: a target 100 m away (the robot would walk off) is refused; the last valid target
   // stays; the command moves at most velocity limit x dt per cycle throughout.
   const Eigen::VectorXd vmax = h_.model->velocityLimits();
   const Eigen::Vector3d target = reachablePoint(left_, -0.9, -1.0);

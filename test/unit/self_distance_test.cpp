@@ -46,7 +46,7 @@ const std::string kTestYaml = kSource + "/test/data/self_distance_robot.yaml";
 const std::string kHumanoidUrdf = kSource + "/urdf/humanoid.urdf";
 const std::string kHumanoidYaml = kSource + "/config/humanoid.yaml";
 
-// Agreement required between the implementation and the oracles (m); the issue asks for 1e-9.
+// Agreement required between the implementation and the oracles (m): 1e-9.
 constexpr double kTol = 1e-9;
 
 // ---------------------------------------------------------------------------------------------

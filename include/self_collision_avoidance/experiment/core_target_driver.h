@@ -1,7 +1,8 @@
-// The experiment's core mode (sca_experiment --cores): the cases on the nodelets' cores in closed
-// loop in this process (closed_loop.h), without the pipeline and its latency; the same targets,
-// samples and judgement, one sample per control period. Every case starts from the rest posture
-// (the pipeline returns the arm to rest between targets). ROS-free.
+/// @file
+/// The experiment's core mode (sca_experiment --cores): the cases on the nodelets' cores in closed
+/// loop in this process (closed_loop.h), without the pipeline and its latency; the same targets,
+/// samples and judgement, one sample per control period. Every case starts from the rest posture
+/// (the pipeline returns the arm to rest between targets). ROS-free.
 #pragma once
 
 #include <self_collision_avoidance/collision_avoidance.h>
@@ -19,9 +20,9 @@ namespace self_collision_avoidance
 class CoreTargetDriver : public TargetDriver
 {
 public:
-  // The cores as the robot YAML configures them, the avoidance `avoidance_enabled` (off, nothing
-  // stops a run in the red zone either). With a `trace`, every scored run is written to it.
-  // Throws what the cores throw for configurations that do not fit the model.
+  /// The cores as the robot YAML configures them, the avoidance `avoidance_enabled` (off, nothing
+  /// stops a run in the red zone either). With a `trace`, every scored run is written to it.
+  /// Throws what the cores throw for configurations that do not fit the model.
   CoreTargetDriver(const ExperimentRobot& robot, const ExperimentConfig& config, bool avoidance_enabled,
                    ExperimentTrace* trace);
 
@@ -29,7 +30,7 @@ public:
   bool goTo(int effector, const Eigen::Vector3d& base_target, TargetRun* scored) override;
   std::vector<int> finalLimits() const override { return final_limits_; }
   Eigen::VectorXd finalPosture() const override { return final_q_; }
-  void endCase(const ExperimentCase&) override {}  // the next case starts from rest (startCase)
+  void endCase(const ExperimentCase&) override {}  ///< the next case starts from rest (startCase)
 
 private:
   // The sample of the control period just computed.

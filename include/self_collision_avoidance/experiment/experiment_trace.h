@@ -1,6 +1,7 @@
-// The trace of the experiment's core mode (sca_experiment --cores --trace): a CSV row per
-// trace_period of every scored run and one for the sample that finished it, to see why a target
-// failed. ROS-free.
+/// @file
+/// The trace of the experiment's core mode (sca_experiment --cores --trace): a CSV row per
+/// trace_period of every scored run and one for the sample that finished it, to see why a target
+/// failed. ROS-free.
 #pragma once
 
 #include <self_collision_avoidance/collision_avoidance.h>
@@ -17,11 +18,11 @@ namespace self_collision_avoidance
 class ExperimentTrace
 {
 public:
-  // Writes the header to `path`; throws std::runtime_error if it cannot be written.
+  /// Writes the header to `path`; throws std::runtime_error if it cannot be written.
   ExperimentTrace(const std::string& path, const KinematicModel& model);
 
-  // One row of case `name`: the sample the run was judged by, its target (root frame), what the
-  // avoidance commanded for `effector`, and `limits`, the DOFs at a position limit (dofNames).
+  /// One row of case `name`: the sample the run was judged by, its target (root frame), what the
+  /// avoidance commanded for `effector`, and `limits`, the DOFs at a position limit (dofNames).
   void write(const std::string& name, const TargetRunSample& s, const Eigen::Vector3d& target,
              const AvoidanceOutput& a, int effector, const std::string& limits);
 

@@ -1,19 +1,20 @@
-// One target of an experiment (paper Section V: "over 100 randomly generated arm targets"):
-// samples of the robot's motion while it goes for one effector target, and the class of the
-// outcome once the motion has settled or the time limit has passed.
-//
-// Classes:
-//   reached      the effector settled within reach_tolerance of the target, without walking
-//   walked       the same, after the walking DOFs moved the robot
-//   interval     settled away from the target with the avoidance active and a non-zero task
-//                interval (the target lies inside the yellow zone, paper Fig. 5b)
-//   out_of_reach settled away from the target with the avoidance inactive, at the nearest
-//                reachable point: a search over the DOFs that move the effector (walking DOFs
-//                held), within their position limits, gets it no more than reach_tolerance
-//                closer to the target (nearestReachable); settling further away than that is a
-//                failure (the controller stopped short for no reason)
-//   failed       anything else: no settling within the time limit, an emergency stop, a
-//                non-finite value
+/// @file
+/// One target of an experiment (paper Section V: "over 100 randomly generated arm targets"):
+/// samples of the robot's motion while it goes for one effector target, and the class of the
+/// outcome once the motion has settled or the time limit has passed.
+///
+/// Classes:
+///   reached      the effector settled within reach_tolerance of the target, without walking
+///   walked       the same, after the walking DOFs moved the robot
+///   interval     settled away from the target with the avoidance active and a non-zero task
+///                interval (the target lies inside the yellow zone, paper Fig. 5b)
+///   out_of_reach settled away from the target with the avoidance inactive, at the nearest
+///                reachable point: a search over the DOFs that move the effector (walking DOFs
+///                held), within their position limits, gets it no more than reach_tolerance
+///                closer to the target (nearestReachable); settling further away than that is a
+///                failure (the controller stopped short for no reason)
+///   failed       anything else: no settling within the time limit, an emergency stop, a
+///                non-finite value
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
@@ -40,80 +41,80 @@ enum class TargetOutcome
   Failed
 };
 
-// Every outcome, in the order of the experiment's summary.
+/// Every outcome, in the order of the experiment's summary.
 inline constexpr TargetOutcome kTargetOutcomes[] = {TargetOutcome::Reached, TargetOutcome::Walked,
                                                     TargetOutcome::Interval, TargetOutcome::OutOfReach,
                                                     TargetOutcome::Failed};
 
 const char* targetOutcomeName(TargetOutcome outcome);
-// The outcome targetOutcomeName gives `name`; throws ConfigError naming `path` for another name.
+/// The outcome targetOutcomeName gives `name`; throws ConfigError naming `path` for another name.
 TargetOutcome targetOutcomeFromName(const std::string& name, const std::string& path);
 
 struct TargetRunConfig
 {
-  double reach_tolerance;  // m: "reached" below this error
-  double settle_speed;     // m/s: settled when the effector moved slower than this ...
-  double settle_window;    // s: ... over this long, and the base stopped walking
-  double walk_distance;    // m: the base moved more than this: the robot walked
-  double time_limit;       // s: no settling by then: failed
+  double reach_tolerance;  ///< m: "reached" below this error
+  double settle_speed;     ///< m/s: settled when the effector moved slower than this ...
+  double settle_window;    ///< s: ... over this long, and the base stopped walking
+  double walk_distance;    ///< m: the base moved more than this: the robot walked
+  double time_limit;       ///< s: no settling by then: failed
 };
 
-// What the robot did at one instant of a run.
+/// What the robot did at one instant of a run.
 struct TargetRunSample
 {
-  double time;                  // s, any origin, increasing
-  Eigen::Vector3d effector;     // effector position, root frame (m)
-  Eigen::Vector3d base;         // planar base position and yaw (walking DOFs: m, m, rad)
-  double min_distance;          // m, from the self distance
-  Zone zone;                    // of min_distance
+  double time;                  ///< s, any origin, increasing
+  Eigen::Vector3d effector;     ///< effector position, root frame (m)
+  Eigen::Vector3d base;         ///< planar base position and yaw (walking DOFs: m, m, rad)
+  double min_distance;          ///< m, from the self distance
+  Zone zone;                    ///< of min_distance
   bool emergency_stop;
-  bool avoidance_active;        // a virtual force acted this cycle (yellow zone)
-  bool interval_active;         // the effector's task interval is non-zero
+  bool avoidance_active;        ///< a virtual force acted this cycle (yellow zone)
+  bool interval_active;         ///< the effector's task interval is non-zero
 };
 
-// The two avoidance flags of a sample, from what the avoidance reports (AvoidanceOutput or
-// msg/AvoidanceState and msg/TaskIntervals), so that a run is judged alike whichever it comes from:
-// a virtual force acted this cycle, or eq. 9 moved the joint center (yellow zone) ...
+/// The two avoidance flags of a sample, from what the avoidance reports (AvoidanceOutput or
+/// msg/AvoidanceState and msg/TaskIntervals), so that a run is judged alike whichever it comes from:
+/// a virtual force acted this cycle, or eq. 9 moved the joint center (yellow zone) ...
 inline bool avoidanceActive(double virtual_force_norm, double delta_q_norm)
 {
   return virtual_force_norm > 0.0 || delta_q_norm > 0.0;
 }
-// ... and the effector's task interval is non-zero: its box diagonal |upper - lower| (m) is
-// larger than epsilon (config/experiment.yaml interval_epsilon).
+/// ... and the effector's task interval is non-zero: its box diagonal |upper - lower| (m) is
+/// larger than epsilon (config/experiment.yaml interval_epsilon).
 inline bool intervalNonZero(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper, double epsilon)
 {
   return (upper - lower).norm() > epsilon;
 }
 
-// The smallest distance (m) from the effector to the target that the robot can reach from the
-// configuration of the last sample without walking (nearestReachable), asked once, when a run
-// settles away from the target with the avoidance inactive.
+/// The smallest distance (m) from the effector to the target that the robot can reach from the
+/// configuration of the last sample without walking (nearestReachable), asked once, when a run
+/// settles away from the target with the avoidance inactive.
 using NearestReachableDistance = std::function<double()>;
 
 class TargetRun
 {
 public:
-  // Without `nearest_reachable` nothing is proven out of reach: settling away without the
-  // avoidance fails.
+  /// Without `nearest_reachable` nothing is proven out of reach: settling away without the
+  /// avoidance fails.
   TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target,
             NearestReachableDistance nearest_reachable = NearestReachableDistance());
 
   void add(const TargetRunSample& sample);
-  // Ends an unfinished run as failed, e.g. when the pipeline never took the target.
+  /// Ends an unfinished run as failed, e.g. when the pipeline never took the target.
   void abort(const std::string& reason);
-  // True once the outcome is known: settled, failed, or past the time limit.
+  /// True once the outcome is known: settled, failed, or past the time limit.
   bool finished() const { return finished_; }
   TargetOutcome outcome() const { return outcome_; }
-  const std::string& reason() const { return reason_; }  // for failed: why
+  const std::string& reason() const { return reason_; }  ///< for failed: why
 
-  const Eigen::Vector3d& target() const { return target_; }  // root frame
-  double error() const { return error_; }               // m, final distance to the target
-  double minDistance() const { return min_distance_; }  // m, over the run
+  const Eigen::Vector3d& target() const { return target_; }  ///< root frame
+  double error() const { return error_; }               ///< m, final distance to the target
+  double minDistance() const { return min_distance_; }  ///< m, over the run
   bool redZoneEntered() const { return red_zone_entered_; }
-  double settleTime() const { return settle_time_; }    // s from the first sample (NaN if not settled)
-  double walkedDistance() const { return walked_distance_; }  // m, planar, start to end
-  // m, what nearest_reachable answered when the run settled away without the avoidance (NaN if
-  // it was not asked).
+  double settleTime() const { return settle_time_; }    ///< s from the first sample (NaN if not settled)
+  double walkedDistance() const { return walked_distance_; }  ///< m, planar, start to end
+  /// m, what nearest_reachable answered when the run settled away without the avoidance (NaN if
+  /// it was not asked).
   double nearestReachable() const { return nearest_reachable_distance_; }
 
 private:
@@ -137,49 +138,49 @@ private:
   double nearest_reachable_distance_ = std::numeric_limits<double>::quiet_NaN();
 };
 
-// YAML (config/experiment.yaml, section `target_run`): reach_tolerance, settle_speed,
-// settle_window, walk_distance, time_limit; errors name the entry.
+/// YAML (config/experiment.yaml, section `target_run`): reach_tolerance, settle_speed,
+/// settle_window, walk_distance, time_limit; errors name the entry.
 TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& path);
 
-// The DOFs of `dofs` within `tolerance` (rad or m) of a position limit at q.
+/// The DOFs of `dofs` within `tolerance` (rad or m) of a position limit at q.
 std::vector<int> dofsAtLimit(const KinematicModel& model, const Eigen::VectorXd& q, const std::vector<int>& dofs,
                              double tolerance);
 
-// The search of nearestReachable (config/experiment.yaml, section `reach_search`).
+/// The search of nearestReachable (config/experiment.yaml, section `reach_search`).
 struct ReachSearchConfig
 {
-  int iterations;  // Levenberg-Marquardt steps per start at most
-  double damping;  // m^2: the first step's damping, lambda of (J^T J + lambda I) dq = -J^T e
+  int iterations;  ///< Levenberg-Marquardt steps per start at most
+  double damping;  ///< m^2: the first step's damping, lambda of (J^T J + lambda I) dq = -J^T e
 };
 
-// YAML: iterations, damping; errors name the entry.
+/// YAML: iterations, damping; errors name the entry.
 ReachSearchConfig parseReachSearchConfig(const YAML::Node& node, const std::string& path);
 
 struct ReachSearchResult
 {
-  double distance;    // m, |x(q) - target| at the best q found
-  Eigen::VectorXd q;  // that configuration, within the position limits
+  double distance;    ///< m, |x(q) - target| at the best q found
+  Eigen::VectorXd q;  ///< that configuration, within the position limits
 };
 
-// The nearest the origin of `link` comes to `target` (root frame) when only the DOFs `dofs` move,
-// within their position limits: a projected Levenberg-Marquardt descent of |x(q) - target|^2 from
-// each of `starts` (full joint vectors; the other DOFs keep their values), the best end.
-// A DOF at a limit whose descent direction leaves its range is held for that step, so the search
-// ends where no feasible first-order motion brings the point closer (the KKT point of the
-// bounded least-squares problem). Gauss-Newton steps with little damping cross the slow
-// approach to a stretched arm's singularity, where the controller's fixed damping creeps: that
-// is what tells a hand still creeping from one at its nearest reachable point. It ignores the
-// body: a point it finds behind the body only makes the proof stricter.
+/// The nearest the origin of `link` comes to `target` (root frame) when only the DOFs `dofs` move,
+/// within their position limits: a projected Levenberg-Marquardt descent of |x(q) - target|^2 from
+/// each of `starts` (full joint vectors; the other DOFs keep their values), the best end.
+/// A DOF at a limit whose descent direction leaves its range is held for that step, so the search
+/// ends where no feasible first-order motion brings the point closer (the KKT point of the
+/// bounded least-squares problem). Gauss-Newton steps with little damping cross the slow
+/// approach to a stretched arm's singularity, where the controller's fixed damping creeps: that
+/// is what tells a hand still creeping from one at its nearest reachable point. It ignores the
+/// body: a point it finds behind the body only makes the proof stricter.
 ReachSearchResult nearestReachable(const KinematicModel& model, int link, const Eigen::Vector3d& target,
                                    const std::vector<int>& dofs, const std::vector<Eigen::VectorXd>& starts,
                                    const ReachSearchConfig& config);
 
-// The box random targets are drawn from, for one effector, in the frame of the robot's base
-// (the link the walking DOFs carry; the root when there are none): the bounding box of the
-// effector's positions over `samples` random configurations, uniform within the limits, of the
-// DOFs that move it except `fixed_dofs` (those, and every other DOF, stay at `rest`), grown by
-// `margin` on every side, so that it covers the arm's workspace, the body inside it and space
-// beyond reach.
+/// The box random targets are drawn from, for one effector, in the frame of the robot's base
+/// (the link the walking DOFs carry; the root when there are none): the bounding box of the
+/// effector's positions over `samples` random configurations, uniform within the limits, of the
+/// DOFs that move it except `fixed_dofs` (those, and every other DOF, stay at `rest`), grown by
+/// `margin` on every side, so that it covers the arm's workspace, the body inside it and space
+/// beyond reach.
 Eigen::AlignedBox3d effectorWorkspaceBox(const KinematicModel& model, int effector_link, const Eigen::VectorXd& rest,
                                          const std::vector<int>& fixed_dofs, int samples, double margin,
                                          std::mt19937& rng);

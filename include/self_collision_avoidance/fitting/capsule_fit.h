@@ -1,33 +1,34 @@
-// Fitting the two-layer capsule model of paper Section II to a robot's geometry: every segment
-// (link) gets one coarse primitive and up to ten fine primitives, each a sphere-swept line
-// (capsule) or a sphere that CONTAINS the link's geometry, so that a distance computed on the
-// model is never larger than the distance between the real bodies.
-//
-// Geometry of a link: the URDF's <collision> elements (else its <visual> ones, see
-// collectGeometry): spheres, boxes, cylinders, triangle meshes. Per link:
-// - fine: a cylinder -> the capsule on its axis with its radius (the thinnest that contains it),
-//   a sphere -> that sphere; a box or mesh -> its bounding capsule (a box: along its longest axis;
-//   a mesh: the principal axes of its surface (PCA) and the frame axes as candidate axes, the
-//   best refined by a local search; per axis the thinnest capsule that contains every vertex, see
-//   fitCapsuleAlongAxis), or cut by planes across that axis into k slabs, each fitted the same
-//   way to its part of the surface: k the fewest pieces whose union volume is within
-//   `fine_tolerance` of the best up to `max_fine`, among the splits that do not grow the coarse
-//   primitive by more than `coarse_tolerance`. Pieces are merged greedily (least volume gain)
-//   while a link has more than `max_fine`.
-// - coarse: the fine primitive itself when there is one; else one capsule around the fine
-//   primitives, so that coarse contains fine contains geometry, and the coarse distance is a lower
-//   bound of the fine one (the warning-zone switch of Section II never misses a closer fine pair).
-// A sphere replaces a capsule wherever the bounding sphere is not larger.
-//
-// Containment is exact by construction: a capsule is convex, so it contains a polyhedron when it
-// contains its vertices, the slab of a surface when it contains the vertices of the triangle
-// pieces clipped to the slab, and another capsule when it contains the two balls at its ends (the
-// fitter works on balls: points with a radius). Rounding is guarded by a final check that grows
-// the radius if a point is outside.
-//
-// ROS-free (Eigen, urdfdom for reading the URDF's geometry, the core's kinematics and self
-// distance for the robot-level part). Meshes are read by a caller-supplied loader (the tool uses
-// assimp), so the core does not depend on a mesh library.
+/// @file
+/// Fitting the two-layer capsule model of paper Section II to a robot's geometry: every segment
+/// (link) gets one coarse primitive and up to ten fine primitives, each a sphere-swept line
+/// (capsule) or a sphere that CONTAINS the link's geometry, so that a distance computed on the
+/// model is never larger than the distance between the real bodies.
+///
+/// Geometry of a link: the URDF's <collision> elements (else its <visual> ones, see
+/// collectGeometry): spheres, boxes, cylinders, triangle meshes. Per link:
+/// - fine: a cylinder -> the capsule on its axis with its radius (the thinnest that contains it),
+///   a sphere -> that sphere; a box or mesh -> its bounding capsule (a box: along its longest axis;
+///   a mesh: the principal axes of its surface (PCA) and the frame axes as candidate axes, the
+///   best refined by a local search; per axis the thinnest capsule that contains every vertex, see
+///   fitCapsuleAlongAxis), or cut by planes across that axis into k slabs, each fitted the same
+///   way to its part of the surface: k the fewest pieces whose union volume is within
+///   `fine_tolerance` of the best up to `max_fine`, among the splits that do not grow the coarse
+///   primitive by more than `coarse_tolerance`. Pieces are merged greedily (least volume gain)
+///   while a link has more than `max_fine`.
+/// - coarse: the fine primitive itself when there is one; else one capsule around the fine
+///   primitives, so that coarse contains fine contains geometry, and the coarse distance is a lower
+///   bound of the fine one (the warning-zone switch of Section II never misses a closer fine pair).
+/// A sphere replaces a capsule wherever the bounding sphere is not larger.
+///
+/// Containment is exact by construction: a capsule is convex, so it contains a polyhedron when it
+/// contains its vertices, the slab of a surface when it contains the vertices of the triangle
+/// pieces clipped to the slab, and another capsule when it contains the two balls at its ends (the
+/// fitter works on balls: points with a radius). Rounding is guarded by a final check that grows
+/// the radius if a point is outside.
+///
+/// ROS-free (Eigen, urdfdom for reading the URDF's geometry, the core's kinematics and self
+/// distance for the robot-level part). Meshes are read by a caller-supplied loader (the tool uses
+/// assimp), so the core does not depend on a mesh library.
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
@@ -56,7 +57,7 @@ namespace self_collision_avoidance
 struct TriangleMesh
 {
   std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;  // indices into vertices
+  std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices
 };
 
 enum class ShapeType
@@ -67,94 +68,94 @@ enum class ShapeType
   Mesh
 };
 
-// One geometry element of a link (a URDF <collision> or <visual>).
+/// One geometry element of a link (a URDF <collision> or <visual>).
 struct Shape
 {
   ShapeType type = ShapeType::Mesh;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // shape frame in the link frame
-  double radius = 0.0;                                     // sphere, cylinder, m
-  double length = 0.0;                                     // cylinder, along its z, m
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();          // box edge lengths, m
-  TriangleMesh mesh;   // Mesh: in the shape frame, URDF scale applied
-  std::string source;  // for messages, e.g. "collision[1] mesh package://robot/meshes/arm.stl"
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
+  double radius = 0.0;                                     ///< sphere, cylinder, m
+  double length = 0.0;                                     ///< cylinder, along its z, m
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< box edge lengths, m
+  TriangleMesh mesh;   ///< Mesh: in the shape frame, URDF scale applied
+  std::string source;  ///< for messages, e.g. "collision[1] mesh package://robot/meshes/arm.stl"
 };
 
-// The surface of a shape as triangles in the link frame. Spheres and cylinders are tessellated
-// with `resolution` segments around, vertices on the true surface (so the triangles lie inside).
+/// The surface of a shape as triangles in the link frame. Spheres and cylinders are tessellated
+/// with `resolution` segments around, vertices on the true surface (so the triangles lie inside).
 TriangleMesh shapeSurface(const Shape& shape, int resolution);
-// Points in the link frame whose convex hull contains the shape: box corners, mesh vertices, and
-// for spheres and cylinders the vertices of circumscribed polyhedra.
+/// Points in the link frame whose convex hull contains the shape: box corners, mesh vertices, and
+/// for spheres and cylinders the vertices of circumscribed polyhedra.
 std::vector<Eigen::Vector3d> shapeHullPoints(const Shape& shape, int resolution);
-// Volume (m^3); for a mesh the enclosed volume, NaN when the mesh is not closed.
+/// Volume (m^3); for a mesh the enclosed volume, NaN when the mesh is not closed.
 double shapeVolume(const Shape& shape);
-// Distance (m) from a point outside the shape's solid to it (0 inside sphere/box/cylinder; for a
-// mesh the distance to its surface).
+/// Distance (m) from a point outside the shape's solid to it (0 inside sphere/box/cylinder; for a
+/// mesh the distance to its surface).
 double shapeDistance(const Shape& shape, const Eigen::Vector3d& point);
-// Enclosed volume of a closed triangle mesh (divergence theorem), NaN if it is not closed (every
-// edge shared by exactly two triangles).
+/// Enclosed volume of a closed triangle mesh (divergence theorem), NaN if it is not closed (every
+/// edge shared by exactly two triangles).
 double meshVolume(const TriangleMesh& mesh);
-// Merges vertices at the same position (within 1e-12 m) and drops triangles that collapse:
-// STL repeats every vertex per triangle. collectGeometry applies it to every mesh it reads.
+/// Merges vertices at the same position (within 1e-12 m) and drops triangles that collapse:
+/// STL repeats every vertex per triangle. collectGeometry applies it to every mesh it reads.
 TriangleMesh weldVertices(const TriangleMesh& mesh);
-// Area-weighted principal axes of a surface: columns sorted by decreasing variance.
+/// Area-weighted principal axes of a surface: columns sorted by decreasing variance.
 Eigen::Matrix3d surfacePrincipalAxes(const TriangleMesh& surface);
 
 // ---------------------------------------------------------------------------------------------
 // Primitives
 
 double primitiveVolume(const Primitive& primitive);
-// Signed distance of a point to the primitive's surface: < 0 inside.
+/// Signed distance of a point to the primitive's surface: < 0 inside.
 double primitiveSignedDistance(const Primitive& primitive, const Eigen::Vector3d& point);
-// Minimum of primitiveSignedDistance over several primitives (< 0: inside their union).
+/// Minimum of primitiveSignedDistance over several primitives (< 0: inside their union).
 double unionSignedDistance(const std::vector<Primitive>& primitives, const Eigen::Vector3d& point);
 
 struct CapsuleFitOptions
 {
-  // Candidate axes besides the principal axes of the points and the frame axes (need not be
-  // unit vectors; zero vectors are ignored).
+  /// Candidate axes besides the principal axes of the points and the frame axes (need not be
+  /// unit vectors; zero vectors are ignored).
   std::vector<Eigen::Vector3d> axis_hints;
-  // Local search of the axis direction from the best candidate (pattern search on the sphere,
-  // step halved down to `axis_tolerance` rad).
+  /// Local search of the axis direction from the best candidate (pattern search on the sphere,
+  /// step halved down to `axis_tolerance` rad).
   bool refine_axis = true;
   double axis_tolerance = 1e-4;
-  // Return the minimum bounding sphere where its volume is not larger than the capsule's.
+  /// Return the minimum bounding sphere where its volume is not larger than the capsule's.
   bool allow_sphere = true;
-  // false: per axis the smallest radius that contains the points (the thinnest capsule, no side
-  // protrusion; its end caps stand out by up to the radius beyond flat ends). true: the radius
-  // (>= that one) of the smallest volume, which trades a little side protrusion for shorter ends.
+  /// false: per axis the smallest radius that contains the points (the thinnest capsule, no side
+  /// protrusion; its end caps stand out by up to the radius beyond flat ends). true: the radius
+  /// (>= that one) of the smallest volume, which trades a little side protrusion for shorter ends.
   bool minimise_volume = false;
 };
 
-// The bounding capsule with axis direction `axis`: the axis line through the centre of the
-// smallest circle enclosing the points projected along `axis`, the radius r that circle's
-// radius (or, minimise_volume, the r >= it of the smallest volume), and the tightest end caps
-// for r: t1 = max(t_i - sqrt(r^2 - rho_i^2)), t0 = min(t_i + sqrt(r^2 - rho_i^2)), t the
-// coordinate along the axis, rho the distance from it (if t1 < t0 the result is a sphere).
-// Every point is inside. Throws std::invalid_argument on an empty point set.
+/// The bounding capsule with axis direction `axis`: the axis line through the centre of the
+/// smallest circle enclosing the points projected along `axis`, the radius r that circle's
+/// radius (or, minimise_volume, the r >= it of the smallest volume), and the tightest end caps
+/// for r: t1 = max(t_i - sqrt(r^2 - rho_i^2)), t0 = min(t_i + sqrt(r^2 - rho_i^2)), t the
+/// coordinate along the axis, rho the distance from it (if t1 < t0 the result is a sphere).
+/// Every point is inside. Throws std::invalid_argument on an empty point set.
 Primitive fitCapsuleAlongAxis(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis,
                               bool minimise_volume = false);
-// The smallest-volume capsule over the candidate axes (and the refinement), or the bounding
-// sphere where that is smaller.
+/// The smallest-volume capsule over the candidate axes (and the refinement), or the bounding
+/// sphere where that is smaller.
 Primitive fitCapsule(const std::vector<Eigen::Vector3d>& points, const CapsuleFitOptions& options = {});
-// The same around primitives: the result contains every one of them (a capsule is the hull of
-// the balls at its ends, so containing those balls is containing it), exactly.
+/// The same around primitives: the result contains every one of them (a capsule is the hull of
+/// the balls at its ends, so containing those balls is containing it), exactly.
 Primitive fitCapsuleAroundPrimitives(const std::vector<Primitive>& primitives,
                                      const CapsuleFitOptions& options = {});
-// The minimum enclosing sphere (Welzl's algorithm, move-to-front variant).
+/// The minimum enclosing sphere (Welzl's algorithm, move-to-front variant).
 Primitive fitSphere(const std::vector<Eigen::Vector3d>& points);
-// The bounding primitive of a single shape: exact for a cylinder or sphere, the unsplit capsule
-// of a box (along its longest axis) or mesh (see the file comment).
+/// The bounding primitive of a single shape: exact for a cylinder or sphere, the unsplit capsule
+/// of a box (along its longest axis) or mesh (see the file comment).
 Primitive primitiveFromShape(const Shape& shape, int resolution, bool minimise_volume = false);
 
-// The pieces of a surface between planes across `axis`: for each slab [cuts[i], cuts[i+1]] of
-// the coordinate t = axis . x (axis a unit vector, cuts increasing), the vertices of the
-// triangles clipped to it. Their convex hull contains the surface's part in the slab.
+/// The pieces of a surface between planes across `axis`: for each slab [cuts[i], cuts[i+1]] of
+/// the coordinate t = axis . x (axis a unit vector, cuts increasing), the vertices of the
+/// triangles clipped to it. Their convex hull contains the surface's part in the slab.
 std::vector<std::vector<Eigen::Vector3d>> slabPoints(const TriangleMesh& surface, const Eigen::Vector3d& axis,
                                                      const std::vector<double>& cuts);
 
-// A surface split into `pieces` slabs along `axis`, one capsule (or sphere) per slab; the cut
-// positions start evenly spaced and are moved (coordinate descent) to lower the sum of the slab
-// volumes.
+/// A surface split into `pieces` slabs along `axis`, one capsule (or sphere) per slab; the cut
+/// positions start evenly spaced and are moved (coordinate descent) to lower the sum of the slab
+/// volumes.
 std::vector<Primitive> fitSplit(const TriangleMesh& surface, const Eigen::Vector3d& axis, int pieces,
                                 std::vector<std::vector<Eigen::Vector3d>>* piece_points = nullptr,
                                 bool minimise_volume = false);
@@ -164,41 +165,41 @@ std::vector<Primitive> fitSplit(const TriangleMesh& surface, const Eigen::Vector
 
 struct FitMetrics
 {
-  double primitive_volume = 0.0;  // of the union of the primitives, m^3
-  double geometry_volume = std::numeric_limits<double>::quiet_NaN();  // m^3, NaN: unknown
-  // How far the primitives stand out of the geometry: the largest distance from a point of the
-  // surface of their union to the geometry, m (sampled).
+  double primitive_volume = 0.0;  ///< of the union of the primitives, m^3
+  double geometry_volume = std::numeric_limits<double>::quiet_NaN();  ///< m^3, NaN: unknown
+  /// How far the primitives stand out of the geometry: the largest distance from a point of the
+  /// surface of their union to the geometry, m (sampled).
   double max_protrusion = 0.0;
-  // Largest distance of a sampled geometry point outside the primitives, m (0 when contained).
+  /// Largest distance of a sampled geometry point outside the primitives, m (0 when contained).
   double containment_error = 0.0;
-  bool volume_estimated = false;  // volumes by Monte Carlo (several primitives or shapes)
+  bool volume_estimated = false;  ///< volumes by Monte Carlo (several primitives or shapes)
   double volumeRatio() const { return primitive_volume / geometry_volume; }
 };
 
 struct LinkFitOptions
 {
-  int max_fine = 10;            // paper Section II: up to ten fine primitives
-  // The fewest pieces whose union volume is within this fraction of the smallest over 1..max_fine.
+  int max_fine = 10;            ///< paper Section II: up to ten fine primitives
+  /// The fewest pieces whose union volume is within this fraction of the smallest over 1..max_fine.
   double fine_tolerance = 0.05;
-  // A split is a candidate only if the capsule around its pieces (the coarse primitive must
-  // contain them) is at most this fraction larger than the shape's own bounding capsule.
+  /// A split is a candidate only if the capsule around its pieces (the coarse primitive must
+  /// contain them) is at most this fraction larger than the shape's own bounding capsule.
   double coarse_tolerance = 0.25;
-  int resolution = 64;           // tessellation of spheres and cylinders
-  int volume_samples = 20000;    // Monte Carlo volume estimate
-  int surface_samples = 400;     // per primitive, for the protrusion
-  std::uint32_t seed = 1;        // of the Monte Carlo and surface sampling (deterministic)
-  bool minimise_volume = false;  // see CapsuleFitOptions
+  int resolution = 64;           ///< tessellation of spheres and cylinders
+  int volume_samples = 20000;    ///< Monte Carlo volume estimate
+  int surface_samples = 400;     ///< per primitive, for the protrusion
+  std::uint32_t seed = 1;        ///< of the Monte Carlo and surface sampling (deterministic)
+  bool minimise_volume = false;  ///< see CapsuleFitOptions
 };
 
 struct LinkFit
 {
   Primitive coarse;
-  std::vector<Primitive> fine;  // 1..max_fine; a single entry equal to coarse is "no fine model"
+  std::vector<Primitive> fine;  ///< 1..max_fine; a single entry equal to coarse is "no fine model"
   FitMetrics coarse_metrics;
   FitMetrics fine_metrics;
 };
 
-// Throws std::invalid_argument if `shapes` is empty.
+/// Throws std::invalid_argument if `shapes` is empty.
 LinkFit fitLink(const std::vector<Shape>& shapes, const LinkFitOptions& options);
 FitMetrics evaluateFit(const std::vector<Primitive>& primitives, const std::vector<Shape>& shapes,
                        const LinkFitOptions& options);
@@ -206,84 +207,84 @@ FitMetrics evaluateFit(const std::vector<Primitive>& primitives, const std::vect
 // ---------------------------------------------------------------------------------------------
 // Geometry of a URDF
 
-// Reads the mesh file a URDF names (package://, file:// or a path) in the file's own units.
-// Throws std::runtime_error with the reason (missing file, unsupported format, ...).
+/// Reads the mesh file a URDF names (package://, file:// or a path) in the file's own units.
+/// Throws std::runtime_error with the reason (missing file, unsupported format, ...).
 using MeshLoader = std::function<TriangleMesh(const std::string& filename)>;
 
 struct LinkGeometry
 {
   std::string link;
-  std::vector<Shape> shapes;        // the elements that could be read
-  bool from_visual = false;         // no <collision>: the <visual> elements were used
-  bool ignored_visual = false;      // no <collision>, <visual> present but not used (see below)
-  std::vector<std::string> errors;  // one message per element that could not be read
+  std::vector<Shape> shapes;        ///< the elements that could be read
+  bool from_visual = false;         ///< no <collision>: the <visual> elements were used
+  bool ignored_visual = false;      ///< no <collision>, <visual> present but not used (see below)
+  std::vector<std::string> errors;  ///< one message per element that could not be read
 };
 
-// One entry per link of the URDF, in the order of `link_names` (links not in the URDF are
-// skipped). A link without any geometry has no shapes and no errors; a closed mesh is required
-// for its volume only (an open one is still fitted).
-//
-// Geometry per link: its <collision> elements; without those its <visual> elements when the
-// URDF has no <collision> anywhere (a visual-only robot) or `per_link_visual_fallback`. In a URDF
-// that has collision geometry, a link without any is, by ROS convention, one that is not meant to
-// collide (e.g. the humanoid's shoulder-joint ball and neck, drawn but inside their neighbours),
-// so by default its visual is not used (ignored_visual).
+/// One entry per link of the URDF, in the order of `link_names` (links not in the URDF are
+/// skipped). A link without any geometry has no shapes and no errors; a closed mesh is required
+/// for its volume only (an open one is still fitted).
+///
+/// Geometry per link: its <collision> elements; without those its <visual> elements when the
+/// URDF has no <collision> anywhere (a visual-only robot) or `per_link_visual_fallback`. In a URDF
+/// that has collision geometry, a link without any is, by ROS convention, one that is not meant to
+/// collide (e.g. the humanoid's shoulder-joint ball and neck, drawn but inside their neighbours),
+/// so by default its visual is not used (ignored_visual).
 std::vector<LinkGeometry> collectGeometry(const urdf::ModelInterface& urdf, const std::vector<std::string>& link_names,
                                           const MeshLoader& loader, bool per_link_visual_fallback = false);
 
 // ---------------------------------------------------------------------------------------------
 // Robot level: pairs, exclusions, rest posture, effectors
 
-// A capsule model with every segment pair checked except the adjacent ones (robot_config.h's
-// rule: the tree path between the links passes through no other link with a segment).
+/// A capsule model with every segment pair checked except the adjacent ones (robot_config.h's
+/// rule: the tree path between the links passes through no other link with a segment).
 CapsuleModel makeCapsuleModel(const KinematicModel& model, const std::vector<Segment>& segments);
 
-// Pairs of capsules.pairs whose relative pose no DOF changes (every joint on the tree path
-// between the links is fixed): their distance is a constant of the design, and the avoidance
-// could not change it (J_p = 0 on them).
+/// Pairs of capsules.pairs whose relative pose no DOF changes (every joint on the tree path
+/// between the links is fixed): their distance is a constant of the design, and the avoidance
+/// could not change it (J_p = 0 on them).
 std::vector<SegmentPair> rigidPairs(const KinematicModel& model, const CapsuleModel& capsules);
 
-// Random joint vectors, uniform within the limits (a continuous joint in [-pi, pi]), evaluated
-// with SelfDistanceCalculator: per pair of capsules.pairs how often the fine models were in contact
-// (distance <= 0) and how often inside the yellow zone.
+/// Random joint vectors, uniform within the limits (a continuous joint in [-pi, pi]), evaluated
+/// with SelfDistanceCalculator: per pair of capsules.pairs how often the fine models were in contact
+/// (distance <= 0) and how often inside the yellow zone.
 struct ContactSampling
 {
   std::uint32_t seed = 0;
   int samples = 0;
-  std::vector<int> contact_count;  // per capsules.pairs entry
+  std::vector<int> contact_count;  ///< per capsules.pairs entry
   std::vector<int> yellow_count;
-  std::vector<double> min_distance;  // smallest distance seen (inf: never inside the warning zone)
+  std::vector<double> min_distance;  ///< smallest distance seen (inf: never inside the warning zone)
 };
 ContactSampling sampleContacts(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                                int samples, std::uint32_t seed);
 
-// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except the rigid
-// ones and those whose fine models are in contact in every one of `samples` random postures
-// (sampleContacts over the non-rigid pairs). No pair is excluded because sampling never saw it
-// close.
+/// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except the rigid
+/// ones and those whose fine models are in contact in every one of `samples` random postures
+/// (sampleContacts over the non-rigid pairs). No pair is excluded because sampling never saw it
+/// close.
 struct FittedPairs
 {
-  CapsuleModel checked;                     // the segments, pairs: the checked ones
-  std::vector<SegmentPair> adjacent;        // makeCapsuleModel's exclusions (the loader's too)
-  std::vector<SegmentPair> rigid;           // rigidPairs
-  std::vector<SegmentPair> always_contact;  // excluded
-  std::vector<SegmentPair> always_yellow;   // inside the yellow zone in every sample: checked
-  ContactSampling sampling;                 // over the non-rigid pairs
+  CapsuleModel checked;                     ///< the segments, pairs: the checked ones
+  std::vector<SegmentPair> adjacent;        ///< makeCapsuleModel's exclusions (the loader's too)
+  std::vector<SegmentPair> rigid;           ///< rigidPairs
+  std::vector<SegmentPair> always_contact;  ///< excluded
+  std::vector<SegmentPair> always_yellow;   ///< inside the yellow zone in every sample: checked
+  ContactSampling sampling;                 ///< over the non-rigid pairs
 };
 FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
                         int samples, std::uint32_t seed);
 
-// The rest posture: every DOF at the middle of its range (the joint-limit-avoiding centre of
-// eq. 4; 0 clamped into the limits where a range is unbounded or wider than `max_mid_range`),
-// then, while the smallest pair is closer than yellow_zone + margin, moved by the virtual-force
-// map of eq. 9 (dq = J_p^T n * step, the step that would close the gap to first order, at most
-// `max_step` rad or m per DOF, clamped into the limits); if that does not get clear, random
-// postures around the middle are tried and the clear one nearest to it is pushed again.
+/// The rest posture: every DOF at the middle of its range (the joint-limit-avoiding centre of
+/// eq. 4; 0 clamped into the limits where a range is unbounded or wider than `max_mid_range`),
+/// then, while the smallest pair is closer than yellow_zone + margin, moved by the virtual-force
+/// map of eq. 9 (dq = J_p^T n * step, the step that would close the gap to first order, at most
+/// `max_step` rad or m per DOF, clamped into the limits); if that does not get clear, random
+/// postures around the middle are tried and the clear one nearest to it is pushed again.
 struct RestPostureOptions
 {
-  double margin = 0.01;         // m beyond the yellow zone
-  double max_mid_range = 10.0;  // rad or m: a wider range (walking DOFs) rests at 0
-  double max_step = 0.1;        // per iteration and DOF
+  double margin = 0.01;         ///< m beyond the yellow zone
+  double max_mid_range = 10.0;  ///< rad or m: a wider range (walking DOFs) rests at 0
+  double max_step = 0.1;        ///< per iteration and DOF
   int max_iterations = 300;
   int random_trials = 2000;
   std::uint32_t seed = 1;
@@ -291,26 +292,26 @@ struct RestPostureOptions
 struct RestPostureResult
 {
   Eigen::VectorXd q;
-  double min_distance = 0.0;  // of the final posture (inf: no pairs)
-  std::string closest_pair;   // "link_a - link_b"
-  bool clear = false;         // min_distance >= yellow_zone + margin
+  double min_distance = 0.0;  ///< of the final posture (inf: no pairs)
+  std::string closest_pair;   ///< "link_a - link_b"
+  bool clear = false;         ///< min_distance >= yellow_zone + margin
   int iterations = 0;
-  std::string method;         // how it was found (for the report)
+  std::string method;         ///< how it was found (for the report)
 };
 RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                                   const RestPostureOptions& options);
 
-// The trunk: the deepest link from which at least three branches with movable joints leave
-// (head and two arms); -1 if there is none. The arm effectors: the leaf links of the two
-// branches from the trunk with the most DOFs (ties: the longer chain), named left_arm /
-// right_arm by the sign of their y coordinate in the trunk frame at the middle posture.
+/// The trunk: the deepest link from which at least three branches with movable joints leave
+/// (head and two arms); -1 if there is none. The arm effectors: the leaf links of the two
+/// branches from the trunk with the most DOFs (ties: the longer chain), named left_arm /
+/// right_arm by the sign of their y coordinate in the trunk frame at the middle posture.
 int findTrunkLink(const KinematicModel& model);
 std::vector<Effector> findArmEffectors(const KinematicModel& model, const Eigen::VectorXd& posture);
-// Effectors on the given frames, named as above; throws std::invalid_argument for an unknown link.
+/// Effectors on the given frames, named as above; throws std::invalid_argument for an unknown link.
 std::vector<Effector> namedEffectors(const KinematicModel& model, const std::vector<std::string>& frames,
                                      const Eigen::VectorXd& posture);
-// Links of the trunk: the trunk link and the links on its path to the root (they get the
-// larger fine budget, paper Section II: "up to 10 primitives in case of the upper body").
+/// Links of the trunk: the trunk link and the links on its path to the root (they get the
+/// larger fine budget, paper Section II: "up to 10 primitives in case of the upper body").
 std::vector<int> trunkChain(const KinematicModel& model);
 
 }  // namespace self_collision_avoidance

@@ -1,4 +1,5 @@
-// Messages <-> core types that several nodelets share.
+/// @file
+/// Messages <-> core types that several nodelets share.
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
@@ -12,9 +13,9 @@
 
 namespace self_collision_avoidance
 {
-// names and positions of every DOF, in model order (velocity left empty).
+/// names and positions of every DOF, in model order (velocity left empty).
 void toJointStateMsg(const KinematicModel& model, const Eigen::VectorXd& q, sensor_msgs::JointState& msg);
-// names, positions and velocities of every DOF, in model order.
+/// names, positions and velocities of every DOF, in model order.
 void toJointStateMsg(const KinematicModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                      sensor_msgs::JointState& msg);
 
@@ -23,7 +24,7 @@ geometry_msgs::Vector3 toVector3Msg(const Eigen::Vector3d& v);
 Eigen::Vector3d toEigen(const geometry_msgs::Point& p);
 Eigen::Vector3d toEigen(const geometry_msgs::Vector3& v);
 
-// The rviz colour of a zone: free green, warning orange, yellow yellow, red red.
+/// The rviz colour of a zone: free green, warning orange, yellow yellow, red red.
 std_msgs::ColorRGBA zoneColor(Zone zone, float alpha);
 
 }  // namespace self_collision_avoidance

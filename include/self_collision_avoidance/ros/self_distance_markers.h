@@ -1,9 +1,10 @@
-// rviz markers of the self distance (visualization_msgs/MarkerArray on sca/markers): every
-// primitive as a capsule (a cylinder and two spheres) or a sphere in its link frame, coloured by
-// the zone of its nearest pair (namespaces "coarse" and "fine"), and for every pair inside the
-// warning zone the closest-point vector as an arrow with its distance in mm (namespace
-// "distances"). Message building only: the zones per segment come from the core
-// (segment_zones.h), the colours from zoneColor() (conversions.h).
+/// @file
+/// rviz markers of the self distance (visualization_msgs/MarkerArray on sca/markers): every
+/// primitive as a capsule (a cylinder and two spheres) or a sphere in its link frame, coloured by
+/// the zone of its nearest pair (namespaces "coarse" and "fine"), and for every pair inside the
+/// warning zone the closest-point vector as an arrow with its distance in mm (namespace
+/// "distances"). Message building only: the zones per segment come from the core
+/// (segment_zones.h), the colours from zoneColor() (conversions.h).
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
@@ -23,20 +24,20 @@ namespace self_collision_avoidance
 {
 struct SelfDistanceMarkerStyle
 {
-  float alpha;            // opacity of the primitives
-  double arrow_diameter;  // m, shaft of the distance arrows
-  double text_height;     // m, distance labels
+  float alpha;            ///< opacity of the primitives
+  double arrow_diameter;  ///< m, shaft of the distance arrows
+  double text_height;     ///< m, distance labels
 };
 
-// The robot YAML's self_distance section: how the nodelet shows the distances.
+/// The robot YAML's self_distance section: how the nodelet shows the distances.
 struct SelfDistanceDisplay
 {
-  double marker_rate;  // Hz
+  double marker_rate;  ///< Hz
   SelfDistanceMarkerStyle style;
 };
 
-// Every entry validated (a ConfigError names it); `marker_rate_override` > 0 replaces
-// self_distance.marker_rate (the private ~marker_rate).
+/// Every entry validated (a ConfigError names it); `marker_rate_override` > 0 replaces
+/// self_distance.marker_rate (the private ~marker_rate).
 SelfDistanceDisplay parseSelfDistanceDisplay(const YAML::Node& root, double marker_rate_override);
 
 class SelfDistanceMarkers
@@ -49,9 +50,9 @@ public:
   SelfDistanceMarkers(std::shared_ptr<const KinematicModel> model, const CapsuleModel& capsules,
                       const SelfDistanceMarkerStyle& style);
 
-  // Replaces `markers` with the markers of `result`; distance markers of an earlier call that
-  // have no pair now are deleted (by id, so the markers of other publishers on the same topic
-  // stay). `stamp` stamps the distance markers (root frame).
+  /// Replaces `markers` with the markers of `result`; distance markers of an earlier call that
+  /// have no pair now are deleted (by id, so the markers of other publishers on the same topic
+  /// stay). `stamp` stamps the distance markers (root frame).
   void build(const SelfDistanceResult& result, const Zones& zones, const ros::Time& stamp,
              visualization_msgs::MarkerArray& markers);
 

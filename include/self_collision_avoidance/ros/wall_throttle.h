@@ -1,11 +1,12 @@
-// Throttled logging on the wall clock. rosconsole's *_THROTTLE macros compare ros::Time::now(),
-// which is simulated time under /use_sim_time. In lockstep (lockstep.h) simulated time stands
-// still while the pipeline stalls, so a throttled message is not printed again, and one that
-// comes before simulated time reaches its period is never printed at all (the first is due at
-// 0 + period). The refusals that stalled a lockstep run at its first step were silent that way.
-// SCA_WALL_THROTTLE prints the first message of a call site at once and then at most one per
-// `period` seconds of wall clock, whatever the ROS clock does; in real time it behaves as
-// rosconsole's. The macro needs <ros/time.h> (ros::WallTime) where it is used.
+/// @file
+/// Throttled logging on the wall clock. rosconsole's *_THROTTLE macros compare ros::Time::now(),
+/// which is simulated time under /use_sim_time. In lockstep (lockstep.h) simulated time stands
+/// still while the pipeline stalls, so a throttled message is not printed again, and one that
+/// comes before simulated time reaches its period is never printed at all (the first is due at
+/// 0 + period): a refusal that stalls a lockstep run at its first step would be silent.
+/// SCA_WALL_THROTTLE prints the first message of a call site at once and then at most one per
+/// `period` seconds of wall clock, whatever the ROS clock does; in real time it behaves as
+/// rosconsole's. The macro needs <ros/time.h> (ros::WallTime) where it is used.
 #pragma once
 
 #include <atomic>
@@ -13,13 +14,13 @@
 
 namespace self_collision_avoidance
 {
-// s, wall clock: a message that would repeat every cycle (a refused input, a warning) is logged at
-// most this often.
+/// s, wall clock: a message that would repeat every cycle (a refused input, a warning) is logged at
+/// most this often.
 constexpr double kRepeatedLogPeriod = 1.0;
 
-// Whether the call site whose last message was at `last_ns` (0: none yet) may log at `now_ns`
-// (wall clock, ns); if so, the slot is taken (last_ns = now_ns). At most one of concurrent callers
-// gets it.
+/// Whether the call site whose last message was at `last_ns` (0: none yet) may log at `now_ns`
+/// (wall clock, ns); if so, the slot is taken (last_ns = now_ns). At most one of concurrent callers
+/// gets it.
 inline bool wallThrottleDue(std::atomic<std::int64_t>& last_ns, std::int64_t now_ns, double period)
 {
   std::int64_t last = last_ns.load(std::memory_order_relaxed);
@@ -29,7 +30,7 @@ inline bool wallThrottleDue(std::atomic<std::int64_t>& last_ns, std::int64_t now
 }
 }  // namespace self_collision_avoidance
 
-// log_macro: e.g. NODELET_ERROR or ROS_WARN; the rest as for it.
+/// log_macro: e.g. NODELET_ERROR or ROS_WARN; the rest as for it.
 #define SCA_WALL_THROTTLE(log_macro, period, ...)                                                            \
   do                                                                                                         \
   {                                                                                                          \
