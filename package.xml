@@ -9,7 +9,8 @@
     interval, red-zone stop), whole-body motion control and a kinematic simulator.
   </description>
   <maintainer email="sca@example.org">self_collision_avoidance developers</maintainer>
-  <license>BSD-3-Clause</license>
+  <license file="LICENSE">BSD-3-Clause</license>
+  <author email="sca@example.org">self_collision_avoidance developers</author>
 
   <buildtool_depend>catkin</buildtool_depend>
 
@@ -54,5 +55,6 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <rosdoc config="rosdoc.yaml"/>
   </export>
 </package>

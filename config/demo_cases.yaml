@@ -5,10 +5,9 @@ cases:
   - name: fig6_crossing
     description: "paper Fig. 6: start and target outside the yellow zone, the straight path past the thigh through it"
     effector: left_arm
-    # The crossing of avoidance_fig6.test (test/integration/avoidance_fig6.cpp). Until session 13
-    # this case crossed in front of the belly, from (0.30, 0.30, 0.78) to (0.30, -0.02, 0.78); with
-    # the joint limit avoidance (motion_control.joint_limit_avoidance) the arm takes that path
-    # 61.8 mm from the body, with or without the collision avoidance, so it no longer showed Fig. 6.
+    # The crossing of avoidance_fig6.test (test/integration/avoidance_fig6.cpp): past the thigh,
+    # where the straight path enters the yellow zone. A path in front of the belly stays outside
+    # it (the joint limit avoidance keeps the elbow away), so it would not show Fig. 6.
     via: [0.22, 0.15, 0.55]
     target: [-0.20, 0.15, 0.55]
     expect: [reached]
@@ -21,7 +20,7 @@ cases:
     description: "paper Fig. 7: a target beyond the arm's reach in front of the robot"
     effector: right_arm
     # More than the 50 mm walking threshold beyond the stretched arm's reach (which ends about
-    # 0.71 m in front of the base at this height): a target closer than that settles at the
-    # arm's nearest point without walking, by the paper's rule (README, the paper's experiment).
+    # 0.71 m in front of the base at this height), so that the paper's own rule walks it; a
+    # target closer than that is left to the stall trigger (docs/method.md, departure 4).
     target: [0.85, -0.20, 0.85]
     expect: [walked]

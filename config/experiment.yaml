@@ -1,7 +1,7 @@
 # The random-target experiment (paper Section V) and the demo cases: how a target run is judged.
 # Loaded as ~experiment of sca_experiment by scripts/random_targets and scripts/demo.
 target_run:
-  reach_tolerance: 0.001   # m: "reached" when the final effector error is below this (issue 7: 1 mm)
+  reach_tolerance: 0.001   # m: "reached" when the final effector error is below this
   settle_speed: 1.0e-4     # m/s: settled when effector and base move slower than this ...
   settle_window: 0.3       # s: ... over this long
   walk_distance: 0.02      # m: the base moved more than this: the robot walked

@@ -178,7 +178,7 @@ rest_posture:
   r_elbow: -0.9
   r_wrist_yaw: 0.0
 
-# Input checks (issue 8; include/self_collision_avoidance/input_checks.h): every nodelet refuses
+# Input checks (include/self_collision_avoidance/input_checks.h, docs/robustness.md): every nodelet refuses
 # a bad input with a throttled message naming the field and keeps its last valid value (targets)
 # or holds (joint states). Besides these numbers: non-finite values, empty or unknown frames,
 # missing, repeated or unknown-length joint arrays, out-of-order or repeated stamps.
@@ -211,16 +211,8 @@ collision_avoidance:
   red_zone_stop: true
   # smallest: only the smallest closest point vector p pushes (the paper); all (the default,
   # beyond the paper): the forces of every pair inside the yellow zone add up. With `smallest` a
-  # pair gets no force while another is the smallest: in one of 1000 random targets (seed 3,
-  # random_880) the smallest pair of a right hand reaching behind the head alternated between
-  # head-hand and torso-forearm, and head-hand went from 40 mm to the red zone in 0.33 s; with
-  # `all` the same target is reached, 33 mm from the body at the closest.
-  # Random-target experiment in the core mode (README "The paper's experiment"), failed targets /
-  # red-zone entries / minimum distance in mm, seeds 1 (N = 120), 2 and 3 (N = 1000 each):
-  #   smallest, approach_limit all (the defaults until 2026-12-20): 2/0/9.1  29/0/6.3   24/1/3.0
-  #   smallest, separate:                                            0/0/9.2  14/0/5.8   17/2/2.9
-  #   all, all:                                                      2/0/12.8 29/0/10.7  25/0/13.2
-  #   all, separate (the defaults):                                  0/0/12.5 11/0/10.2  14/0/12.0
+  # pair gets no force while another is the smallest, and two pairs that alternate as the
+  # smallest each push only part of the time. Measured in docs/method.md (departure 1).
   pairs: all
   # k of eq. 6 (N/m): f = k dx, dx = (d_yz - d) n of eq. 5.
   spring_constant: 1000.0
@@ -251,13 +243,12 @@ collision_avoidance:
   # stays bounded (see above).
   approach_distance: 0.02
   # all: the limit holds in every direction; against: only against the displacement of eq. 10,
-  # across it the target pulls freely (faster along the body, but fast sweeps across the body can
-  # reach the red zone: 4 stops in 120 random wrist targets, cores in closed loop at 1 kHz);
-  # separate (the default): against the displacement and across it, each by approach_distance on
-  # its own. With `all` a deep target's pull into the body, which eq. 10 cancels, uses up the
-  # limit, and a hand held off such a target glides along the body toward it at a few mm/s (most
-  # of the failed targets of the measurements above: not settled within 40 s); with `separate` it
-  # glides at up to approach_distance per trajectory time constant.
+  # across it the target pulls freely (faster along the body, but hands come closer to it);
+  # separate (the default): against the displacement and across it, each by
+  # approach_distance on its own. With `all` a deep target's pull into the body, which eq. 10
+  # cancels, uses up the limit, and a hand held off such a target glides along the body toward
+  # it at a few mm/s; with `separate` it glides at up to approach_distance per trajectory time
+  # constant (docs/method.md, departure 2).
   approach_limit: separate
   # Hz, the rviz markers of the avoidance (task_intervals, virtual_force); 0: none.
   marker_rate: 10.0
@@ -307,7 +298,7 @@ motion_control:
   # exactly; motion_control.h). In the nullspace only: the redundancy keeps the arm out of its
   # limits instead of letting the task drive the shoulder roll into its limit, where a high
   # target beside the shoulder was left out of reach although another posture reaches it
-  # (README, the paper's experiment). border 0: off.
+  # (docs/method.md, departure 3). border 0: off.
   joint_limit_avoidance:
     border: 0.3                # fraction of each DOF's range, [0, 0.5)
     weight: 8.0                # w (the unit of joint_center_weights); nullspace_gain (max W_c + w) < control_rate
@@ -339,7 +330,7 @@ simulation:
 # Self distance (SelfDistanceNodelet, paper Section II): presentation only; the zones above drive
 # the computation. Run-time markers on sca/markers while someone subscribes.
 self_distance:
-  marker_rate: 30.0            # Hz, at most this many MarkerArrays per second (issue: <= 30 Hz)
+  marker_rate: 30.0            # Hz, at most this many MarkerArrays per second (rviz needs no more)
   marker_alpha: 0.5            # opacity of the capsule/sphere markers (distances are opaque)
   arrow_diameter: 0.004        # m, shaft of the closest-point arrows (namespace distances)
   text_height: 0.025           # m, height of the distance labels in mm

@@ -1,7 +1,7 @@
 <launch>
   <!-- Real-time self-collision avoidance (Sugiura et al. 2006): one nodelet manager with the
        self-distance, collision-avoidance, whole-body motion-control and (sim:=true) kinematic
-       simulation nodelets, plus robot_state_publisher. See the README for the arguments. -->
+       simulation nodelets, plus robot_state_publisher. README.md lists the arguments. -->
   <arg name="robot" default="humanoid" doc="robot name: urdf/ROBOT.urdf + config/ROBOT.yaml"/>
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf" doc="URDF path (overrides robot)"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml" doc="robot YAML path (overrides robot)"/>

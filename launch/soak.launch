@@ -1,5 +1,5 @@
 <launch>
-  <!-- The soak run of scripts/soak (issue 8): the pipeline of experiment.launch in real time at
+  <!-- The soak run of scripts/soak (docs/robustness.md): the pipeline of experiment.launch in real time at
        the control rate (one manager, kinematic simulator; sca_experiment, started by the script,
        drives the random targets) plus a LatencyProbeNodelet in the manager that measures one
        window after another (repeat) and does not move targets itself. -->

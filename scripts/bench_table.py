@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""The table of scripts/bench: reads OUT/benchmarks.json (Google Benchmark) and the probe
-reports OUT/report_{manager,manager_on_joint_state,manager_realtime,standalone}.yaml (LatencyProbeNodelet) and
-OUT/timer_floor.yaml (timer_floor: the machine's own missed deadlines), prints one
-Markdown table of every figure, then the line
+"""The table of scripts/bench: reads OUT/benchmarks.json (Google Benchmark), the probe reports
+OUT/report_*.yaml (LatencyProbeNodelet, one per pipeline run) and OUT/timer_floor.yaml
+(timer_floor: the machine's own missed deadlines), prints one Markdown table of every figure,
+then the line
   latency_p99_us: X deadline_miss_pct: Y manager_cpu_pct: Z
-Usage: bench_table.py OUT"""
+usage: bench_table.py OUT   (scripts/bench runs it on build/release/bench)"""
 import json
 import math
 import os
@@ -172,4 +172,7 @@ def main(out):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0 if len(sys.argv) == 2 else 2)
     sys.exit(main(sys.argv[1]))

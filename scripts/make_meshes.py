@@ -3,7 +3,7 @@
 urdf/meshes/biped7/: closed, outward-oriented triangle meshes, a few KB each, in the link frames
 the URDF uses (limbs hang from their proximal joint along -z).
 
-    scripts/make_meshes.py [OUTPUT_DIR]
+usage: scripts/make_meshes.py [OUTPUT_DIR]   (default: urdf/meshes/biped7/)
 
 Python 3 standard library only; the output is byte-for-byte reproducible. Formats: binary STL for
 most links, the torso in millimetres (the URDF scales it by 0.001, which the fitter must apply),
@@ -164,6 +164,9 @@ MESHES = {
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
+    if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "urdf", "meshes", "biped7")
     os.makedirs(out, exist_ok=True)
     for name, mesh in MESHES.items():

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The measuring side of scripts/soak (issue 8): watches a running soak pipeline for --minutes.
+"""The measuring side of scripts/soak (docs/robustness.md): watches a running soak pipeline for --minutes.
 
 Every --sample s: VmRSS and VmHWM of the nodelet manager (/proc/PID/status; the PID asked from
 the node over its XML-RPC API, getPid), the machine's 1-minute load average. All the time: every

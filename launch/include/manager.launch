@@ -9,7 +9,7 @@
   <arg name="rt_prefix" value="$(eval 'chrt -f ' + str(int(realtime_priority)) if 1 &lt;= int(realtime_priority) &lt;= 99 else ('' if int(realtime_priority) == 0 else _invalid_realtime_priority_must_be_0_to_99))"/>
   <!-- Why pin: a message between nodelets is a hand-off between the manager's threads; on
        different CPUs each wake-up is an inter-processor interrupt, which a virtual machine makes
-       expensive (README, Performance: the pinned runs of scripts/bench). -->
+       expensive (docs/performance.md: the pinned runs of scripts/bench). -->
   <arg name="affinity_prefix" value="$(eval 'taskset -c ' + str(cpu_affinity) + ' ' if str(cpu_affinity).strip() else '')"/>
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"
         launch-prefix="$(arg affinity_prefix)$(arg rt_prefix)">

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest of bad start-up configurations (issue 8), node of bad_config.test.
+"""rostest of bad start-up configurations (docs/robustness.md), node of bad_config.test.
 
 For each bad configuration (parameters in a namespace of their own) every nodelet of the
 pipeline is loaded into the running manager through its load_nodelet service, as `nodelet load`

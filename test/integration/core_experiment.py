@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest of the experiment's core mode (sca_experiment --cores; issue 7), node of
+"""rostest of the experiment's core mode (sca_experiment --cores; docs/experiment.md), node of
 core_experiment.test.
 
 sca_experiment runs the cases on the nodelets' cores in closed loop in its own process. Checked
@@ -9,7 +9,7 @@ through what it prints and writes, as a user reads them:
   exit status 0, no red-zone entry;
 - with --no-avoidance the same cases show what the avoidance does: the Fig. 6 crossing passes
   deeper into the yellow zone and the Fig. 5(b) target is reached through it;
-- seeded random targets give the one-line summary of issue 7 (counts that add up, a CSV row per
+- seeded random targets give the one-line summary (counts that add up, a CSV row per
   target), and the box they come from makes the humanoid both reach and walk;
 - --time-limit replaces config/experiment.yaml's: with 1 s the Fig. 5(b) target, which settles
   after many seconds, fails for not settling;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest of faults at run time (issue 8, "robustness and safety"), node of faults.test.
+"""rostest of faults at run time (docs/robustness.md), node of faults.test.
 
 The pipeline runs as launch/bringup.launch starts it (one manager, the simulator in it; bond:=false
 so that a nodelet unloaded through the manager does not end the launch). While an arm moves to a

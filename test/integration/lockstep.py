@@ -20,8 +20,8 @@ joint state of a step by loading it afterwards (load_nodelet):
      control is loaded again, simulated time advances.
   d. a target that only the avoidance hears (its <effector>/target remapped): in lockstep the
      motion control takes the target of the step's task interval, so the arm moves. (The two
-     nodelets' target listeners are separate threads; one that took a target later than the
-     other left the arm standing still while simulated time ran on.)
+     nodelets' target listeners are separate threads; one that takes a target later than the
+     other would leave the arm standing still while simulated time runs on.)
 
 Only generous "within N s" waits on the wall clock; no timing assertions.
 """
@@ -138,8 +138,7 @@ class LockstepTest(unittest.TestCase):
         arrived on each of `topics`. Every stage answers a repeated step with that step's
         outputs again, so each re-publish is another chance for this node's subscribers, which
         connect to a just loaded stage's publishers a while after the stage inside the manager
-        does (a CI run of 02c9367 saw the joint_command of the step but not yet its
-        task_intervals)."""
+        does: one topic of the step can arrive here while another has not yet."""
         def missing():
             return [topic for topic in topics if self.seen.count(topic, stamp) == 0]
 

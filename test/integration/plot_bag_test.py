@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest of scripts/plot_bag (issue 6) on a bag this test records: with the pipeline running
+"""rostest of scripts/plot_bag on a bag this test records: with the pipeline running
 (plot_bag.test), launch/include/record.launch records while the left hand does the paper's
 Fig. 6 crossing (config/demo_cases.yaml, fig6_crossing); then scripts/plot_bag turns the bag into
 a PNG. Checks: the tool exits 0 and prints the PNG, which is a real image (not blank); the figure

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest (issue 6): the shipped rviz config (rviz/sca.rviz, started by launch/include/rviz.launch
+"""rostest: the shipped rviz config (rviz/sca.rviz, started by launch/include/rviz.launch
 with the hand-target interactive markers) rendered on a virtual display (Xvfb, software OpenGL)
 next to the running pipeline (rviz_screenshot.test) while a hand target moves (the paper's
 Fig. 5b case of config/demo_cases.yaml: a target inside the yellow zone). A screenshot of the
