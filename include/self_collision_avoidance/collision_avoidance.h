@@ -233,6 +233,8 @@ struct AvoidanceOutput
   std::string reason;        ///< why motion stopped; empty when it did not
 };
 
+/// The collision avoidance of paper Section III.B-C: virtual force (eqs. 5-6), joint center (eqs. 7-9), task
+/// intervals (eq. 10) and the latched red-zone stop, one cycle per self distance result.
 class CollisionAvoidance
 {
 public:

@@ -45,6 +45,8 @@ enum class GuardOutput : std::uint8_t
   JointCenter = 1
 };
 
+/// The hold decision of one control cycle: its cause, the cause before, and the age, timeout and skew behind
+/// it.
 struct HoldState
 {
   HoldCause cause = HoldCause::None;
@@ -55,6 +57,8 @@ struct HoldState
   bool changed() const { return cause != previous; }
 };
 
+/// Decides when the motion control holds: stale joint states, a stale or missing avoidance output (the
+/// guard), clock skew.
 class HoldMonitor
 {
 public:

@@ -17,6 +17,7 @@
 
 namespace self_collision_avoidance
 {
+/// Reads a sensor_msgs/JointState-like (names, positions) message into the model's DOF order.
 class JointNameMap
 {
 public:

@@ -70,6 +70,7 @@ struct KinematicState
   std::vector<Eigen::Vector3d> joint_positions;  ///< origin of each joint frame in the root frame
 };
 
+/// The kinematic tree of a URDF: DOFs, links, forward kinematics and Jacobians (root frame, SI units).
 class KinematicModel
 {
 public:

@@ -264,6 +264,7 @@ struct EffectorInput
   TaskInterval interval;                             ///< all zero: the target is tracked exactly
 };
 
+/// The motion control's inputs of one cycle: measured q, targets, task intervals, joint center, stop, dt.
 struct MotionControlInput
 {
   Eigen::VectorXd q;                     ///< measured joint positions, dofCount()
@@ -297,6 +298,7 @@ enum MotionControlRefusal : unsigned
                                     ///< from its effector
 };
 
+/// What the motion control tracked for one effector this cycle.
 struct EffectorOutput
 {
   bool has_target = false;
@@ -309,6 +311,7 @@ struct EffectorOutput
   bool walk_demand = false;     ///< deviation above the threshold for at least walking.delay
 };
 
+/// The motion control's outputs of one cycle: commanded positions and velocities, walking velocity, status.
 struct MotionControlOutput
 {
   MotionControlStatus status = MotionControlStatus::NoState;
@@ -323,6 +326,7 @@ struct MotionControlOutput
   double velocity_scale = 1.0;  ///< uniform scaling applied for the velocity limits
 };
 
+/// The whole-body motion control of paper Section III.A and IV: qdot = J# xdot - N W (q - q~), with walking.
 class MotionController
 {
 public:

@@ -60,12 +60,14 @@ struct Segment
 
 constexpr int kMaxFinePrimitives = 10;  ///< paper Section II: "up to 10 primitives"
 
+/// Two segments whose distance is computed (indices into CapsuleModel::segments).
 struct SegmentPair
 {
   int a;  ///< index into CapsuleModel::segments, a < b
   int b;
 };
 
+/// The segments of a robot as capsules and spheres in two layers (coarse, fine), and the pairs checked.
 struct CapsuleModel
 {
   std::vector<Segment> segments;
@@ -82,6 +84,7 @@ struct Effector
   int link_index = -1;
 };
 
+/// The robot YAML as parsed: zones, capsule model, effectors, rest posture, input checks.
 struct RobotConfig
 {
   Zones zones;

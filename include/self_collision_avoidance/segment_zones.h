@@ -13,6 +13,7 @@
 
 namespace self_collision_avoidance
 {
+/// The zone of every segment: that of its nearest pair.
 struct SegmentZones
 {
   /// Per segment (index into CapsuleModel::segments): the zone of the nearest pair inside the

@@ -46,6 +46,7 @@ struct PairDistance
   Eigen::Vector3d p() const { return normal * (distance > 0.0 ? distance : 0.0); }
 };
 
+/// The self distance of one posture (paper Section II): the pairs inside the warning zone and the smallest.
 struct SelfDistanceResult
 {
   /// Every pair whose coarse distance is inside the warning zone, with its fine distance.

@@ -7,6 +7,8 @@
 
 namespace self_collision_avoidance
 {
+/// The task interval of one effector (paper eq. 10): the box lower..upper (m) around the target and the
+/// displacement.
 struct TaskInterval
 {
   /// Offsets from the user's target, root frame, m. lower <= 0 <= upper on every axis; all zero

@@ -17,6 +17,7 @@
 
 namespace self_collision_avoidance
 {
+/// The experiment's core mode: drives one target through the cores in closed loop, without ROS.
 class CoreTargetDriver : public TargetDriver
 {
 public:

@@ -14,6 +14,7 @@
 
 namespace self_collision_avoidance
 {
+/// One target of the experiment: effector, position, and the class expected for it, if any.
 struct ExperimentCase
 {
   std::string name;

@@ -11,6 +11,7 @@
 
 namespace self_collision_avoidance
 {
+/// The outcome of one experiment case: its class, the measurements of its run and why.
 struct ExperimentResult
 {
   ExperimentCase c;

@@ -15,6 +15,8 @@
 
 namespace self_collision_avoidance
 {
+/// What the experiment needs of a running pipeline or of the cores: send a target, run until settled, read
+/// the posture.
 class TargetDriver
 {
 public:

@@ -18,6 +18,7 @@
 
 namespace self_collision_avoidance
 {
+/// The experiment's settings (config/experiment.yaml): how targets are drawn and judged.
 struct ExperimentConfig
 {
   TargetRunConfig target_run;
@@ -35,6 +36,7 @@ struct ExperimentConfig
 /// YAML: config/experiment.yaml as a whole; errors name the entry below `path`.
 ExperimentConfig parseExperimentConfig(const YAML::Node& experiment, const std::string& path);
 
+/// The robot as the experiment sees it: its walking DOFs, base link, arm DOFs and reach search.
 class ExperimentRobot
 {
 public:

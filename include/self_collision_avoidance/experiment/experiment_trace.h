@@ -15,6 +15,7 @@
 
 namespace self_collision_avoidance
 {
+/// The per-cycle trace of the experiment (--trace): one CSV row per control cycle.
 class ExperimentTrace
 {
 public:

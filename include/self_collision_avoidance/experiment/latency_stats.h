@@ -10,6 +10,7 @@
 
 namespace self_collision_avoidance
 {
+/// Percentiles, mean and maximum of a set of latencies (s).
 struct LatencySummary
 {
   std::size_t count = 0;

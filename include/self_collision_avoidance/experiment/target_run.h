@@ -50,6 +50,7 @@ const char* targetOutcomeName(TargetOutcome outcome);
 /// The outcome targetOutcomeName gives `name`; throws ConfigError naming `path` for another name.
 TargetOutcome targetOutcomeFromName(const std::string& name, const std::string& path);
 
+/// How one target run is judged: tolerances (m), time limits (s) and settling criteria.
 struct TargetRunConfig
 {
   double reach_tolerance;  ///< m: "reached" below this error
@@ -91,6 +92,8 @@ inline bool intervalNonZero(const Eigen::Vector3d& lower, const Eigen::Vector3d&
 /// settles away from the target with the avoidance inactive.
 using NearestReachableDistance = std::function<double()>;
 
+/// Follows one target run cycle by cycle and gives its class (reached, walked, interval, out_of_reach,
+/// failed).
 class TargetRun
 {
 public:
@@ -156,6 +159,8 @@ struct ReachSearchConfig
 /// YAML: iterations, damping; errors name the entry.
 ReachSearchConfig parseReachSearchConfig(const YAML::Node& node, const std::string& path);
 
+/// The nearest posture a search from rest found for a target: its error (m) and whether it stays outside the
+/// yellow zone.
 struct ReachSearchResult
 {
   double distance;    ///< m, |x(q) - target| at the best q found

@@ -54,6 +54,7 @@ namespace self_collision_avoidance
 // ---------------------------------------------------------------------------------------------
 // Geometry
 
+/// A triangle mesh: vertices (m) and triangles as vertex indices.
 struct TriangleMesh
 {
   std::vector<Eigen::Vector3d> vertices;
@@ -109,6 +110,7 @@ double primitiveSignedDistance(const Primitive& primitive, const Eigen::Vector3d
 /// Minimum of primitiveSignedDistance over several primitives (< 0: inside their union).
 double unionSignedDistance(const std::vector<Primitive>& primitives, const Eigen::Vector3d& point);
 
+/// Options of the capsule fitting: sample counts, primitive limits, what to minimise.
 struct CapsuleFitOptions
 {
   /// Candidate axes besides the principal axes of the points and the frame axes (need not be
@@ -163,6 +165,7 @@ std::vector<Primitive> fitSplit(const TriangleMesh& surface, const Eigen::Vector
 // ---------------------------------------------------------------------------------------------
 // Fit of one link
 
+/// How well primitives cover a link: volumes (m^3), protrusion and containment error (m).
 struct FitMetrics
 {
   double primitive_volume = 0.0;  ///< of the union of the primitives, m^3
@@ -176,6 +179,7 @@ struct FitMetrics
   double volumeRatio() const { return primitive_volume / geometry_volume; }
 };
 
+/// Options of the fit of one link: the fine layer's primitive count and the split criteria.
 struct LinkFitOptions
 {
   int max_fine = 10;            ///< paper Section II: up to ten fine primitives
@@ -191,6 +195,7 @@ struct LinkFitOptions
   bool minimise_volume = false;  ///< see CapsuleFitOptions
 };
 
+/// The fitted primitives of one link (coarse and fine layers) and their metrics.
 struct LinkFit
 {
   Primitive coarse;
@@ -211,6 +216,7 @@ FitMetrics evaluateFit(const std::vector<Primitive>& primitives, const std::vect
 /// Throws std::runtime_error with the reason (missing file, unsupported format, ...).
 using MeshLoader = std::function<TriangleMesh(const std::string& filename)>;
 
+/// A link's collision (or visual) geometry from the URDF, in the link frame.
 struct LinkGeometry
 {
   std::string link;
@@ -289,6 +295,7 @@ struct RestPostureOptions
   int random_trials = 2000;
   std::uint32_t seed = 1;
 };
+/// The rest posture found by the fitting: the posture, its smallest distance (m) and that pair.
 struct RestPostureResult
 {
   Eigen::VectorXd q;

@@ -50,6 +50,7 @@ DofMapping mapTemplateDofs(const KinematicModel& template_model, const WalkingDo
 /// The sections of the robot model (robot_config.h), which the fitter writes itself.
 bool isRobotSection(const std::string& name);
 
+/// A top-level section of the template robot YAML: its name and its (adapted) value.
 struct GainSection
 {
   std::string name;

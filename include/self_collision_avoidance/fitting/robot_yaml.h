@@ -38,6 +38,7 @@ bool coarseTooLarge(const LinkFit& fit, double warn_ratio);
 /// A pair as the file and the fitter's messages name it: "[link_a, link_b]".
 std::string pairName(const CapsuleModel& c, const SegmentPair& p);
 
+/// Everything the fitting writes into a robot YAML.
 struct RobotYaml
 {
   std::string robot;                        ///< the URDF's name

@@ -16,6 +16,7 @@
 
 namespace self_collision_avoidance
 {
+/// The robot a nodelet loaded: model, parsed config and the whole YAML.
 struct LoadedRobot
 {
   std::shared_ptr<const KinematicModel> model;

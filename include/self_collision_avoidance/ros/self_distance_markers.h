@@ -22,6 +22,7 @@
 
 namespace self_collision_avoidance
 {
+/// How the self distance markers look: opacity, arrow diameter (m), label height (m).
 struct SelfDistanceMarkerStyle
 {
   float alpha;            ///< opacity of the primitives
@@ -40,6 +41,7 @@ struct SelfDistanceDisplay
 /// self_distance.marker_rate (the private ~marker_rate).
 SelfDistanceDisplay parseSelfDistanceDisplay(const YAML::Node& root, double marker_rate_override);
 
+/// Builds the rviz markers of the self distance: primitives by zone, closest-point arrows.
 class SelfDistanceMarkers
 {
 public:

@@ -30,6 +30,7 @@
 
 namespace self_collision_avoidance
 {
+/// The <effector>/target and <effector>/clear_target subscriptions of a nodelet, on a thread of their own.
 class TargetListener
 {
 public:

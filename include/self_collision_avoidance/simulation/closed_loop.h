@@ -21,6 +21,8 @@
 
 namespace self_collision_avoidance
 {
+/// The cores in closed loop without ROS: self distance, avoidance, motion control and the kinematic
+/// simulator, one control period per step.
 class ClosedLoop
 {
 public:

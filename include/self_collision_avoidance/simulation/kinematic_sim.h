@@ -54,6 +54,7 @@ enum class SimStatus
 
 const char* simStatusName(SimStatus status);
 
+/// The robot without hardware: integrates joint commands into joint states within the URDF limits.
 class KinematicSim
 {
 public:
