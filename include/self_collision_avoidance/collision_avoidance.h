@@ -69,12 +69,12 @@
 /// the hand moves at most about approach_distance / tau_trajectory in any direction, and a deep
 /// target's pull into the body, which eq. 10 cancels, takes most of that: a hand held off such a
 /// target glides slowly along the body toward it (the failed targets of the
-/// experiment, README). `separate` keeps the bound against x_disp (the penetration bound above)
+/// experiment, docs/experiment.md). `separate` keeps the bound against x_disp (the penetration bound above)
 /// and gives the pull along the body its own approach_distance. `pairs: all` (shipped default,
 /// beyond the paper) adds the forces of every pair inside the yellow zone, so that a second pair
 /// closing in while the first is the smallest is pushed before it becomes the smallest (with
 /// `smallest` it has no force until then, and when two pairs alternate as the smallest each
-/// pushes only part of the time). The random-target experiment in the core mode (README) gives
+/// pushes only part of the time). The random-target experiment in the core mode (docs/method.md) gives
 /// the evidence for both, for the four combinations.
 ///
 /// Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control

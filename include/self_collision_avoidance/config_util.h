@@ -55,6 +55,10 @@ double parseWholeNumberArgument(const std::string& option, const std::string& te
 /// As parseNumberArgument, the number must be > 0 (no upper bound but finite).
 double parsePositiveArgument(const std::string& option, const std::string& text);
 
+/// A command-line tool's --help: true when an argument is -h or --help, after printing `help`
+/// (the usage and what the tool does) to standard output; the tool then exits with status 0.
+bool printHelpIfAsked(int argc, char** argv, const char* help);
+
 /// The tolerances of a PeriodMonitor (latency_stats.h) read from configuration: a deadline is
 /// missed after more than deadline_tolerance control periods (> 1), a stall after more than
 /// stall_tolerance (> deadline_tolerance); else a ConfigError that names the entry as given.

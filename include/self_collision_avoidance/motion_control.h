@@ -64,7 +64,7 @@
 ///     nullspace only: the task keeps its motion, and the redundancy is used to keep the DOFs
 ///     out of their limits. Without it a task that drives a DOF into its limit early (the
 ///     shoulder roll of an arm reaching high to the side) ends at a posture where no feasible
-///     motion brings the hand closer, short of a target another posture reaches (README, the
+///     motion brings the hand closer, short of a target another posture reaches (docs/method.md, the
 ///     paper's experiment). Inside the yellow zone the
 ///     joint center is the avoidance's (q + dq, eq. 9) and the border edge follows it, so the
 ///     term would stiffen the avoidance's push away from a limit (not toward it) beyond the
@@ -94,8 +94,9 @@
 ///
 /// Walking (Section IV: "if the target cannot be reached and the position error exceeds a
 /// threshold, the robot starts to walk"; Fig. 7: the deviation between trajectory and actual
-/// position triggers it). Per effector a reference point follows the user's target through the
-/// same low pass as the trajectory (without the task interval); the horizontal part of its
+/// position triggers it). Per effector a reference point follows the commanded target (the
+/// user's target moved by the task interval, so that walking never undoes the avoidance) through
+/// the same low pass as the trajectory; the horizontal part of its
 /// deviation from the actual position is the walk deviation (walking moves the robot over the
 /// ground; a target too high stays out of reach wherever the robot stands). When it stays above
 /// walking.threshold for walking.delay, the robot walks: the walking DOFs (prismatic x, y and

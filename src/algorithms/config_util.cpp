@@ -1,6 +1,8 @@
 // Reading the robot YAML with errors that start with the path of the offending entry.
 #include <self_collision_avoidance/config_util.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -200,6 +202,20 @@ double parsePositiveArgument(const std::string& option, const std::string& text)
   if (!(value > 0.0))
     throw ConfigError(option + ": expected a number > 0, got '" + text + "'");
   return value;
+}
+
+bool printHelpIfAsked(int argc, char** argv, const char* help)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help")
+    {
+      std::fputs(help, stdout);
+      return true;
+    }
+  }
+  return false;
 }
 
 void checkPeriodTolerances(double deadline_tolerance, const std::string& deadline_name, double stall_tolerance,

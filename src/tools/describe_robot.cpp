@@ -1,6 +1,7 @@
 // Prints the DOFs (name, type, limits) and the links of a robot, and the segments of its capsule
 // model: `describe_robot` reads robot_description and sca_config from the parameter server (as
 // bringup.launch sets them); `describe_robot URDF [CONFIG]` reads files.
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
@@ -65,6 +66,12 @@ void print(const sca::KinematicModel& model, const sca::RobotConfig* config)
 
 int main(int argc, char** argv)
 {
+  if (sca::printHelpIfAsked(argc, argv,
+                             "usage: describe_robot [URDF [ROBOT_YAML]]\n"
+                             "Prints the DOFs (name, type, limits), the links, the segments and the effectors of a robot:\n"
+                             "of the files given, or without arguments of the running one (the parameters\n"
+                             "robot_description and sca_config that bringup.launch sets).\n"))
+    return 0;
   try
   {
     if (argc >= 2 && argv[1][0] != '_')

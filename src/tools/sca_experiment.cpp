@@ -70,6 +70,14 @@ void usage()
 // False on a usage error (printed); a missing or bad value exits with status 2 at once.
 bool parseOptions(int argc, char** argv, Options& o)
 {
+  if (sca::printHelpIfAsked(argc, argv,
+                             "usage: sca_experiment [--cases FILE] [--n N] [--seed S] [--csv FILE] [--label TEXT]\n"
+                             "                      [--time-limit S] [--cores [--no-avoidance] [--trace FILE]]\n"
+                             "The paper's random-target experiment (run by scripts/random_targets and scripts/demo):\n"
+                             "the cases of --cases, then N random targets of seed S, each classed (reached, walked,\n"
+                             "interval, out_of_reach, failed); --cores runs the cores in closed loop without ROS,\n"
+                             "otherwise it drives the running pipeline.\n"))
+    std::exit(0);
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];

@@ -3,6 +3,7 @@
 // geometry_msgs/PointStamped on <effector>/target that `rostopic pub` would (root frame), so the
 // arm follows. A right-click menu entry drops the target (<effector>/clear_target).
 // Started by bringup.launch with rviz:=true; rviz shows it through the "Hand targets" display.
+#include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
@@ -59,6 +60,11 @@ void addMoveControls(InteractiveMarker& marker, double scale)
 
 int main(int argc, char** argv)
 {
+  if (sca::printHelpIfAsked(argc, argv,
+                             "usage: target_markers (a ROS node; bringup.launch rviz:=true starts it)\n"
+                             "Interactive markers for the effector targets of the running robot: dragging one\n"
+                             "publishes <effector>/target, its menu entry <effector>/clear_target.\n"))
+    return 0;
   ros::init(argc, argv, "target_markers");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");

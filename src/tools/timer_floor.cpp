@@ -34,6 +34,12 @@ int usage(const char* error)
 
 int main(int argc, char** argv)
 {
+  if (sca::printHelpIfAsked(argc, argv,
+                             "usage: timer_floor --rate HZ --duration S --config BENCH_YAML\n"
+                             "An empty loop that sleeps to absolute deadlines 1/HZ apart for S seconds and counts\n"
+                             "the missed ones with the latency probe's tolerances (config/bench.yaml): the\n"
+                             "machine's own floor, which no pipeline on it can beat (scripts/bench runs it).\n"))
+    return 0;
   double rate = 0.0;
   double duration = 0.0;
   std::string config;

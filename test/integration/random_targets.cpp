@@ -10,7 +10,7 @@
 //   - and no out_of_reach target is a local minimum of the controller: the second search, from
 //     the rest posture with the base where it settled, must not get the hand reach_tolerance
 //     closer at a posture outside the yellow zone (the robot reaches every target outside the
-//     yellow zone that its joint limits allow; README, the joint limit avoidance).
+//     yellow zone that its joint limits allow; docs/method.md, the joint limit avoidance).
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/experiment/target_run.h>
 
