@@ -22,8 +22,12 @@ class JointNameMap
 {
 public:
   explicit JointNameMap(const KinematicModel& model);
+  /// Reads only the DOFs flagged in `subset` (one flag per DOF; empty: all): the others may be
+  /// missing from the names, and read() leaves their entries of q as they are (a joint command
+  /// that names the commanded DOFs only).
+  JointNameMap(const KinematicModel& model, const std::vector<bool>& subset);
 
-  /// Fills q (resized to dofCount() if needed) from names[i] -> positions[i]. Returns false and
+  /// Fills q (resized to the model's DOF count, zero-filled, if its size differs) from names[i] -> positions[i]. Returns false and
   /// leaves q unchanged, with `error` naming the problem, when a DOF of the model is missing, a
   /// name repeats, names and positions differ in length, or a position of a model DOF is not
   /// finite. Entries for joints the model does not have are ignored.
@@ -41,12 +45,15 @@ public:
   /// Forget the last accepted stamp (e.g. after the clock jumped back).
   void resetStamp() { last_stamp_ = 0.0; }
 
+  /// The DOFs it reads (all, or those of the subset).
   int dofCount() const { return static_cast<int>(dof_names_.size()); }
 
 private:
   bool rebuild(const std::vector<std::string>& names, std::string& error);
 
+  int model_dof_count_ = 0;
   std::vector<std::string> dof_names_;
+  std::vector<int> model_dof_;  // model DOF index of each entry of dof_names_
   std::unordered_map<std::string, int> dof_of_name_;
   std::vector<std::string> cached_names_;  // the name order the mapping below was built for
   std::vector<int> source_of_dof_;         // index into names/positions for each DOF

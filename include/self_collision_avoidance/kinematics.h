@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/StdVector>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,6 +60,38 @@ struct Joint
   double offset;
 };
 
+/// The paper's walking DOFs (Section IV) as a virtual planar base for a URDF whose root link
+/// floats (no joint to the world): prismatic x, prismatic y and revolute yaw about z, added by
+/// the model between a world-fixed frame and the URDF's root. Robot YAML section
+/// `floating_base` (robot_config.h).
+struct PlanarBase
+{
+  std::string frame = "odom";  ///< world-fixed root link of the model (REP 105)
+  std::string x = "walk_x";    ///< name of the prismatic x DOF
+  std::string y = "walk_y";    ///< name of the prismatic y DOF
+  std::string yaw = "walk_yaw";  ///< name of the revolute yaw DOF
+  double height = 0.0;         ///< m, the URDF root above `frame` (standing height)
+  double range = 100.0;        ///< m, x and y stay within [-range, range]
+  double max_speed = 0.3;      ///< m/s, velocity limit of x and y
+  double max_yaw_rate = 0.5;   ///< rad/s, velocity limit of yaw (limits: [-pi, pi])
+};
+
+/// A point fixed on a link, added to the model as a link of its own on a fixed joint: an
+/// effector that is not the origin of a URDF link (an arm that ends at its elbow link).
+struct PointFrame
+{
+  std::string name;    ///< the added link; must not exist in the URDF
+  std::string parent;  ///< the URDF link it is fixed on
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< m, in the parent link's frame
+};
+
+/// What the robot YAML adds to the URDF's tree (robot_config.h, modelExtensions()).
+struct ModelExtensions
+{
+  std::optional<PlanarBase> planar_base;
+  std::vector<PointFrame> point_frames;
+};
+
 using Isometry3dVector = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>;
 
 /// Everything forwardKinematics() computes for one joint vector; made by KinematicModel::makeState().
@@ -74,10 +107,18 @@ struct KinematicState
 class KinematicModel
 {
 public:
-  /// Throws ModelError with a message naming the offending element.
-  static KinematicModel fromUrdfString(const std::string& urdf_xml);
-  static KinematicModel fromUrdfFile(const std::string& path);
+  /// Throws ModelError with a message naming the offending element. With a planar base, the
+  /// URDF's root floats and the model adds the virtual planar base above it (its links are
+  /// frame, x + "_link" and y + "_link"; none may exist in the URDF); point frames become links
+  /// on fixed joints.
+  static KinematicModel fromUrdfString(const std::string& urdf_xml, const ModelExtensions& extensions = {});
+  static KinematicModel fromUrdfFile(const std::string& path, const ModelExtensions& extensions = {});
   explicit KinematicModel(const urdf::ModelInterface& model);
+
+  /// The virtual planar base, if the model added one.
+  const std::optional<PlanarBase>& planarBase() const { return planar_base_; }
+  /// The URDF's own root link: rootLink() without a planar base, the child of the yaw DOF with one.
+  int urdfRootLink() const { return urdf_root_link_; }
 
   int dofCount() const { return static_cast<int>(dofs_.size()); }
   const std::vector<Dof>& dofs() const { return dofs_; }
@@ -126,6 +167,8 @@ private:
   std::vector<Dof> dofs_;
   // For each link, the joints on the path from the root to it (root side first).
   std::vector<std::vector<int>> link_chain_joints_;
+  std::optional<PlanarBase> planar_base_;
+  int urdf_root_link_ = 0;
 };
 
 }  // namespace self_collision_avoidance

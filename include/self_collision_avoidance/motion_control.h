@@ -190,7 +190,15 @@ struct MotionControlConfig
   double joint_limit_fade = 0.02;          ///< joint_limit_avoidance.fade_displacement: > 0, m; the
                                            ///< term fades out as a task interval's displacement grows to this
   WalkingConfig walking;
+  /// commanded_joints: per DOF, true when the motion control commands it (the paper's
+  /// whole-body model). The others (legs, fingers) are measured only: never moved by the IK or
+  /// the nullspace motion and left out of joint_command. Absent in the YAML: every DOF.
+  std::vector<bool> commanded;
 };
+
+/// motion_control.commanded_joints of the section `node`: one flag per DOF, true for the DOFs
+/// listed (all when the entry is absent). Throws ConfigError naming an unknown or repeated name.
+std::vector<bool> parseCommandedJoints(const YAML::Node& node, const std::string& path, const KinematicModel& model);
 
 /// dH_limit/dq_i of the joint limit avoidance (header comment, step 3) for one DOF at q with
 /// joint center `center`, limits lower < upper, border fraction `border` and weight `weight`:

@@ -16,6 +16,14 @@
 ///     - [torso, base_link]
 ///   effectors:
 ///     - {name: left_arm, frame: l_wrist}
+///     - {name: right_arm, frame: r_elbow_link, point: [0.3, 0, 0]}   # a point on the link
+///   floating_base:               # optional: the URDF's root floats (no joint to the world)
+///     frame: odom                # the model adds odom -x-> -y-> -yaw-> the URDF root
+///     joints: {x: walk_x, y: walk_y, yaw: walk_yaw}
+///     height: 1.05               # m, the URDF root above odom when standing
+///     range: 100                 # m, limits of x and y (optional)
+///     max_speed: 0.3             # m/s (optional)
+///     max_yaw_rate: 0.5          # rad/s (optional)
 ///   rest_posture: {l_elbow: -0.5, ...}   # every DOF named must exist; the rest default to 0
 ///                                        # clamped into the joint limits
 ///
@@ -76,13 +84,23 @@ struct CapsuleModel
   int segmentIndex(const std::string& link) const;  ///< -1 if the link has no segment
 };
 
-/// A position task: the origin of `frame` (a URDF link) should reach the target.
+/// A position task: the origin of `frame` (a URDF link), or the point `point` on it, should
+/// reach the target.
 struct Effector
 {
   std::string name;  ///< e.g. left_arm: topics are <name>/target
   std::string frame;
-  int link_index = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< m, in `frame`
+  bool has_point = false;  ///< given as a point: link_index is its point frame, name + "_point"
+  int link_index = -1;     ///< the link whose origin is the effector
 };
+
+/// What the robot YAML adds to the URDF's tree: the planar base of `floating_base` and a point
+/// frame (name + "_point") per effector given with a `point`. Throws ConfigError naming the entry.
+ModelExtensions parseModelExtensions(const YAML::Node& root);
+/// The model of a robot: the URDF with the extensions of its robot YAML `root` (ModelError for
+/// the URDF, ConfigError for the YAML).
+KinematicModel modelFromUrdf(const std::string& urdf_xml, const YAML::Node& root);
 
 /// The robot YAML as parsed: zones, capsule model, effectors, rest posture, input checks.
 struct RobotConfig

@@ -187,6 +187,10 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
       params.locked[dof] = true;
     }
   }
+  // Eq. 10 shifts the joint center only over DOFs the motion control commands.
+  for (std::size_t i = 0; i < motion.commanded.size() && i < params.locked.size(); ++i)
+    if (!motion.commanded[i])
+      params.locked[i] = true;
   params.compliance_scale = requirePositive(section, "compliance_scale", path);
   params.step_width = requirePositive(section, "step_width", path);
   // H and J# of eq. 10 are the motion control's (see the header).

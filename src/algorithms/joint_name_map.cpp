@@ -6,12 +6,19 @@
 
 namespace self_collision_avoidance
 {
-JointNameMap::JointNameMap(const KinematicModel& model)
+JointNameMap::JointNameMap(const KinematicModel& model) : JointNameMap(model, std::vector<bool>()) {}
+
+JointNameMap::JointNameMap(const KinematicModel& model, const std::vector<bool>& subset)
+  : model_dof_count_(model.dofCount())
 {
-  for (const Dof& dof : model.dofs())
+  for (int i = 0; i < model.dofCount(); ++i)
   {
+    if (!subset.empty() && !subset.at(static_cast<std::size_t>(i)))
+      continue;
+    const Dof& dof = model.dofs()[static_cast<std::size_t>(i)];
     dof_of_name_.emplace(dof.name, static_cast<int>(dof_names_.size()));
     dof_names_.push_back(dof.name);
+    model_dof_.push_back(i);
     lower_.push_back(dof.lower);
     upper_.push_back(dof.upper);
   }
@@ -83,10 +90,10 @@ bool JointNameMap::read(const std::vector<std::string>& names, const std::vector
       return false;
     }
   }
-  if (q.size() != dofCount())
-    q.resize(dofCount());
+  if (q.size() != model_dof_count_)
+    q = Eigen::VectorXd::Zero(model_dof_count_);
   for (std::size_t dof = 0; dof < source_of_dof_.size(); ++dof)
-    q[static_cast<Eigen::Index>(dof)] = positions[static_cast<std::size_t>(source_of_dof_[dof])];
+    q[model_dof_[dof]] = positions[static_cast<std::size_t>(source_of_dof_[dof])];
   return true;
 }
 

@@ -401,9 +401,71 @@ void resolveMimics(std::vector<Joint>& joints, const std::vector<urdf::JointCons
     j.offset = offset;
   }
 }
+// Adds the links and joints of the virtual planar base to a parsed URDF: frame -> x -> y -> yaw
+// -> the URDF's root (DESIGN: the walking DOFs of Section IV act between odom and the body).
+void addPlanarBase(urdf::ModelInterface& model, const PlanarBase& base)
+{
+  const JointsByLink by_link = jointsByLink(model);
+  const std::string root = rootLinkName(model, by_link);
+  if (!std::isfinite(base.height) || !(base.range > 0.0) || !(base.max_speed > 0.0) || !(base.max_yaw_rate > 0.0))
+    throw ModelError("floating_base: height must be finite and range, max_speed, max_yaw_rate > 0");
+  const std::string x_link = base.x + "_link";
+  const std::string y_link = base.y + "_link";
+  for (const std::string& link : {base.frame, x_link, y_link})
+    if (model.links_.count(link) != 0)
+      throw ModelError("floating_base: the URDF already has a link " + quoted(link) +
+                       " (a URDF with a world-fixed root needs no floating_base)");
+  for (const std::string& joint : {base.x, base.y, base.yaw})
+    if (model.joints_.count(joint) != 0)
+      throw ModelError("floating_base: the URDF already has a joint " + quoted(joint));
+  for (const std::string& link : {base.frame, x_link, y_link})
+  {
+    auto l = std::make_shared<urdf::Link>();
+    l->name = link;
+    model.links_[link] = l;
+  }
+  auto add = [&](const std::string& name, decltype(urdf::Joint::type) type, const std::string& parent, const std::string& child,
+                 const urdf::Vector3& axis, double limit, double velocity, double z) {
+    auto j = std::make_shared<urdf::Joint>();
+    j->name = name;
+    j->type = type;
+    j->parent_link_name = parent;
+    j->child_link_name = child;
+    j->axis = axis;
+    j->parent_to_joint_origin_transform.position = urdf::Vector3(0.0, 0.0, z);
+    j->limits = std::make_shared<urdf::JointLimits>();
+    j->limits->lower = -limit;
+    j->limits->upper = limit;
+    j->limits->velocity = velocity;
+    model.joints_[name] = j;
+  };
+  add(base.x, urdf::Joint::PRISMATIC, base.frame, x_link, urdf::Vector3(1, 0, 0), base.range, base.max_speed, 0.0);
+  add(base.y, urdf::Joint::PRISMATIC, x_link, y_link, urdf::Vector3(0, 1, 0), base.range, base.max_speed, 0.0);
+  add(base.yaw, urdf::Joint::REVOLUTE, y_link, root, urdf::Vector3(0, 0, 1), M_PI, base.max_yaw_rate, base.height);
+}
+
+void addPointFrame(urdf::ModelInterface& model, const PointFrame& frame)
+{
+  if (model.links_.count(frame.parent) == 0)
+    throw ModelError("point frame " + quoted(frame.name) + ": unknown link " + quoted(frame.parent));
+  if (model.links_.count(frame.name) != 0 || model.joints_.count(frame.name) != 0)
+    throw ModelError("point frame " + quoted(frame.name) + ": the URDF already has a link or joint of that name");
+  if (!frame.point.allFinite())
+    throw ModelError("point frame " + quoted(frame.name) + ": the point must be finite");
+  auto l = std::make_shared<urdf::Link>();
+  l->name = frame.name;
+  model.links_[frame.name] = l;
+  auto j = std::make_shared<urdf::Joint>();
+  j->name = frame.name;
+  j->type = urdf::Joint::FIXED;
+  j->parent_link_name = frame.parent;
+  j->child_link_name = frame.name;
+  j->parent_to_joint_origin_transform.position = urdf::Vector3(frame.point.x(), frame.point.y(), frame.point.z());
+  model.joints_[frame.name] = j;
+}
 }  // namespace
 
-KinematicModel KinematicModel::fromUrdfString(const std::string& urdf_xml)
+KinematicModel KinematicModel::fromUrdfString(const std::string& urdf_xml, const ModelExtensions& extensions)
 {
   urdf::ModelInterfaceSharedPtr model;
   std::string errors;
@@ -425,10 +487,19 @@ KinematicModel KinematicModel::fromUrdfString(const std::string& urdf_xml)
       message += " (every link is the child of a joint: the joints form a loop)";
     throw ModelError(message);
   }
-  return KinematicModel(*model);
+  for (const PointFrame& frame : extensions.point_frames)
+    addPointFrame(*model, frame);
+  if (!extensions.planar_base)
+    return KinematicModel(*model);
+  const std::string urdf_root = rootLinkName(*model, jointsByLink(*model));
+  addPlanarBase(*model, *extensions.planar_base);
+  KinematicModel result(*model);
+  result.planar_base_ = extensions.planar_base;
+  result.urdf_root_link_ = result.linkIndex(urdf_root);
+  return result;
 }
 
-KinematicModel KinematicModel::fromUrdfFile(const std::string& path)
+KinematicModel KinematicModel::fromUrdfFile(const std::string& path, const ModelExtensions& extensions)
 {
   std::ifstream file(path);
   if (!file)
@@ -437,7 +508,7 @@ KinematicModel KinematicModel::fromUrdfFile(const std::string& path)
   content << file.rdbuf();
   try
   {
-    return fromUrdfString(content.str());
+    return fromUrdfString(content.str(), extensions);
   }
   catch (const ModelError& e)
   {

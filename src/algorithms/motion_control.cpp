@@ -64,9 +64,15 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
     if (e.link_index < 0 || e.link_index >= model_->linkCount())
       throw std::invalid_argument("MotionController: effector '" + e.name + "' has no link");
   const WalkingConfig& w = config_.walking;
-  for (int dof : {w.x_dof, w.y_dof, w.yaw_dof})
-    if (dof < 0 || dof >= n_)
-      throw std::invalid_argument("MotionController: walking DOFs not set");
+  const bool has_walking_dofs = w.x_dof >= 0 || w.y_dof >= 0 || w.yaw_dof >= 0;
+  if (w.enabled || has_walking_dofs)
+    for (int dof : {w.x_dof, w.y_dof, w.yaw_dof})
+      if (dof < 0 || dof >= n_)
+        throw std::invalid_argument("MotionController: walking DOFs not set");
+  if (config_.commanded.empty())
+    config_.commanded.assign(static_cast<std::size_t>(n_), true);
+  if (static_cast<int>(config_.commanded.size()) != n_)
+    throw std::invalid_argument("MotionController: commanded needs one entry per DOF");
 
   lower_ = model_->lowerLimits();
   upper_ = model_->upperLimits();
@@ -75,18 +81,27 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
   walking_dof_.assign(static_cast<std::size_t>(n_), false);
   for (int i = 0; i < n_; ++i)
     continuous_[static_cast<std::size_t>(i)] = model_->dofs()[static_cast<std::size_t>(i)].type == JointType::Continuous;
-  walking_dof_[static_cast<std::size_t>(w.x_dof)] = true;
-  walking_dof_[static_cast<std::size_t>(w.y_dof)] = true;
-  walking_dof_[static_cast<std::size_t>(w.yaw_dof)] = true;
-  velocity_limit_[w.x_dof] = std::min(velocity_limit_[w.x_dof], w.max_speed);
-  velocity_limit_[w.y_dof] = std::min(velocity_limit_[w.y_dof], w.max_speed);
-  velocity_limit_[w.yaw_dof] = std::min(velocity_limit_[w.yaw_dof], w.max_yaw_rate);
+  if (has_walking_dofs)
+  {
+    walking_dof_[static_cast<std::size_t>(w.x_dof)] = true;
+    walking_dof_[static_cast<std::size_t>(w.y_dof)] = true;
+    walking_dof_[static_cast<std::size_t>(w.yaw_dof)] = true;
+    velocity_limit_[w.x_dof] = std::min(velocity_limit_[w.x_dof], w.max_speed);
+    velocity_limit_[w.y_dof] = std::min(velocity_limit_[w.y_dof], w.max_speed);
+    velocity_limit_[w.yaw_dof] = std::min(velocity_limit_[w.yaw_dof], w.max_yaw_rate);
+  }
   inverse_weights_ = config_.ik_weights.cwiseInverse();
   for (const Effector& e : effectors_)
   {
     std::vector<bool> moves(static_cast<std::size_t>(n_), false);
+    bool commanded = false;
     for (int i = 0; i < n_; ++i)
+    {
       moves[static_cast<std::size_t>(i)] = model_->dofMovesLink(i, e.link_index);
+      commanded = commanded || (moves[static_cast<std::size_t>(i)] && config_.commanded[static_cast<std::size_t>(i)]);
+    }
+    if (!commanded)
+      throw std::invalid_argument("MotionController: no commanded DOF moves effector '" + e.name + "'");
     moves_effector_.push_back(moves);
   }
 
@@ -252,7 +267,9 @@ const MotionControlOutput& MotionController::step(const MotionControlInput& inpu
       {
         const double lead = config_.command_lead * velocity_limit_[i] * input.dt;
         const double ahead = jointDifference(out_.q_cmd[i], q_ref_[i], continuous_[static_cast<std::size_t>(i)]);
-        q_ref_[i] = std::min(std::max(q_ref_[i] + std::min(std::max(ahead, -lead), lead), lower_[i]), upper_[i]);
+        // A DOF that is only measured starts from its measurement.
+        if (config_.commanded[static_cast<std::size_t>(i)])
+          q_ref_[i] = std::min(std::max(q_ref_[i] + std::min(std::max(ahead, -lead), lead), lower_[i]), upper_[i]);
       }
     }
     model_->forwardKinematics(q_ref_, kin_);

@@ -47,6 +47,29 @@ int parseDofName(const YAML::Node& node, const std::string& key, const std::stri
 }
 }  // namespace
 
+std::vector<bool> parseCommandedJoints(const YAML::Node& node, const std::string& path, const KinematicModel& model)
+{
+  const std::string list_path = joinPath(path, "commanded_joints");
+  const YAML::Node list = node["commanded_joints"];
+  if (!list.IsDefined() || list.IsNull())
+    return std::vector<bool>(static_cast<std::size_t>(model.dofCount()), true);
+  if (!list.IsSequence() || list.size() == 0)
+    throw ConfigError(list_path + ": must be a non-empty list of joint (DOF) names");
+  std::vector<bool> commanded(static_cast<std::size_t>(model.dofCount()), false);
+  for (std::size_t i = 0; i < list.size(); ++i)
+  {
+    const std::string entry = list_path + "[" + std::to_string(i) + "]";
+    const std::string name = list[i].IsScalar() ? list[i].Scalar() : std::string();
+    const int dof = model.dofIndex(name);
+    if (dof < 0)
+      throw ConfigError(entry + ": no such joint (DOF) in the URDF: '" + name + "'");
+    if (commanded[static_cast<std::size_t>(dof)])
+      throw ConfigError(entry + ": '" + name + "' is listed twice");
+    commanded[static_cast<std::size_t>(dof)] = true;
+  }
+  return commanded;
+}
+
 MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const KinematicModel& model,
                                              const std::string& path, double control_rate_override)
 {
@@ -105,13 +128,17 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
   const std::string walking_path = joinPath(path, "walking");
   WalkingConfig& w = config.walking;
   w.enabled = requireBool(walking, "enabled", walking_path);
-  const YAML::Node dofs = requireNode(walking, "dofs", walking_path);
-  const std::string dofs_path = joinPath(walking_path, "dofs");
-  w.x_dof = parseDofName(dofs, "x", dofs_path, model, true);
-  w.y_dof = parseDofName(dofs, "y", dofs_path, model, true);
-  w.yaw_dof = parseDofName(dofs, "yaw", dofs_path, model, false);
-  if (w.x_dof == w.y_dof)
-    throw ConfigError(joinPath(dofs_path, "y") + ": must differ from x");
+  // A fixed-base robot has no walking DOFs: dofs may be absent when walking is off.
+  if (w.enabled || walking["dofs"].IsDefined())
+  {
+    const YAML::Node dofs = requireNode(walking, "dofs", walking_path);
+    const std::string dofs_path = joinPath(walking_path, "dofs");
+    w.x_dof = parseDofName(dofs, "x", dofs_path, model, true);
+    w.y_dof = parseDofName(dofs, "y", dofs_path, model, true);
+    w.yaw_dof = parseDofName(dofs, "yaw", dofs_path, model, false);
+    if (w.x_dof == w.y_dof)
+      throw ConfigError(joinPath(dofs_path, "y") + ": must differ from x");
+  }
   w.threshold = requirePositive(walking, "threshold", walking_path);
   w.delay = requireNonNegative(walking, "delay", walking_path);
   w.gain = requireNonNegative(walking, "gain", walking_path);
@@ -125,6 +152,13 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
   if (w.stall_threshold >= w.threshold)
     throw ConfigError(joinPath(walking_path, "stall_threshold") + ": must be < threshold (" +
                       formatNumber(w.threshold) + " m), the dead band it closes");
+  config.commanded = parseCommandedJoints(node, path, model);
+  // The walk request is the walking DOFs' velocity: they are commanded while walking is on.
+  if (w.enabled)
+    for (const int dof : {w.x_dof, w.y_dof, w.yaw_dof})
+      if (!config.commanded[static_cast<std::size_t>(dof)])
+        throw ConfigError(joinPath(path, "commanded_joints") + ": must list the walking DOF '" +
+                          model.dofs()[static_cast<std::size_t>(dof)].name + "' (walking.enabled is true)");
   return config;
 }
 

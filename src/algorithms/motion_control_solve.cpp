@@ -35,7 +35,10 @@ double jointLimitAvoidanceGradient(double q, double center, double lower, double
 
 bool MotionController::isWalkingDof(int dof) const { return walking_dof_[static_cast<std::size_t>(dof)]; }
 
-bool MotionController::excludedFromIk(int dof) const { return isWalkingDof(dof) && !walking_; }
+bool MotionController::excludedFromIk(int dof) const
+{
+  return !config_.commanded[static_cast<std::size_t>(dof)] || (isWalkingDof(dof) && !walking_);
+}
 
 void MotionController::solve(double dt)
 {
@@ -421,7 +424,9 @@ void MotionController::writeCommand(double dt)
     out_.qdot_cmd[i] = v;
   }
 
-  out_.walk_velocity = Eigen::Vector3d(out_.qdot_cmd[w.x_dof], out_.qdot_cmd[w.y_dof], out_.qdot_cmd[w.yaw_dof]);
+  out_.walk_velocity = w.x_dof < 0 ? Eigen::Vector3d::Zero()
+                                   : Eigen::Vector3d(out_.qdot_cmd[w.x_dof], out_.qdot_cmd[w.y_dof],
+                                                     out_.qdot_cmd[w.yaw_dof]);
   out_.walking = walking_;
 }
 

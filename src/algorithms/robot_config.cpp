@@ -226,16 +226,25 @@ std::vector<Effector> parseEffectors(const YAML::Node& root, const KinematicMode
     const std::string path = index_path + " (" + effector.name + ")";
     if (!validEffectorName(effector.name))
       throw ConfigError(path + ".name: must be a letter followed by letters, digits or '_' (it names topics)");
-    requireKnownKeys(entry, path, {"name", "frame"});
+    requireKnownKeys(entry, path, {"name", "frame", "point"});
     effector.frame = requireString(entry, "frame", path);
-    effector.link_index = model.linkIndex(effector.frame);
-    if (effector.link_index < 0)
+    if (model.linkIndex(effector.frame) < 0)
       throw ConfigError(path + ".frame: unknown link '" + effector.frame + "'");
+    effector.link_index = model.linkIndex(effector.frame);
+    if (entry["point"].IsDefined())
+    {
+      effector.point = requireVector3(entry, "point", path);
+      effector.has_point = true;
+      effector.link_index = model.linkIndex(effector.name + "_point");
+      if (effector.link_index < 0)
+        throw ConfigError(path + ".point: the model has no point frame '" + effector.name +
+                          "_point' (build it with modelFromUrdf)");
+    }
     for (std::size_t k = 0; k < effectors.size(); ++k)
     {
       if (effectors[k].name == effector.name)
         throw ConfigError(path + ".name: duplicate effector: " + indexed("effectors", k) + " has the same name");
-      if (effectors[k].frame == effector.frame)
+      if (effectors[k].frame == effector.frame && effectors[k].point == effector.point)
         throw ConfigError(path + ".frame: duplicate effector: " + indexed("effectors", k) + " (" +
                           effectors[k].name + ") has the same frame '" + effector.frame + "'");
     }
@@ -306,6 +315,63 @@ Zones parseZones(const YAML::Node& zones_node, const std::string& path)
   zones.red_zone = requireDouble(zones_node, "red", path);
   validateZones(zones, path);
   return zones;
+}
+
+namespace
+{
+PlanarBase parsePlanarBase(const YAML::Node& node)
+{
+  const std::string path = "floating_base";
+  if (!node.IsMap())
+    throw ConfigError(path + ": must be a map {frame, joints, height}");
+  requireKnownKeys(node, path, {"frame", "joints", "height", "range", "max_speed", "max_yaw_rate"});
+  PlanarBase base;
+  base.frame = requireString(node, "frame", path);
+  const YAML::Node joints = requireNode(node, "joints", path);
+  const std::string joints_path = joinPath(path, "joints");
+  requireKnownKeys(joints, joints_path, {"x", "y", "yaw"});
+  base.x = requireString(joints, "x", joints_path);
+  base.y = requireString(joints, "y", joints_path);
+  base.yaw = requireString(joints, "yaw", joints_path);
+  if (base.x == base.y || base.x == base.yaw || base.y == base.yaw)
+    throw ConfigError(joints_path + ": x, y and yaw need three different names");
+  base.height = requireDouble(node, "height", path);
+  base.range = node["range"].IsDefined() ? requirePositive(node, "range", path) : base.range;
+  base.max_speed = node["max_speed"].IsDefined() ? requirePositive(node, "max_speed", path) : base.max_speed;
+  base.max_yaw_rate =
+      node["max_yaw_rate"].IsDefined() ? requirePositive(node, "max_yaw_rate", path) : base.max_yaw_rate;
+  return base;
+}
+}  // namespace
+
+ModelExtensions parseModelExtensions(const YAML::Node& root)
+{
+  ModelExtensions extensions;
+  if (!root.IsMap())
+    return extensions;
+  const YAML::Node base = root["floating_base"];
+  if (base.IsDefined() && !base.IsNull())
+    extensions.planar_base = parsePlanarBase(base);
+  const YAML::Node effectors = root["effectors"];
+  if (effectors.IsSequence())
+    for (std::size_t i = 0; i < effectors.size(); ++i)
+    {
+      const YAML::Node entry = effectors[i];
+      if (!entry.IsMap() || !entry["point"].IsDefined())
+        continue;
+      const std::string path = indexed("effectors", i);
+      PointFrame frame;
+      frame.name = requireString(entry, "name", path) + "_point";
+      frame.parent = requireString(entry, "frame", path);
+      frame.point = requireVector3(entry, "point", path);
+      extensions.point_frames.push_back(frame);
+    }
+  return extensions;
+}
+
+KinematicModel modelFromUrdf(const std::string& urdf_xml, const YAML::Node& root)
+{
+  return KinematicModel::fromUrdfString(urdf_xml, parseModelExtensions(root));
 }
 
 RobotConfig parseRobotConfig(const YAML::Node& root, const KinematicModel& model)

@@ -2,9 +2,12 @@
 // findArmEffectors).
 #include <self_collision_avoidance/fitting/capsule_fit.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cctype>
 #include <functional>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -118,30 +121,80 @@ private:
 };
 }  // namespace
 
+namespace
+{
+// Does the subtree hanging from `l` (the joint to its parent included) hold a movable joint?
+bool hasMovable(const KinematicModel& model, const std::vector<std::vector<int>>& children, int l)
+{
+  if (movableJointAbove(model, l))
+    return true;
+  for (int c : children[static_cast<std::size_t>(l)])
+    if (hasMovable(model, children, c))
+      return true;
+  return false;
+}
+
+int movableBranches(const KinematicModel& model, const std::vector<std::vector<int>>& children, int l)
+{
+  int branches = 0;
+  for (int c : children[static_cast<std::size_t>(l)])
+    if (hasMovable(model, children, c))
+      ++branches;
+  return branches;
+}
+}  // namespace
+
+LegTest::LegTest(const KinematicModel& model, const Eigen::VectorXd& posture) : model_(model), children_(childLinks(model))
+{
+  KinematicState state = model.makeState();
+  model.forwardKinematics(posture.size() == model.dofCount() ? posture : state.q, state);
+  for (const Eigen::Isometry3d& pose : state.link_poses)
+    z_.push_back(pose.translation().z());
+  // The reference is the first branching of the movable tree from the root (a pelvis).
+  int reference = model.urdfRootLink();
+  for (int l = 0; l < model.linkCount(); ++l)
+    if (movableBranches(model, children_, l) >= 2)
+    {
+      reference = l;
+      break;
+    }
+  const double lowest = *std::min_element(z_.begin(), z_.end());
+  level_ = 0.5 * (z_[static_cast<std::size_t>(reference)] + lowest);
+}
+
+bool LegTest::isLeg(int link) const { return lowestBelow(link) < level_; }
+
+double LegTest::lowestBelow(int link) const
+{
+  double lowest = z_[static_cast<std::size_t>(link)];
+  for (int c : children_[static_cast<std::size_t>(link)])
+    lowest = std::min(lowest, lowestBelow(c));
+  return lowest;
+}
+
 int findTrunkLink(const KinematicModel& model)
 {
-  const int n = model.linkCount();
+  const LegTest legs(model, Eigen::VectorXd());
   const std::vector<std::vector<int>> children = childLinks(model);
-  // Does the subtree hanging from `l` (the joint to its parent included) hold a movable joint?
-  std::function<bool(int)> hasMovable = [&](int l) {
-    if (movableJointAbove(model, l))
-      return true;
-    for (int c : children[l])
-      if (hasMovable(c))
-        return true;
-    return false;
-  };
+  const Chains chains(model);
   std::function<int(int)> depth = [&](int l) { return model.parentLink(l) < 0 ? 0 : 1 + depth(model.parentLink(l)); };
-  int best = -1, best_depth = -1;
-  for (int l = 0; l < n; ++l)
+  // The link whose two largest branches that are not legs hold the most DOFs (the arms meet
+  // there); deeper wins a tie.
+  int best = -1, best_dofs = 0, best_depth = -1;
+  for (int l = 0; l < model.linkCount(); ++l)
   {
-    int branches = 0;
-    for (int c : children[l])
-      if (hasMovable(c))
-        ++branches;
-    if (branches >= 3 && depth(l) > best_depth)
+    std::vector<int> dofs;
+    for (int c : children[static_cast<std::size_t>(l)])
+      if (!legs.isLeg(c) && hasMovable(model, children, c))
+        dofs.push_back(chains.branch(c).dofs);
+    if (dofs.size() < 2)
+      continue;
+    std::sort(dofs.rbegin(), dofs.rend());
+    const int sum = dofs[0] + dofs[1];
+    if (sum > best_dofs || (sum == best_dofs && depth(l) > best_depth))
     {
       best = l;
+      best_dofs = sum;
       best_depth = depth(l);
     }
   }
@@ -163,8 +216,11 @@ std::vector<Effector> findArmEffectors(const KinematicModel& model, const Eigen:
     return {};
   const Chains chains(model);
   std::vector<Chain> branches;
+  const LegTest legs(model, Eigen::VectorXd());
   for (int c : chains.children(trunk))
   {
+    if (legs.isLeg(c))
+      continue;
     const Chain sub = chains.branch(c);
     if (sub.dofs > 0)
       branches.push_back(sub);
@@ -190,6 +246,32 @@ std::vector<Effector> namedEffectors(const KinematicModel& model, const std::vec
     links.push_back(l);
   }
   return nameEffectors(model, links, posture);
+}
+
+std::vector<bool> commandedDofs(const KinematicModel& model, const std::vector<Effector>& effectors)
+{
+  const LegTest legs(model, Eigen::VectorXd());
+  auto beyondEffector = [&](int link) {
+    for (const Effector& e : effectors)
+      for (int l = model.parentLink(link); l >= 0; l = model.parentLink(l))
+        if (l == e.link_index)
+          return true;
+    return false;
+  };
+  std::vector<bool> commanded(static_cast<std::size_t>(model.dofCount()), false);
+  for (const Joint& j : model.joints())
+  {
+    if (j.dof < 0 || commanded[static_cast<std::size_t>(j.dof)])
+      continue;
+    bool moves_effector = false;
+    for (const Effector& e : effectors)
+      moves_effector = moves_effector || model.dofMovesLink(j.dof, e.link_index);
+    // Besides the arms and the trunk below them: the head and other branches that are neither
+    // legs nor fingers.
+    if (moves_effector || (!beyondEffector(j.child_link) && !legs.isLeg(j.child_link)))
+      commanded[static_cast<std::size_t>(j.dof)] = true;
+  }
+  return commanded;
 }
 
 }  // namespace self_collision_avoidance

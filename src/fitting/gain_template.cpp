@@ -222,7 +222,7 @@ DofMapping mapTemplateDofs(const KinematicModel& template_model, const WalkingDo
 
 bool isRobotSection(const std::string& name)
 {
-  static const std::set<std::string> kRobotSections = {"zones", "segments", "exclusions", "effectors", "rest_posture"};
+  static const std::set<std::string> kRobotSections = {"zones", "floating_base", "segments", "exclusions", "effectors", "rest_posture"};
   return kRobotSections.count(name) > 0;
 }
 

@@ -196,9 +196,45 @@ void emitEffectors(YAML::Emitter& out, const RobotYaml& c)
                                           : "the tips of the two longest chains from the trunk '" + c.trunk + "'."));
   out << YAML::Key << "effectors" << YAML::Value << YAML::BeginSeq;
   for (const Effector& e : c.effectors)
+  {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << e.name << YAML::Key << "frame"
-        << YAML::Value << e.frame << YAML::EndMap;
+        << YAML::Value << e.frame;
+    if (e.has_point)
+    {
+      out << YAML::Key << "point" << YAML::Value;
+      emitVector(out, e.point);
+    }
+    out << YAML::EndMap;
+  }
   out << YAML::EndSeq;
+}
+
+void emitFloatingBase(YAML::Emitter& out, const PlanarBase& b)
+{
+  startSection(out, "The URDF's root link has mass: its base floats. The paper's walking DOFs (Section IV) are a\n"
+                    "virtual planar base from " + b.frame + " to the root, at the standing height (the lowest\n"
+                    "segment point on z = 0 at the rest posture).");
+  out << YAML::Key << "floating_base" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "frame" << YAML::Value << b.frame;
+  out << YAML::Key << "joints" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value
+      << b.x << YAML::Key << "y" << YAML::Value << b.y << YAML::Key << "yaw" << YAML::Value << b.yaw << YAML::EndMap;
+  out << YAML::Key << "height" << YAML::Value << fixedDecimals(b.height, 4);
+  out << YAML::EndMap;
+}
+
+// motion_control.commanded_joints when some DOFs are only measured (legs, fingers).
+YAML::Node withCommandedJoints(const YAML::Node& section, const RobotYaml& c)
+{
+  if (std::all_of(c.commanded.begin(), c.commanded.end(), [](bool b) { return b; }))
+    return section;
+  YAML::Node copy = YAML::Clone(section);
+  YAML::Node list(YAML::NodeType::Sequence);
+  list.SetStyle(YAML::EmitterStyle::Flow);
+  for (std::size_t i = 0; i < c.dofs.size() && i < c.commanded.size(); ++i)
+    if (c.commanded[i])
+      list.push_back(c.dofs[i].name);
+  copy["commanded_joints"] = list;
+  return copy;
 }
 
 void emitRestPosture(YAML::Emitter& out, const RobotYaml& c)
@@ -228,7 +264,7 @@ void emitGains(YAML::Emitter& out, const RobotYaml& c)
   {
     startSection(out, "");
     out << YAML::Key << section.name << YAML::Value;
-    emitAsRead(out, section.value);
+    emitAsRead(out, section.name == "motion_control" ? withCommandedJoints(section.value, c) : section.value);
   }
 }
 }  // namespace
@@ -313,6 +349,8 @@ std::string robotYamlText(const RobotYaml& c)
   // The header comment ends its line itself: one newline makes the blank line.
   out << YAML::Comment(headerComment(c)) << YAML::BeginMap << YAML::Newline;
   emitZones(out, c.zones);
+  if (c.floating_base)
+    emitFloatingBase(out, *c.floating_base);
   startSection(out, "");
   out << YAML::Key << "segments" << YAML::Value << YAML::BeginSeq;
   for (const FittedSegment& s : c.segments)

@@ -5,6 +5,7 @@
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/lockstep.h>
+#include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
@@ -16,6 +17,8 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include <atomic>
 #include <chrono>
@@ -42,6 +45,7 @@ private:
   void commandCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void emergencyStopCallback(const std_msgs::Bool::ConstPtr& msg);
   void timerCallback(const ros::TimerEvent& event);
+  void publishBaseTransform(const ros::Time& now);
   // Steps the simulator to `now` and publishes the joint states stamped `now` (mutex_ held).
   void stepAndPublish(const ros::Time& now);
   void publishJointStates(const ros::Time& stamp);  // mutex_ held
@@ -50,6 +54,10 @@ private:
   std::shared_ptr<const KinematicModel> model_;
   ros::Publisher joint_states_pub_;
   ros::Subscriber command_sub_;
+  static constexpr double kBaseTfPeriod = 0.02;  // s
+  tf2_ros::TransformBroadcaster base_tf_;
+  ros::Time last_base_tf_;
+  KinematicState base_state_;
   ros::Subscriber emergency_stop_sub_;
   ros::Timer timer_;
 
@@ -101,13 +109,16 @@ void KinematicSimNodelet::onInit()
     if (pnh.getParam("initial_posture", posture))
       initial = parsePosture(toYaml(posture), *model_, initial, pnh.resolveName("initial_posture"));
     sim_ = std::make_unique<KinematicSim>(model_, config, initial);
+    base_state_ = model_->makeState();
+    // joint_command names the commanded DOFs only; the others hold where they are.
+    command_map_ = std::make_unique<JointNameMap>(
+        *model_, parseCommandedJoints(root["motion_control"], names::kConfigParam + std::string(".motion_control"), *model_));
   }
   catch (const std::exception& e)
   {
     NODELET_FATAL("KinematicSimNodelet: %s", e.what());
     throw;
   }
-  command_map_ = std::make_unique<JointNameMap>(*model_);
   command_q_ = sim_->positions();
   lockstep_command_ = command_q_;
   pnh.param("lockstep", lockstep_, false);
@@ -246,6 +257,23 @@ void KinematicSimNodelet::publishJointStates(const ros::Time& now)
   }
   msg->header.stamp = now;
   joint_states_pub_.publish(sensor_msgs::JointStateConstPtr(msg));
+  publishBaseTransform(now);
+}
+
+// A floating base: robot_state_publisher knows only the URDF, so the simulator publishes the
+// virtual planar base, frame -> URDF root, at robot_state_publisher's default rate.
+void KinematicSimNodelet::publishBaseTransform(const ros::Time& now)
+{
+  if (!model_->planarBase() || (now >= last_base_tf_ && now - last_base_tf_ < ros::Duration(kBaseTfPeriod)))
+    return;
+  last_base_tf_ = now;
+  model_->forwardKinematics(sim_->positions(), base_state_);
+  geometry_msgs::TransformStamped tf =
+      tf2::eigenToTransform(base_state_.link_poses[static_cast<std::size_t>(model_->urdfRootLink())]);
+  tf.header.stamp = now;
+  tf.header.frame_id = model_->planarBase()->frame;
+  tf.child_frame_id = model_->linkName(model_->urdfRootLink());
+  base_tf_.sendTransform(tf);
 }
 
 }  // namespace self_collision_avoidance

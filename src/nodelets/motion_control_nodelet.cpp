@@ -163,7 +163,9 @@ void MotionControlNodelet::onInit()
   walk_request_pub_ = nh.advertise<geometry_msgs::TwistStamped>(names::kWalkRequest, names::kRecordedQueueSize);
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
 
-  // --- Subscribe. ------------------------------------------------------------------------------
+  // --- Subscribe (the callbacks read effector_names_). ------------------------------------------
+  for (int e = 0; e < controller_->effectorCount(); ++e)
+    effector_names_.push_back(controller_->effector(e).name);
   subscribers_.push_back(nh.subscribe(names::kJointStates, 1, &MotionControlNodelet::jointStateCallback, this,
                                        ros::TransportHints().tcpNoDelay()));
   subscribers_.push_back(nh.subscribe(names::kJointCenter, 1, &MotionControlNodelet::jointCenterCallback, this));
@@ -171,8 +173,6 @@ void MotionControlNodelet::onInit()
   subscribers_.push_back(nh.subscribe(names::kEmergencyStop, 1, &MotionControlNodelet::emergencyStopCallback, this));
   // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
   // holds up the control cycle (include/self_collision_avoidance/ros/target_listener.h).
-  for (int e = 0; e < controller_->effectorCount(); ++e)
-    effector_names_.push_back(controller_->effector(e).name);
   target_listener_ = std::make_unique<TargetListener>(
       nh, effector_names_, root_frame_, *tf_buffer_, config_.tf_timeout, checks_,
       [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
@@ -397,7 +397,7 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
     if (out.status == MotionControlStatus::NoState)
       return;
     command.reset(new sensor_msgs::JointState);
-    toJointStateMsg(*model_, out.q_cmd, out.qdot_cmd, *command);
+    toJointCommandMsg(*model_, controller_->config().commanded, out.q_cmd, out.qdot_cmd, *command);
     command->header.stamp = stamp;
     walk = toWalkRequestMsg(out.walk_velocity, root_frame_, stamp);
   }

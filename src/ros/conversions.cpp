@@ -28,6 +28,23 @@ void toJointStateMsg(const KinematicModel& model, const Eigen::VectorXd& q, cons
   msg.velocity.assign(qdot.data(), qdot.data() + qdot.size());
 }
 
+void toJointCommandMsg(const KinematicModel& model, const std::vector<bool>& commanded, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& qdot, sensor_msgs::JointState& msg)
+{
+  msg.name.clear();
+  msg.position.clear();
+  msg.velocity.clear();
+  msg.effort.clear();
+  for (int i = 0; i < model.dofCount(); ++i)
+  {
+    if (!commanded[static_cast<std::size_t>(i)])
+      continue;
+    msg.name.push_back(model.dofs()[static_cast<std::size_t>(i)].name);
+    msg.position.push_back(q[i]);
+    msg.velocity.push_back(qdot[i]);
+  }
+}
+
 geometry_msgs::Point toPointMsg(const Eigen::Vector3d& v)
 {
   geometry_msgs::Point p;

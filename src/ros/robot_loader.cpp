@@ -77,15 +77,19 @@ LoadedRobot loadRobot(const ros::NodeHandle& nh)
     throw std::runtime_error("parameter '" + nh.resolveName(names::kConfigParam) +
                              "' must be a map (load the robot YAML with <rosparam ns=\"sca_config\">)");
   LoadedRobot robot;
+  robot.yaml = toYaml(config_value);
   try
   {
-    robot.model = std::make_shared<const KinematicModel>(KinematicModel::fromUrdfString(urdf_xml));
+    robot.model = std::make_shared<const KinematicModel>(modelFromUrdf(urdf_xml, robot.yaml));
   }
   catch (const ModelError& e)
   {
     throw std::runtime_error("parameter '" + nh.resolveName(names::kRobotDescriptionParam) + "': " + e.what());
   }
-  robot.yaml = toYaml(config_value);
+  catch (const ConfigError& e)
+  {
+    throw std::runtime_error("parameter '" + nh.resolveName(names::kConfigParam) + "': " + e.what());
+  }
   try
   {
     robot.config = parseRobotConfig(robot.yaml, *robot.model);

@@ -9,6 +9,8 @@
 #include <ros/ros.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <exception>
 #include <memory>
 #include <string>
@@ -76,14 +78,20 @@ int main(int argc, char** argv)
   {
     if (argc >= 2 && argv[1][0] != '_')
     {
-      const sca::KinematicModel model = sca::KinematicModel::fromUrdfFile(argv[1]);
       if (argc >= 3)
       {
-        const sca::RobotConfig config = sca::parseRobotConfig(sca::loadYamlFile(argv[2]), model);
+        const YAML::Node yaml = sca::loadYamlFile(argv[2]);
+        std::ifstream file(argv[1]);
+        std::stringstream urdf;
+        urdf << file.rdbuf();
+        if (!file)
+          throw std::runtime_error(std::string("cannot read the URDF file '") + argv[1] + "'");
+        const sca::KinematicModel model = sca::modelFromUrdf(urdf.str(), yaml);
+        const sca::RobotConfig config = sca::parseRobotConfig(yaml, model);
         print(model, &config);
       }
       else
-        print(model, nullptr);
+        print(sca::KinematicModel::fromUrdfFile(argv[1]), nullptr);
       return 0;
     }
     ros::init(argc, argv, "describe_robot", ros::init_options::AnonymousName);

@@ -34,6 +34,9 @@
 #include <cctype>
 #include <chrono>
 #include <climits>
+#include <cmath>
+#include <memory>
+#include <optional>
 #include <cstdlib>
 #include <stdlib.h>
 #include <fstream>
@@ -54,7 +57,8 @@ const char* kUsage =
     "  (stdout without --out).\n"
     "options:\n"
     "  --effector LINK      effector frame (repeat for several); default: the tips of the two\n"
-    "                       longest chains from the trunk\n"
+    "                       longest chains from the trunk. LINK:X,Y,Z: the point (m) on LINK\n"
+    "                       (an arm that ends at its elbow link)\n"
     "  --out FILE           write the YAML here (default: stdout)\n"
     "  --template FILE      robot YAML whose gain sections are copied (default: the package's\n"
     "                       config/humanoid.yaml)\n"
@@ -296,8 +300,29 @@ sca::TriangleMesh loadMesh(const std::string& uri, const std::string& urdf_dir)
 struct Robot
 {
   urdf::ModelInterfaceSharedPtr urdf;
+  std::string text;
   sca::KinematicModel model;
 };
+
+// A root link with mass is a body, not a world-fixed frame: the robot's base floats, and the
+// model gets the paper's walking DOFs as a virtual planar base (kinematics.h, PlanarBase).
+std::optional<sca::PlanarBase> floatingBase(const urdf::ModelInterface& urdf)
+{
+  const urdf::LinkConstSharedPtr root = urdf.getRoot();
+  if (!root || !root->inertial || !(root->inertial->mass > 0.0))
+    return std::nullopt;
+  sca::PlanarBase base;
+  auto unused = [&](std::string name) {
+    while (urdf.getJoint(name) || urdf.getLink(name) || urdf.getLink(name + "_link"))
+      name = "virtual_" + name;
+    return name;
+  };
+  base.frame = urdf.getLink("odom") ? unused("odom") : "odom";
+  base.x = unused("walk_x");
+  base.y = unused("walk_y");
+  base.yaw = unused("walk_yaw");
+  return base;
+}
 
 Robot loadRobot(const std::string& path)
 {
@@ -305,7 +330,27 @@ Robot loadRobot(const std::string& path)
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_text);
   if (!urdf)
     throw std::runtime_error(path + ": not a valid URDF (urdfdom could not parse it)");
-  return Robot{urdf, sca::KinematicModel::fromUrdfString(urdf_text)};
+  sca::ModelExtensions extensions;
+  extensions.planar_base = floatingBase(*urdf);
+  return Robot{urdf, urdf_text, sca::KinematicModel::fromUrdfString(urdf_text, extensions)};
+}
+
+// The standing height of a floating base: the lowest point of every segment at the rest posture
+// on the ground (z = 0 of the base's frame).
+double standingHeight(const sca::KinematicModel& model, const std::vector<sca::FittedSegment>& segments,
+                      const Eigen::VectorXd& rest)
+{
+  sca::KinematicState state = model.makeState();
+  model.forwardKinematics(rest, state);
+  double lowest = 0.0;
+  for (const sca::FittedSegment& s : segments)
+  {
+    const Eigen::Isometry3d& pose = state.link_poses[static_cast<std::size_t>(s.segment.link_index)];
+    for (const sca::Primitive& p : s.segment.fine)
+      for (const Eigen::Vector3d& end : {p.a, p.b})
+        lowest = std::min(lowest, (pose * end).z() - p.radius);
+  }
+  return std::round(-lowest * 1e4) / 1e4;
 }
 
 // Every link with geometry fitted (yaml.segments), bad elements (yaml.errors) and too large
@@ -443,12 +488,73 @@ sca::RestPostureResult restPosture(const Options& o, const sca::KinematicModel& 
   return rest;
 }
 
-std::vector<sca::Effector> effectors(const Options& o, const sca::KinematicModel& model, const Eigen::VectorXd& rest)
+// --effector LINK or LINK:X,Y,Z.
+// An arm that ends in a body, not in a frame (the leaf link has geometry): the effector is the
+// far end of that body, the end of its fine primitives' axes farthest from the link origin.
+void effectorAtTheEnd(const sca::KinematicModel& model, const std::vector<sca::FittedSegment>& segments,
+                      sca::Effector& e)
 {
-  const std::vector<sca::Effector> found =
-      o.effectors.empty() ? sca::findArmEffectors(model, rest) : sca::namedEffectors(model, o.effectors, rest);
+  for (int l = 0; l < model.linkCount(); ++l)
+    if (model.parentLink(l) == e.link_index)
+      return;
+  for (const sca::FittedSegment& s : segments)
+  {
+    if (s.segment.link_index != e.link_index)
+      continue;
+    Eigen::Vector3d far = Eigen::Vector3d::Zero();
+    for (const sca::Primitive& p : s.segment.fine)
+      for (const Eigen::Vector3d& end : {p.a, p.b})
+        if (end.norm() > far.norm())
+          far = end;
+    if (far.norm() > 0.0)
+    {
+      e.point = far;
+      e.has_point = true;
+    }
+  }
+}
+
+std::vector<sca::Effector> effectors(const Options& o, const sca::KinematicModel& model, const Eigen::VectorXd& rest,
+                                     const std::vector<sca::FittedSegment>& segments)
+{
+  std::vector<std::string> links;
+  std::vector<std::optional<Eigen::Vector3d>> points;
+  for (const std::string& e : o.effectors)
+  {
+    const std::size_t colon = e.find(':');
+    links.push_back(e.substr(0, colon));
+    points.emplace_back();
+    if (colon == std::string::npos)
+      continue;
+    std::stringstream in(e.substr(colon + 1));
+    Eigen::Vector3d p;
+    std::string item;
+    for (int k = 0; k < 3; ++k)
+    {
+      if (!std::getline(in, item, ','))
+        throw UsageError("--effector " + e + ": expected LINK:X,Y,Z");
+      p[k] = parseNumber("--effector " + e, item, -10.0, 10.0);
+    }
+    if (std::getline(in, item, ','))
+      throw UsageError("--effector " + e + ": expected LINK:X,Y,Z");
+    points.back() = p;
+  }
+  std::vector<sca::Effector> found =
+      o.effectors.empty() ? sca::findArmEffectors(model, rest) : sca::namedEffectors(model, links, rest);
   if (found.empty())
     throw std::runtime_error("no arm effectors found (no link with three movable branches); give --effector LINK");
+  for (sca::Effector& e : found)
+  {
+    const auto given = std::find(links.begin(), links.end(), e.frame);  // found is sorted left first
+    const std::size_t k = static_cast<std::size_t>(given - links.begin());
+    if (given != links.end() && points[k])
+    {
+      e.point = *points[k];
+      e.has_point = true;
+    }
+    else if (given == links.end())
+      effectorAtTheEnd(model, segments, e);
+  }
   return found;
 }
 
@@ -464,7 +570,7 @@ void templateGains(const Options& o, const GainTemplate& t, const sca::Kinematic
     stem = stem.substr(0, stem.find_last_of('.'));
     template_urdf = directoryOf(t.path) + "/../urdf/" + stem + ".urdf";
   }
-  const sca::KinematicModel template_model = sca::KinematicModel::fromUrdfString(readFile(template_urdf));
+  const sca::KinematicModel template_model = sca::modelFromUrdf(readFile(template_urdf), t.root);
   std::vector<int> segment_links;
   for (const sca::FittedSegment& s : yaml.segments)
     segment_links.push_back(s.segment.link_index);
@@ -483,16 +589,18 @@ void templateGains(const Options& o, const GainTemplate& t, const sca::Kinematic
 }
 
 // Loaded with the parsers the nodelets use: a config this tool writes must load as it is.
-void checkLoads(const std::string& text, const sca::KinematicModel& model, const Options& o)
+void checkLoads(const std::string& text, const Robot& robot_model, const Options& o)
 {
   try
   {
     const YAML::Node root = YAML::Load(text);
+    const sca::KinematicModel model = sca::modelFromUrdf(robot_model.text, root);
     const sca::RobotConfig robot = sca::parseRobotConfig(root, model);
     if (root["collision_avoidance"])
       sca::parseCollisionAvoidanceParams(root, model, robot);
     if (root["motion_control"])
-      sca::parseMotionControlConfig(root["motion_control"], model, "motion_control");
+      sca::MotionController(std::make_shared<const sca::KinematicModel>(model), robot,
+                            sca::parseMotionControlConfig(root["motion_control"], model, "motion_control"));
     if (root["simulation"])
       sca::parseKinematicSimConfig(root["simulation"], "simulation");
   }
@@ -538,13 +646,19 @@ int run(const Options& o)
   yaml.rest = restPosture(o, robot.model, yaml.pairs, yaml.zones, warnings);
   yaml.rest_margin = o.rest_margin;
   yaml.dofs = robot.model.dofs();
-  yaml.effectors = effectors(o, robot.model, yaml.rest.q);
+  yaml.effectors = effectors(o, robot.model, yaml.rest.q, yaml.segments);
   yaml.effectors_given = !o.effectors.empty();
   const int trunk = sca::findTrunkLink(robot.model);
   yaml.trunk = trunk < 0 ? std::string("?") : robot.model.linkName(trunk);
   templateGains(o, gain_template, robot.model, yaml, warnings);
+  if (robot.model.planarBase())
+  {
+    yaml.floating_base = robot.model.planarBase();
+    yaml.floating_base->height = standingHeight(robot.model, yaml.segments, yaml.rest.q);
+  }
+  yaml.commanded = sca::commandedDofs(robot.model, yaml.effectors);
   const std::string text = sca::robotYamlText(yaml);
-  checkLoads(text, robot.model, o);
+  checkLoads(text, robot, o);
   writeText(text, o);
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -308,15 +308,38 @@ struct RestPostureResult
 RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                                   const RestPostureOptions& options);
 
-/// The trunk: the deepest link from which at least three branches with movable joints leave
-/// (head and two arms); -1 if there is none. The arm effectors: the leaf links of the two
-/// branches from the trunk with the most DOFs (ties: the longer chain), named left_arm /
+/// The trunk: the link whose two largest branches with movable joints that are not legs
+/// (LegTest) hold the most DOFs along their longest chains (the arms meet there; deeper wins a
+/// tie); -1 if there is none. The arm effectors: the leaf links of the two branches from the
+/// trunk that are not legs with the most DOFs (ties: the longer chain), named left_arm /
 /// right_arm by the sign of their y coordinate in the trunk frame at the middle posture.
 int findTrunkLink(const KinematicModel& model);
 std::vector<Effector> findArmEffectors(const KinematicModel& model, const Eigen::VectorXd& posture);
 /// Effectors on the given frames, named as above; throws std::invalid_argument for an unknown link.
 std::vector<Effector> namedEffectors(const KinematicModel& model, const std::vector<std::string>& frames,
                                      const Eigen::VectorXd& posture);
+/// Which links hang on a leg: a link whose subtree reaches below half-way from the first
+/// branching of the movable tree (a pelvis) down to the lowest link, at `posture` (empty: the
+/// zero posture clamped into the limits).
+class LegTest
+{
+public:
+  LegTest(const KinematicModel& model, const Eigen::VectorXd& posture);
+  bool isLeg(int link) const;
+
+private:
+  double lowestBelow(int link) const;
+  const KinematicModel& model_;
+  std::vector<std::vector<int>> children_;
+  std::vector<double> z_;
+  double level_ = 0.0;
+};
+
+/// The DOFs the motion control commands (motion_control.commanded_joints): the paper's
+/// whole-body model, every DOF that moves an effector plus the head and other branches above the
+/// legs. Measured only: the legs (branches reaching more than half-way from the base down to the
+/// lowest link at the zero posture, LegTest) and the fingers (DOFs beyond an effector's link).
+std::vector<bool> commandedDofs(const KinematicModel& model, const std::vector<Effector>& effectors);
 /// Links of the trunk: the trunk link and the links on its path to the root (they get the
 /// larger fine budget, paper Section II: "up to 10 primitives in case of the upper body").
 std::vector<int> trunkChain(const KinematicModel& model);

@@ -9,6 +9,7 @@
 #include <self_collision_avoidance/fitting/capsule_fit.h>
 #include <self_collision_avoidance/fitting/gain_template.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,8 @@ struct RobotYaml
   std::vector<Dof> dofs;                    ///< the robot's, in order: the rest posture's entries
   std::vector<std::string> template_notes;  ///< the template's DOFs renamed and dropped
   std::vector<GainSection> gains;
+  std::optional<PlanarBase> floating_base;  ///< written as floating_base when set
+  std::vector<bool> commanded;  ///< per DOF; motion_control.commanded_joints unless all are
 };
 
 /// The file's text, through yaml-cpp's emitter.

@@ -18,6 +18,10 @@ void toJointStateMsg(const KinematicModel& model, const Eigen::VectorXd& q, sens
 /// names, positions and velocities of every DOF, in model order.
 void toJointStateMsg(const KinematicModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                      sensor_msgs::JointState& msg);
+/// joint_command: position and velocity of the DOFs flagged in `commanded` (one flag per DOF),
+/// in the model's DOF order; the DOFs that are only measured are left out.
+void toJointCommandMsg(const KinematicModel& model, const std::vector<bool>& commanded, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& qdot, sensor_msgs::JointState& msg);
 
 geometry_msgs::Point toPointMsg(const Eigen::Vector3d& v);
 geometry_msgs::Vector3 toVector3Msg(const Eigen::Vector3d& v);
