@@ -113,40 +113,98 @@ std::vector<int> unionSampleCounts(const std::vector<std::vector<Primitive>>& by
 
 // The coarse primitive has to contain the pieces: a split whose pieces stand out sideways (e.g.
 // a flat end fitted across the axis) would inflate it. Such splits are not candidates.
-std::vector<bool> admissibleSplits(const std::vector<std::vector<Primitive>>& by_count, const Primitive& whole,
-                                   const Vec3& axis, const LinkFitOptions& options)
+std::vector<bool> admissibleSplits(const std::vector<std::vector<Primitive>>& candidates, const Primitive& whole,
+                                   const std::vector<Vec3>& axes, const LinkFitOptions& options)
 {
-  std::vector<bool> admissible(by_count.size(), true);
-  for (std::size_t k = 1; k < by_count.size(); ++k)
+  std::vector<bool> admissible(candidates.size(), true);
+  for (std::size_t k = 1; k < candidates.size(); ++k)
   {
     CapsuleFitOptions around;
     around.refine_axis = false;
     around.minimise_volume = options.minimise_volume;
-    around.axis_hints = {axis};
-    admissible[k] = primitiveVolume(fitCapsuleAroundPrimitives(by_count[k], around)) <=
+    around.axis_hints = axes;
+    admissible[k] = primitiveVolume(fitCapsuleAroundPrimitives(candidates[k], around)) <=
                     primitiveVolume(whole) * (1.0 + options.coarse_tolerance);
   }
   return admissible;
 }
 
-// The fine primitives of a box or mesh: split along `axis` into the fewest slabs whose union
-// volume is within fine_tolerance of the best admissible count up to max_fine.
-std::vector<Primitive> splitShape(const TriangleMesh& surface, const Primitive& whole, const Vec3& axis, int max_fine,
-                                  const LinkFitOptions& options)
+// Three orthonormal directions to split a box or mesh across: `axis` (its capsule's), the
+// direction of its largest extent across that (the width of a flat shape), and the third.
+std::vector<Vec3> splitAxes(const Shape& s, const TriangleMesh& surface, const Vec3& axis)
 {
-  std::vector<std::vector<Primitive>> by_count = {{whole}};
-  for (int k = 2; k <= max_fine; ++k)
-    by_count.push_back(fitSplit(surface, axis, k, nullptr, options.minimise_volume));
-  const std::vector<int> inside = unionSampleCounts(by_count, options);
-  const std::vector<bool> admissible = admissibleSplits(by_count, whole, axis, options);
+  std::vector<Vec3> candidates;
+  for (int k = 0; k < 3; ++k)
+    candidates.push_back(s.type == ShapeType::Box ? Vec3(s.pose.linear().col(k))
+                                                  : Vec3(surfacePrincipalAxes(surface).col(k)));
+  Vec3 e1, e2;
+  orthonormalBasis(axis, e1, e2);
+  candidates.push_back(e1);
+  candidates.push_back(e2);
+  Vec3 width = e1;
+  double widest = -1.0;
+  for (Vec3 c : candidates)
+  {
+    c -= c.dot(axis) * axis;
+    if (c.norm() < 1e-6)
+      continue;
+    c.normalize();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Vec3& v : surface.vertices)
+    {
+      lo = std::min(lo, v.dot(c));
+      hi = std::max(hi, v.dot(c));
+    }
+    if (hi - lo > widest + 1e-12)
+    {
+      widest = hi - lo;
+      width = c;
+    }
+  }
+  return {axis, width, axis.cross(width)};
+}
+
+// The pieces of every split candidate, the unsplit capsule first: slabs across the capsule axis
+// and across the width (cut positions optimised, fitSplit), and grids of cells across the axis
+// and the width or across the width and the third direction (fitGrid), at most max_fine pieces.
+std::vector<std::vector<Primitive>> splitCandidates(const TriangleMesh& surface, const Primitive& whole,
+                                                    const std::vector<Vec3>& axes, int max_fine,
+                                                    const LinkFitOptions& options)
+{
+  std::vector<std::vector<Primitive>> candidates = {{whole}};
+  for (int a = 0; a < 2; ++a)
+    for (int k = 2; k <= max_fine; ++k)
+      candidates.push_back(fitSplit(surface, axes[a], k, nullptr, options.minimise_volume));
+  for (int a = 0; a < 2; ++a)
+    for (int nu = 2; 2 * nu <= max_fine; ++nu)
+      for (int nv = 2; nu * nv <= max_fine; ++nv)
+        candidates.push_back(fitGrid(surface, axes[a], nu, axes[a + 1], nv, options.minimise_volume));
+  return candidates;
+}
+
+// The fine primitives of a box or mesh: among the admissible candidates (splitCandidates), the
+// fewest pieces whose union volume is within fine_tolerance of the smallest, the smallest of
+// those.
+std::vector<Primitive> splitShape(const TriangleMesh& surface, const Primitive& whole, const std::vector<Vec3>& axes,
+                                  int max_fine, const LinkFitOptions& options)
+{
+  const std::vector<std::vector<Primitive>> candidates = splitCandidates(surface, whole, axes, max_fine, options);
+  const std::vector<int> inside = unionSampleCounts(candidates, options);
+  const std::vector<bool> admissible = admissibleSplits(candidates, whole, axes, options);
   int best = inside[0];
-  for (std::size_t k = 1; k < by_count.size(); ++k)
+  for (std::size_t k = 1; k < candidates.size(); ++k)
     if (admissible[k])
       best = std::min(best, inside[k]);
-  std::size_t chosen = 0;
-  while (!admissible[chosen] || inside[chosen] > best * (1.0 + options.fine_tolerance))
-    ++chosen;
-  return by_count[chosen];
+  int chosen = -1;
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+  {
+    if (!admissible[k] || inside[k] > best * (1.0 + options.fine_tolerance))
+      continue;
+    if (chosen < 0 || candidates[k].size() < candidates[chosen].size() ||
+        (candidates[k].size() == candidates[chosen].size() && inside[k] < inside[chosen]))
+      chosen = static_cast<int>(k);
+  }
+  return candidates[chosen];
 }
 
 // The fine primitives of one shape: the exact primitive of a cylinder or sphere, the split of a
@@ -163,9 +221,9 @@ std::vector<Primitive> fineOfShape(const Shape& s, int max_fine, const LinkFitOp
   const Eigen::Matrix3d principal = surfacePrincipalAxes(surface);
   for (int k = 0; k < 3; ++k)
     hints.push_back(principal.col(k));
-  // Split across the shape's capsule axis (its main principal axis if that is a sphere).
+  // Split across the shape's capsule axis (its main principal axis if that is a sphere) and its width.
   const Vec3 axis = whole.is_sphere ? Vec3(principal.col(0)) : Vec3(primitiveAxis(whole).normalized());
-  return splitShape(surface, whole, axis, max_fine, options);
+  return splitShape(surface, whole, splitAxes(s, surface, axis), max_fine, options);
 }
 
 // Too many: merges the two whose common capsule adds the least volume (it contains both) until

@@ -1,5 +1,5 @@
-// The robot level of the fit: the checked pairs, the exclusions, contact sampling and the rest
-// posture (see capsule_fit.h).
+// The robot level of the fit: the capsule model's pairs, the rigid ones and the rest posture (see
+// capsule_fit.h; the separation search of the other exclusions is pair_separation.cpp).
 #include <self_collision_avoidance/fitting/capsule_fit.h>
 #include <self_collision_avoidance/fitting/detail.h>
 
@@ -46,64 +46,13 @@ std::vector<SegmentPair> rigidPairs(const KinematicModel& model, const CapsuleMo
 {
   std::vector<SegmentPair> out;
   for (const SegmentPair& pair : capsules.pairs)
-  {
-    const int la = capsules.segments[pair.a].link_index, lb = capsules.segments[pair.b].link_index;
-    bool rigid = true;
-    // A DOF moves one link relative to the other exactly when it moves one and not the other
-    // (a joint on the tree path between them).
-    for (int d = 0; d < model.dofCount() && rigid; ++d)
-      rigid = model.dofMovesLink(d, la) == model.dofMovesLink(d, lb);
-    if (rigid)
+    if (pathDofs(model, capsules.segments[pair.a].link_index, capsules.segments[pair.b].link_index).empty())
       out.push_back(pair);
-  }
   return out;
 }
 
 namespace
 {
-void sampleRange(const Dof& dof, double& lo, double& hi)
-{
-  lo = std::isfinite(dof.lower) ? dof.lower : -kPi;
-  hi = std::isfinite(dof.upper) ? dof.upper : kPi;
-}
-
-Eigen::VectorXd middlePosture(const KinematicModel& model, double max_mid_range)
-{
-  Eigen::VectorXd q(model.dofCount());
-  for (int i = 0; i < model.dofCount(); ++i)
-  {
-    const Dof& d = model.dofs()[i];
-    if (std::isfinite(d.lower) && std::isfinite(d.upper) && d.upper - d.lower <= max_mid_range)
-      q[i] = 0.5 * (d.lower + d.upper);
-    else
-      q[i] = std::min(std::max(0.0, d.lower), d.upper);
-  }
-  return q;
-}
-
-Eigen::VectorXd clampToLimits(const KinematicModel& model, Eigen::VectorXd q)
-{
-  for (int i = 0; i < model.dofCount(); ++i)
-    q[i] = std::min(std::max(q[i], model.dofs()[i].lower), model.dofs()[i].upper);
-  return q;
-}
-
-bool contains(const std::vector<SegmentPair>& list, const SegmentPair& p)
-{
-  return std::any_of(list.begin(), list.end(), [&](const SegmentPair& q) { return q.a == p.a && q.b == p.b; });
-}
-
-// The pairs of `capsules` that are in none of the lists.
-CapsuleModel withoutPairs(const CapsuleModel& capsules, const std::vector<const std::vector<SegmentPair>*>& lists)
-{
-  CapsuleModel out = capsules;
-  out.pairs.clear();
-  for (const SegmentPair& p : capsules.pairs)
-    if (std::none_of(lists.begin(), lists.end(), [&](const std::vector<SegmentPair>* l) { return contains(*l, p); }))
-      out.pairs.push_back(p);
-  return out;
-}
-
 // The search of findRestPosture on one model: distances, the push of eq. 9 and the random
 // postures.
 class RestPostureSearch
@@ -112,6 +61,7 @@ public:
   RestPostureSearch(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                     const RestPostureOptions& options)
     : model_(model)
+    , capsules_(capsules)
     , options_(options)
     , target_(zones.yellow_zone + options.margin)
     , distance_(model, capsules, zones)
@@ -171,7 +121,7 @@ public:
     for (int i = 0; i < model_.dofCount(); ++i)
     {
       double lo, hi;
-      sampleRange(model_.dofs()[i], lo, hi);
+      dofRange(model_.dofs()[i], lo, hi);
       half_range[i] = std::min(0.5 * (hi - lo), 0.5 * options_.max_mid_range);
     }
     double best_cost = std::numeric_limits<double>::infinity();
@@ -203,10 +153,13 @@ public:
     out.clear = out.min_distance >= target_;
     if (result_.minimum.link_a >= 0)
       out.closest_pair = model_.linkName(result_.minimum.link_a) + " - " + model_.linkName(result_.minimum.link_b);
+    if (!out.clear)
+      out.blockers = restBlockers(model_, capsules_, q, target_, options_.seed);
   }
 
 private:
   const KinematicModel& model_;
+  const CapsuleModel& capsules_;
   const RestPostureOptions& options_;
   const double target_;
   const SelfDistanceCalculator distance_;
@@ -215,66 +168,6 @@ private:
   Eigen::MatrixXd ja_, jb_;
 };
 }  // namespace
-
-ContactSampling sampleContacts(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
-                               int samples, std::uint32_t seed)
-{
-  ContactSampling out;
-  out.seed = seed;
-  out.samples = samples;
-  out.contact_count.assign(capsules.pairs.size(), 0);
-  out.yellow_count.assign(capsules.pairs.size(), 0);
-  out.min_distance.assign(capsules.pairs.size(), std::numeric_limits<double>::infinity());
-  if (capsules.pairs.empty())
-    return out;
-  const SelfDistanceCalculator distance(model, capsules, zones);
-  SelfDistanceResult result = distance.makeResult();
-  KinematicState state = model.makeState();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  Eigen::VectorXd q(model.dofCount());
-  for (int k = 0; k < samples; ++k)
-  {
-    for (int i = 0; i < model.dofCount(); ++i)
-    {
-      double lo, hi;
-      sampleRange(model.dofs()[i], lo, hi);
-      q[i] = lo + (hi - lo) * unit(rng);
-    }
-    model.forwardKinematics(q, state);
-    distance.compute(state, result);
-    // Every pair in contact is inside the warning zone, so it is in result.pairs.
-    for (const PairDistance& p : result.pairs)
-    {
-      out.min_distance[p.pair] = std::min(out.min_distance[p.pair], p.distance);
-      if (p.distance <= 0.0)
-        ++out.contact_count[p.pair];
-      if (p.distance < zones.yellow_zone)
-        ++out.yellow_count[p.pair];
-    }
-  }
-  return out;
-}
-
-FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
-                        int samples, std::uint32_t seed)
-{
-  FittedPairs out;
-  const CapsuleModel capsules = makeCapsuleModel(model, segments);
-  out.adjacent = capsules.excluded;
-  out.rigid = rigidPairs(model, capsules);
-  const CapsuleModel moving = withoutPairs(capsules, {&out.rigid});  // the pairs whose distance changes
-  out.sampling = sampleContacts(model, moving, zones, samples, seed);
-  for (std::size_t i = 0; i < moving.pairs.size(); ++i)
-  {
-    if (out.sampling.contact_count[i] == out.sampling.samples)
-      out.always_contact.push_back(moving.pairs[i]);
-    else if (out.sampling.yellow_count[i] == out.sampling.samples)
-      out.always_yellow.push_back(moving.pairs[i]);
-  }
-  out.checked = withoutPairs(capsules, {&out.rigid, &out.always_contact});
-  return out;
-}
 
 RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                                   const RestPostureOptions& options)

@@ -150,42 +150,65 @@ void emitSegment(YAML::Emitter& out, const FittedSegment& s, double warn_ratio)
   out << YAML::EndSeq << YAML::EndMap;
 }
 
+// Words (or other units that must stay whole, e.g. pair names) joined by spaces into lines of at
+// most `width` characters where they fit.
+std::string wrapped(const std::vector<std::string>& units, std::size_t width)
+{
+  std::string out, line;
+  for (const std::string& unit : units)
+  {
+    if (!line.empty() && line.size() + 1 + unit.size() > width)
+    {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + unit;
+  }
+  return out + line;
+}
+
+std::vector<std::string> words(const std::string& text)
+{
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;)
+    out.push_back(w);
+  return out;
+}
+
 std::string exclusionsComment(const FittedPairs& pairs)
 {
   const CapsuleModel& capsules = pairs.checked;
   std::ostringstream s;
-  s << "Pairs never checked.\n"
-    << "Adjacent (the tree path between them passes through no other segment; the loader excludes them\n"
-    << "anyway):";
+  std::vector<std::string> adjacent =
+      words("Adjacent (the tree path between them passes through no other segment; the loader excludes them anyway):");
   for (const SegmentPair& p : pairs.adjacent)
-    s << " " << pairName(capsules, p);
-  if (!pairs.rigid.empty())
-    s << "\nRigid: no DOF changes their relative pose (every joint between them is fixed), so their distance\n"
-      << "is a constant of the design and the avoidance could not change it.";
-  if (!pairs.always_contact.empty())
-    s << "\nIn contact (fine model) in all " << pairs.sampling.samples
-      << " random configurations within the joint limits (seed " << pairs.sampling.seed << ").";
-  for (const SegmentPair& p : pairs.always_yellow)
-    s << "\nWARNING: " << pairName(capsules, p) << " is inside the yellow zone in all " << pairs.sampling.samples
-      << " configurations but not always in contact: checked";
+    adjacent.push_back(pairName(capsules, p));
+  s << "Pairs never checked.\n" << wrapped(adjacent, 100);
+  s << "\nListed below, each with the rule that excludes it:\n"
+    << "- rigid: no DOF changes their relative pose (every joint between them is fixed): their distance\n"
+    << "  is a constant of the design that the avoidance could not change;\n"
+    << "- inseparable: the largest distance of their fine models over the DOFs on the tree path between\n"
+    << "  them is below the yellow zone (" << fixedDecimals(pairs.yellow_zone * 1e3, 1)
+    << " mm): no motion takes them out of it (in contact throughout\n"
+    << "  where it is 0 or less).\n"
+    << wrapped(words(searchSummary(pairs) + "."), 100);
   return s.str();
 }
 
 void emitExclusions(YAML::Emitter& out, const FittedPairs& pairs)
 {
   out << YAML::Key << "exclusions" << YAML::Value;
-  if (pairs.rigid.empty() && pairs.always_contact.empty())
+  if (pairs.rigid.empty() && pairs.inseparable.empty())
   {
     out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
     return;
   }
   out << YAML::BeginSeq;
-  const std::pair<const std::vector<SegmentPair>*, const char*> kinds[] = {
-      {&pairs.rigid, "rigid"}, {&pairs.always_contact, "always in contact"}};
-  for (const auto& kind : kinds)
-    for (const SegmentPair& p : *kind.first)
-      out << YAML::Flow << YAML::BeginSeq << pairs.checked.segments[p.a].link << pairs.checked.segments[p.b].link
-          << YAML::EndSeq << YAML::Comment(kind.second);
+  for (const std::vector<PairSeparation>* list : {&pairs.rigid, &pairs.inseparable})
+    for (const PairSeparation& s : *list)
+      out << YAML::Flow << YAML::BeginSeq << pairs.checked.segments[s.pair.a].link
+          << pairs.checked.segments[s.pair.b].link << YAML::EndSeq << YAML::Comment(separationText(s));
   out << YAML::EndSeq;
 }
 
@@ -203,12 +226,20 @@ void emitEffectors(YAML::Emitter& out, const RobotYaml& c)
 
 void emitRestPosture(YAML::Emitter& out, const RobotYaml& c)
 {
-  out << YAML::Comment("Rest posture (the joint center of eq. 4 outside the yellow zone): " + c.rest.method +
-                       ".\nClosest checked pair there: " + c.rest.closest_pair + " at " +
-                       fixedDecimals(c.rest.min_distance, 4) + " m" +
-                       (c.rest.clear ? " (clear of the yellow zone + " + fixedDecimals(c.rest_margin, 3) + " m)"
-                                     : " (NOT clear of the yellow zone)") +
-                       ".");
+  std::string comment = "Rest posture (the joint center of eq. 4 outside the yellow zone): " + c.rest.method +
+                        ".\nClosest checked pair there: " + c.rest.closest_pair + " at " +
+                        fixedDecimals(c.rest.min_distance, 4) + " m" +
+                        (c.rest.clear ? " (clear of the yellow zone + " + fixedDecimals(c.rest_margin, 3) + " m)"
+                                      : " (NOT clear of the yellow zone + " + fixedDecimals(c.rest_margin, 3) + " m)") +
+                        ".";
+  for (const RestBlocker& b : c.rest.blockers)
+  {
+    std::string text = wrapped(words("Blocking: " + restBlockerText(b)), 98);
+    for (std::size_t i = text.find('\n'); i != std::string::npos; i = text.find('\n', i + 1))
+      text.insert(i + 1, "  ");
+    comment += "\n" + text;
+  }
+  out << YAML::Comment(comment);
   out << YAML::Key << "rest_posture" << YAML::Value << YAML::BeginMap;
   for (std::size_t i = 0; i < c.dofs.size(); ++i)
     out << YAML::Key << c.dofs[i].name << YAML::Value << jointValue(c.rest.q[static_cast<int>(i)], c.dofs[i]);
@@ -299,6 +330,36 @@ FittedSegment fitSegment(const LinkGeometry& geometry, int link_index, bool trun
 std::string pairName(const CapsuleModel& c, const SegmentPair& p)
 {
   return "[" + c.segments[p.a].link + ", " + c.segments[p.b].link + "]";
+}
+
+std::string separationText(const PairSeparation& s)
+{
+  std::string names;
+  for (const std::string& n : s.dof_names)
+    names += (names.empty() ? "" : ", ") + n;
+  const std::string mm = fixedDecimals(std::abs(s.max_distance) * 1e3, 1);
+  if (s.dofs.empty())
+    return "rigid: " + (s.max_distance > 0.0 ? mm + " mm apart" : "overlapping by " + mm + " mm") +
+           " in every posture (no DOF between them)";
+  const std::string over = "over its " + std::to_string(s.dofs.size()) + " path DOF" + (s.dofs.size() == 1 ? "" : "s") +
+                           " (" + names + ")" + (s.sampled ? ", random points" : "");
+  if (s.max_distance <= 0.0)
+    return "inseparable, always in contact: overlapping by at least " + mm + " mm " + over;
+  return "inseparable: at most " + mm + " mm apart " + over;
+}
+
+std::string searchSummary(const FittedPairs& pairs)
+{
+  const SeparationOptions& o = pairs.search;
+  return "Separation search of " + std::to_string(pairs.searched) + " pairs: a grid over the limits of up to " +
+         std::to_string(o.max_grid_dofs) + " path DOFs, " + std::to_string(o.samples) + " random samples (seed " +
+         std::to_string(o.seed) + ") of the path DOFs of the " + std::to_string(pairs.sampled) +
+         " pairs with more, each refined by a coordinate ascent";
+}
+
+std::string restBlockerText(const RestBlocker& b)
+{
+  return b.name + " at " + fixedDecimals(b.distance * 1e3, 1) + " mm: " + b.advice;
 }
 
 bool coarseTooLarge(const LinkFit& fit, double warn_ratio)

@@ -1,5 +1,5 @@
-// A surface cut by planes across an axis into slabs, one capsule per slab (see capsule_fit.h,
-// slabPoints and fitSplit).
+// A surface cut by planes across an axis into slabs, or across two axes into the cells of a grid,
+// one capsule per piece (see capsule_fit.h, slabPoints, fitSplit, gridPoints and fitGrid).
 #include <self_collision_avoidance/fitting/capsule_fit.h>
 #include <self_collision_avoidance/fitting/detail.h>
 
@@ -35,39 +35,100 @@ Points clipToHalfSpace(const Points& poly, const Vec3& axis, double level, doubl
   }
   return result;
 }
+
+// The part of a convex polygon whose coordinate t = axis . x is in [a, b] (an infinite bound
+// does not clip): nothing is lost to rounding at the outer ends.
+Points clipToRange(Points poly, const Vec3& axis, double a, double b)
+{
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& p : poly)
+  {
+    lo = std::min(lo, p.dot(axis));
+    hi = std::max(hi, p.dot(axis));
+  }
+  if (poly.empty() || hi < a || lo > b)
+    return {};
+  if (std::isfinite(a) && lo < a)
+    poly = clipToHalfSpace(poly, axis, a, -1.0);
+  if (!poly.empty() && std::isfinite(b) && hi > b)
+    poly = clipToHalfSpace(poly, axis, b, 1.0);
+  return poly;
+}
+
+// Bounds of piece s of `cuts`: the outer pieces extend to infinity.
+void pieceBounds(const std::vector<double>& cuts, int s, double& a, double& b)
+{
+  const int pieces = static_cast<int>(cuts.size()) - 1;
+  a = s == 0 ? -std::numeric_limits<double>::infinity() : cuts[s];
+  b = s == pieces - 1 ? std::numeric_limits<double>::infinity() : cuts[s + 1];
+}
+
+// Evenly spaced cuts over the extent of the surface along `axis`.
+std::vector<double> evenCuts(const TriangleMesh& surface, const Vec3& axis, int pieces)
+{
+  double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
+  for (const Vec3& v : surface.vertices)
+  {
+    t_min = std::min(t_min, v.dot(axis));
+    t_max = std::max(t_max, v.dot(axis));
+  }
+  std::vector<double> cuts(pieces + 1);
+  for (int i = 0; i <= pieces; ++i)
+    cuts[i] = t_min + (t_max - t_min) * i / pieces;
+  return cuts;
+}
 }  // namespace
 
-std::vector<std::vector<Eigen::Vector3d>> slabPoints(const TriangleMesh& surface, const Eigen::Vector3d& axis_in,
-                                                     const std::vector<double>& cuts)
+std::vector<std::vector<Eigen::Vector3d>> gridPoints(const TriangleMesh& surface, const Eigen::Vector3d& u_in,
+                                                     const std::vector<double>& cuts_u, const Eigen::Vector3d& v_in,
+                                                     const std::vector<double>& cuts_v)
 {
-  const Vec3 axis = axis_in.normalized();
-  const int slabs = static_cast<int>(cuts.size()) - 1;
-  std::vector<Points> out(std::max(0, slabs));
-  if (slabs <= 0)
-    return out;
-  std::vector<double> t(surface.vertices.size());
-  for (std::size_t i = 0; i < t.size(); ++i)
-    t[i] = surface.vertices[i].dot(axis);
+  const Vec3 u = u_in.normalized(), v = v_in.normalized();
+  const int nu = static_cast<int>(cuts_u.size()) - 1, nv = static_cast<int>(cuts_v.size()) - 1;
+  std::vector<Points> out(std::max(0, nu) * std::max(0, nv));
   for (const Eigen::Vector3i& tri : surface.triangles)
   {
-    const double lo = std::min({t[tri[0]], t[tri[1]], t[tri[2]]});
-    const double hi = std::max({t[tri[0]], t[tri[1]], t[tri[2]]});
     const Points poly = {surface.vertices[tri[0]], surface.vertices[tri[1]], surface.vertices[tri[2]]};
-    for (int s = 0; s < slabs; ++s)
+    for (int i = 0; i < nu; ++i)
     {
-      // The outer slabs extend to infinity so that nothing is lost to rounding at the ends.
-      const double a = s == 0 ? -std::numeric_limits<double>::infinity() : cuts[s];
-      const double b = s == slabs - 1 ? std::numeric_limits<double>::infinity() : cuts[s + 1];
-      if (hi < a || lo > b)
-        continue;
-      Points piece = poly;
-      if (std::isfinite(a) && lo < a)
-        piece = clipToHalfSpace(piece, axis, a, -1.0);
-      if (!piece.empty() && std::isfinite(b) && hi > b)
-        piece = clipToHalfSpace(piece, axis, b, 1.0);
-      out[s].insert(out[s].end(), piece.begin(), piece.end());
+      double a, b;
+      pieceBounds(cuts_u, i, a, b);
+      const Points strip = clipToRange(poly, u, a, b);
+      for (int j = 0; j < nv && !strip.empty(); ++j)
+      {
+        double c, d;
+        pieceBounds(cuts_v, j, c, d);
+        const Points cell = clipToRange(strip, v, c, d);
+        out[i * nv + j].insert(out[i * nv + j].end(), cell.begin(), cell.end());
+      }
     }
   }
+  return out;
+}
+
+std::vector<std::vector<Eigen::Vector3d>> slabPoints(const TriangleMesh& surface, const Eigen::Vector3d& axis,
+                                                     const std::vector<double>& cuts)
+{
+  // A grid of one cell across the second direction: that cell is unbounded, nothing is clipped.
+  return gridPoints(surface, axis, cuts, axis, {0.0, 0.0});
+}
+
+std::vector<Primitive> fitGrid(const TriangleMesh& surface, const Eigen::Vector3d& u, int nu, const Eigen::Vector3d& v,
+                               int nv, bool minimise_volume)
+{
+  if (surface.vertices.empty())
+    throw std::invalid_argument("fitGrid: empty surface");
+  nu = std::max(1, nu);
+  nv = std::max(1, nv);
+  const std::vector<Points> cells =
+      gridPoints(surface, u, evenCuts(surface, u.normalized(), nu), v, evenCuts(surface, v.normalized(), nv));
+  // Each cell is a prism unbounded along u x v: its capsule may lie along any direction, the
+  // prism's one and the two cut normals are candidates besides the cell's principal axes.
+  const std::vector<Vec3> hints = {u, v, u.cross(v)};
+  std::vector<Primitive> out;
+  for (const Points& cell : cells)
+    if (!cell.empty())
+      out.push_back(fitPoints(cell, TriangleMesh{}, hints, true, minimise_volume));
   return out;
 }
 
@@ -77,16 +138,9 @@ std::vector<Primitive> fitSplit(const TriangleMesh& surface, const Eigen::Vector
   if (surface.vertices.empty())
     throw std::invalid_argument("fitSplit: empty surface");
   const Vec3 axis = axis_in.normalized();
-  double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
-  for (const Vec3& v : surface.vertices)
-  {
-    t_min = std::min(t_min, v.dot(axis));
-    t_max = std::max(t_max, v.dot(axis));
-  }
   pieces = std::max(1, pieces);
-  std::vector<double> cuts(pieces + 1);
-  for (int i = 0; i <= pieces; ++i)
-    cuts[i] = t_min + (t_max - t_min) * i / pieces;
+  std::vector<double> cuts = evenCuts(surface, axis, pieces);
+  const double t_min = cuts.front(), t_max = cuts.back();
 
   // Fit of one slab: without the axis refinement while the cuts move (speed), with it at the end.
   auto fitSlab = [&](const Points& pts, bool refine) -> Primitive {

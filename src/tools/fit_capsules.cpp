@@ -405,24 +405,19 @@ GainTemplate loadTemplate(const Options& o)
   return t;
 }
 
-// The checked pairs and exclusions, the sampling and its findings reported.
+// The checked pairs and exclusions, the separation search and the inseparable pairs reported.
 sca::FittedPairs checkedPairs(const Options& o, const sca::KinematicModel& model,
-                              const std::vector<sca::FittedSegment>& fitted, const sca::Zones& zones, int& warnings)
+                              const std::vector<sca::FittedSegment>& fitted, const sca::Zones& zones)
 {
   std::vector<sca::Segment> segments;
   for (const sca::FittedSegment& s : fitted)
     segments.push_back(s.segment);
   const sca::FittedPairs pairs = sca::choosePairs(model, segments, zones, o.samples, o.seed);
-  std::cerr << "fit_capsules: " << pairs.sampling.samples << " random configurations (seed " << pairs.sampling.seed
-            << "): " << pairs.always_contact.size() << " pair(s) always in contact, excluded\n";
-  for (const sca::SegmentPair& p : pairs.always_yellow)
-  {
-    ++warnings;
-    std::cerr << "fit_capsules: warning: pair " << sca::pairName(pairs.checked, p)
-              << " is inside the yellow zone in every one of " << pairs.sampling.samples
-              << " random configurations but not always in contact: kept (the avoidance will "
-              << "push it apart whenever it can)\n";
-  }
+  std::cerr << "fit_capsules: " << sca::searchSummary(pairs) << ": " << pairs.inseparable.size()
+            << " pair(s) inseparable, excluded\n";
+  for (const sca::PairSeparation& s : pairs.inseparable)
+    std::cerr << "fit_capsules: pair " << sca::pairName(pairs.checked, s.pair) << " excluded, " << sca::separationText(s)
+              << "\n";
   return pairs;
 }
 
@@ -439,6 +434,8 @@ sca::RestPostureResult restPosture(const Options& o, const sca::KinematicModel& 
     std::cerr << "fit_capsules: warning: no rest posture clear of the yellow zone found (" << rest.method
               << "); the closest pair " << rest.closest_pair << " is at " << sca::fixedDecimals(rest.min_distance, 4)
               << " m\n";
+    for (const sca::RestBlocker& b : rest.blockers)
+      std::cerr << "fit_capsules:   blocking: " << sca::restBlockerText(b) << "\n";
   }
   return rest;
 }
@@ -534,7 +531,7 @@ int run(const Options& o)
   yaml.template_yaml = packagePath(gain_template.path);
   yaml.zones = gain_template.zones;
   yaml.warn_ratio = o.warn_ratio;
-  yaml.pairs = checkedPairs(o, robot.model, yaml.segments, yaml.zones, warnings);
+  yaml.pairs = checkedPairs(o, robot.model, yaml.segments, yaml.zones);
   yaml.rest = restPosture(o, robot.model, yaml.pairs, yaml.zones, warnings);
   yaml.rest_margin = o.rest_margin;
   yaml.dofs = robot.model.dofs();
@@ -549,8 +546,8 @@ int run(const Options& o)
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << "fit_capsules: " << yaml.segments.size() << " segments, " << yaml.pairs.checked.pairs.size()
-            << " checked pairs, " << yaml.pairs.rigid.size() << " rigid and " << yaml.pairs.always_contact.size()
-            << " always-in-contact pairs excluded, " << yaml.effectors.size() << " effectors; " << warnings
+            << " checked pairs, " << yaml.pairs.rigid.size() << " rigid and " << yaml.pairs.inseparable.size()
+            << " inseparable pairs excluded, " << yaml.effectors.size() << " effectors; " << warnings
             << " warning(s); " << sca::fixedDecimals(seconds, 1) << " s"
             << (o.out.empty() ? "" : "; written to " + o.out) << "\n";
   return 0;

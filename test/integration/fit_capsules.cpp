@@ -329,8 +329,16 @@ TEST(FitCapsules, Biped7IsFittedLoadsAndEveryPrimitiveContainsItsMesh)
   const YAML::Node root = YAML::LoadFile(out);
   EXPECT_EQ(root["motion_control"]["walking"]["dofs"]["x"].as<std::string>(), "WalkX");
   EXPECT_EQ(root["motion_control"]["walking"]["dofs"]["yaw"].as<std::string>(), "WalkYaw");
-  // Reported on stderr: the always-in-contact sampling with its seed and count.
-  EXPECT_NE(run.err.find("2000 random configurations (seed 1)"), std::string::npos) << run.err;
+  // Reported on stderr: the separation search with the count and seed of its random samples.
+  EXPECT_NE(run.err.find("Separation search of 76 pairs"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("2000 random samples (seed 1)"), std::string::npos) << run.err;
+  // Every listed exclusion says which rule excludes it, with its figure (the legs are rigid).
+  const std::string text = readFile(out);
+  std::size_t rules = 0;
+  for (std::size_t i = text.find("]  # rigid: "); i != std::string::npos; i = text.find("]  # rigid: ", i + 1))
+    ++rules;
+  EXPECT_EQ(rules, 15u) << text;
+  EXPECT_EQ(rules, root["exclusions"].size()) << text;
 }
 
 TEST(FitCapsules, TheShippedBiped7ConfigIsWhatTheToolWrites)

@@ -10,11 +10,14 @@
 ///   a sphere -> that sphere; a box or mesh -> its bounding capsule (a box: along its longest axis;
 ///   a mesh: the principal axes of its surface (PCA) and the frame axes as candidate axes, the
 ///   best refined by a local search; per axis the thinnest capsule that contains every vertex, see
-///   fitCapsuleAlongAxis), or cut by planes across that axis into k slabs, each fitted the same
-///   way to its part of the surface: k the fewest pieces whose union volume is within
-///   `fine_tolerance` of the best up to `max_fine`, among the splits that do not grow the coarse
-///   primitive by more than `coarse_tolerance`. Pieces are merged greedily (least volume gain)
-///   while a link has more than `max_fine`.
+///   fitCapsuleAlongAxis), or split into pieces each fitted the same way to its part of the
+///   surface: slabs cut across that axis (fitSplit), strips side by side cut across its width
+///   (the largest extent across the axis), or a grid of cells cut across the axis and the width
+///   or across the width and the third direction (fitGrid): a single capsule covers a flat
+///   shape's cross-section poorly, strips cover it tightly. Among the splits that do not grow the
+///   coarse primitive by more than `coarse_tolerance`, the fewest pieces (up to `max_fine`) whose
+///   union volume is within `fine_tolerance` of the smallest. Pieces are merged greedily (least
+///   volume gain) while a link has more than `max_fine`.
 /// - coarse: the fine primitive itself when there is one; else one capsule around the fine
 ///   primitives, so that coarse contains fine contains geometry, and the coarse distance is a lower
 ///   bound of the fine one (the warning-zone switch of Section II never misses a closer fine pair).
@@ -162,6 +165,21 @@ std::vector<Primitive> fitSplit(const TriangleMesh& surface, const Eigen::Vector
                                 std::vector<std::vector<Eigen::Vector3d>>* piece_points = nullptr,
                                 bool minimise_volume = false);
 
+/// The pieces of a surface in the cells of a grid of planes across two orthogonal axes u and v:
+/// cell (i, j), index i * (cuts_v.size() - 1) + j, holds the vertices of the triangles clipped to
+/// cuts_u[i] <= u . x <= cuts_u[i+1] and cuts_v[j] <= v . x <= cuts_v[j+1] (the outer cells
+/// unbounded). A cell is a prism unbounded along u x v, so a line through a point of the solid
+/// along that direction leaves the solid through the surface inside the same cell: the convex
+/// hull of a cell's points contains the solid's part in it (for a closed surface).
+std::vector<std::vector<Eigen::Vector3d>> gridPoints(const TriangleMesh& surface, const Eigen::Vector3d& u,
+                                                     const std::vector<double>& cuts_u, const Eigen::Vector3d& v,
+                                                     const std::vector<double>& cuts_v);
+/// A surface split into nu x nv cells across u and v (evenly spaced cuts over its extent), one
+/// capsule (or sphere) per non-empty cell: flat or wide shapes, whose cross-section across their
+/// longest axis a single capsule covers poorly, as strips side by side.
+std::vector<Primitive> fitGrid(const TriangleMesh& surface, const Eigen::Vector3d& u, int nu, const Eigen::Vector3d& v,
+                               int nv, bool minimise_volume = false);
+
 // ---------------------------------------------------------------------------------------------
 // Fit of one link
 
@@ -245,38 +263,71 @@ std::vector<LinkGeometry> collectGeometry(const urdf::ModelInterface& urdf, cons
 /// rule: the tree path between the links passes through no other link with a segment).
 CapsuleModel makeCapsuleModel(const KinematicModel& model, const std::vector<Segment>& segments);
 
-/// Pairs of capsules.pairs whose relative pose no DOF changes (every joint on the tree path
-/// between the links is fixed): their distance is a constant of the design, and the avoidance
-/// could not change it (J_p = 0 on them).
+/// The DOFs on the tree path between two links: those that drive a joint between them (a mimic
+/// joint counts for the DOF it follows), in increasing order. Only they change the links'
+/// relative pose, so a pair's distance is a function of them alone.
+std::vector<int> pathDofs(const KinematicModel& model, int link_a, int link_b);
+
+/// Pairs of capsules.pairs whose relative pose no DOF changes (pathDofs is empty: every joint on
+/// the tree path between the links is fixed): their distance is a constant of the design, and
+/// the avoidance could not change it (J_p = 0 on them).
 std::vector<SegmentPair> rigidPairs(const KinematicModel& model, const CapsuleModel& capsules);
 
-/// Random joint vectors, uniform within the limits (a continuous joint in [-pi, pi]), evaluated
-/// with SelfDistanceCalculator: per pair of capsules.pairs how often the fine models were in contact
-/// (distance <= 0) and how often inside the yellow zone.
-struct ContactSampling
+/// The separation search of a pair (separatePair): its path DOFs only, the others at any value.
+struct SeparationOptions
 {
-  std::uint32_t seed = 0;
-  int samples = 0;
-  std::vector<int> contact_count;  ///< per capsules.pairs entry
-  std::vector<int> yellow_count;
-  std::vector<double> min_distance;  ///< smallest distance seen (inf: never inside the warning zone)
+  /// Up to this many path DOFs: a grid over their limits (a continuous joint: one turn); more:
+  /// `samples` random points of them.
+  int max_grid_dofs = 4;
+  int grid_budget = 4096;  ///< grid points per pair at most (per DOF at least 3, at most 64)
+  int samples = 2000;      ///< random points of the path DOFs of a pair with more than max_grid_dofs
+  std::uint32_t seed = 1;  ///< of those points (mixed with the pair's links: independent of the order)
+  int ascent_starts = 4;   ///< the best grid or random points the local ascent starts from
+  double tolerance = 1e-3; ///< rad or m: the coordinate ascent's smallest step
 };
-ContactSampling sampleContacts(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
-                               int samples, std::uint32_t seed);
 
-/// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except the rigid
-/// ones and those whose fine models are in contact in every one of `samples` random postures
-/// (sampleContacts over the non-rigid pairs). No pair is excluded because sampling never saw it
-/// close.
+/// The largest distance of a pair's fine models found over its path DOFs.
+struct PairSeparation
+{
+  SegmentPair pair{-1, -1};
+  std::vector<int> dofs;               ///< pathDofs
+  std::vector<std::string> dof_names;  ///< the same by name
+  /// m: the largest fine distance found (< 0: the models overlap in every posture searched); the
+  /// search stops once it reaches its `stop_at`, so a larger value is not searched for. Rigid
+  /// (no path DOF): the constant distance.
+  double max_distance = 0.0;
+  Eigen::VectorXd q;     ///< a joint vector where max_distance is reached
+  bool sampled = false;  ///< random points (more than max_grid_dofs path DOFs), not a grid
+  int evaluations = 0;   ///< distance evaluations
+};
+/// Grid (or random points) over the pair's path DOFs, then a coordinate ascent from the best
+/// `ascent_starts` points, step from the grid spacing halved down to `tolerance`, each DOF
+/// clamped into its limits. Deterministic. Stops as soon as a distance >= stop_at is found.
+PairSeparation separatePair(const KinematicModel& model, const CapsuleModel& capsules, const SegmentPair& pair,
+                            double stop_at, const SeparationOptions& options = {});
+
+/// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except
+/// - rigid: no path DOF (rigidPairs);
+/// - inseparable: the separation search over its path DOFs finds no posture where the fine
+///   models are as far apart as the yellow zone; no motion takes the pair out of it, so the
+///   avoidance would hold it in the yellow zone for good (in contact throughout when the
+///   largest distance is <= 0).
+/// A pair is never excluded because it is never seen close: only the largest distance decides.
 struct FittedPairs
 {
-  CapsuleModel checked;                     ///< the segments, pairs: the checked ones
+  CapsuleModel checked;                     ///< the segments; pairs: the checked ones
   std::vector<SegmentPair> adjacent;        ///< makeCapsuleModel's exclusions (the loader's too)
-  std::vector<SegmentPair> rigid;           ///< rigidPairs
-  std::vector<SegmentPair> always_contact;  ///< excluded
-  std::vector<SegmentPair> always_yellow;   ///< inside the yellow zone in every sample: checked
-  ContactSampling sampling;                 ///< over the non-rigid pairs
+  std::vector<PairSeparation> rigid;        ///< max_distance: the constant distance
+  std::vector<PairSeparation> inseparable;  ///< max_distance < yellow_zone: excluded
+  SeparationOptions search;                 ///< the search's settings
+  double yellow_zone = 0.0;                 ///< m, the threshold of the inseparable rule
+  int searched = 0;                         ///< non-rigid pairs searched
+  int sampled = 0;                          ///< of them by random points (more than max_grid_dofs)
 };
+FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
+                        const SeparationOptions& options);
+/// The same with the default search, `samples` random points and `seed` for the pairs with more
+/// than SeparationOptions::max_grid_dofs path DOFs.
 FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
                         int samples, std::uint32_t seed);
 
@@ -285,7 +336,7 @@ FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>&
 /// then, while the smallest pair is closer than yellow_zone + margin, moved by the virtual-force
 /// map of eq. 9 (dq = J_p^T n * step, the step that would close the gap to first order, at most
 /// `max_step` rad or m per DOF, clamped into the limits); if that does not get clear, random
-/// postures around the middle are tried and the clear one nearest to it is pushed again.
+/// postures around the middle are tried and the clear one nearest to it is taken.
 struct RestPostureOptions
 {
   double margin = 0.01;         ///< m beyond the yellow zone
@@ -294,6 +345,21 @@ struct RestPostureOptions
   int max_iterations = 300;
   int random_trials = 2000;
   std::uint32_t seed = 1;
+};
+/// A pair that keeps the rest posture from being clear: closer than yellow_zone + margin at the
+/// best posture found, what it can reach on its own, and what to change.
+struct RestBlocker
+{
+  SegmentPair pair{-1, -1};
+  std::string name;       ///< "[link_a, link_b]"
+  double distance = 0.0;  ///< m, at the posture found
+  /// m: the largest distance over its own path DOFs (separatePair, stopped at yellow + margin)
+  double reachable = 0.0;
+  std::vector<std::string> dofs;      ///< its path DOFs
+  /// Of those, the ones at a joint limit: where it is farthest apart if that is short of
+  /// yellow_zone + margin, else at the posture found.
+  std::vector<std::string> at_limit;
+  std::string advice;                 ///< what to change, one sentence
 };
 /// The rest posture found by the fitting: the posture, its smallest distance (m) and that pair.
 struct RestPostureResult
@@ -304,6 +370,8 @@ struct RestPostureResult
   bool clear = false;         ///< min_distance >= yellow_zone + margin
   int iterations = 0;
   std::string method;         ///< how it was found (for the report)
+  /// Not clear: every checked pair closer than yellow_zone + margin at q, closest first.
+  std::vector<RestBlocker> blockers;
 };
 RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
                                   const RestPostureOptions& options);

@@ -111,5 +111,21 @@ Primitive capsuleAround(const Balls& balls, const CapsuleFitOptions& options);
 Primitive fitPoints(const Points& points, const TriangleMesh& surface, const std::vector<Vec3>& extra_hints,
                     bool refine, bool minimise_volume);
 
+// ---------------------------------------------------------------------------------------------
+// Robot level (pair_separation.cpp)
+
+/// The range a search covers: the limits, [-pi, pi] where one is infinite (a continuous joint).
+void dofRange(const Dof& dof, double& lo, double& hi);
+/// Every DOF at the middle of its range, 0 (clamped into the limits) where the range is unbounded
+/// or wider than max_mid_range.
+Eigen::VectorXd middlePosture(const KinematicModel& model, double max_mid_range);
+Eigen::VectorXd clampToLimits(const KinematicModel& model, Eigen::VectorXd q);
+/// The distance of one pair's fine models (closed form over every primitive pair) at a state.
+double fineDistance(const CapsuleModel& capsules, const SegmentPair& pair, const KinematicState& state);
+/// The pairs of `checked` closer than `target` at posture q, closest first, each with what it
+/// reaches on its own and what to change (RestBlocker).
+std::vector<RestBlocker> restBlockers(const KinematicModel& model, const CapsuleModel& checked,
+                                      const Eigen::VectorXd& q, double target, std::uint32_t seed);
+
 }  // namespace fitting_detail
 }  // namespace self_collision_avoidance

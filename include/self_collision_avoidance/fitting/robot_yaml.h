@@ -37,6 +37,13 @@ bool coarseTooLarge(const LinkFit& fit, double warn_ratio);
 
 /// A pair as the file and the fitter's messages name it: "[link_a, link_b]".
 std::string pairName(const CapsuleModel& c, const SegmentPair& p);
+/// Why a rigid or inseparable pair is excluded, with its figure, e.g. "inseparable: at most
+/// 31.2 mm apart over its 2 path DOFs (l_elbow, l_wrist_yaw)".
+std::string separationText(const PairSeparation& s);
+/// How choosePairs searched: the pair count, the grid bound, the random samples and their seed.
+std::string searchSummary(const FittedPairs& pairs);
+/// A pair that keeps the rest posture from being clear: its distance there and what to change.
+std::string restBlockerText(const RestBlocker& b);
 
 /// Everything the fitting writes into a robot YAML.
 struct RobotYaml
