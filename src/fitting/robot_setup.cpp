@@ -71,6 +71,11 @@ public:
     , jb_(3, model.dofCount())
   {}
 
+  bool movable(int dof) const
+  {
+    return options_.movable.empty() || options_.movable[static_cast<std::size_t>(dof)];
+  }
+
   // The distance a clear posture has at least.
   double target() const { return target_; }
 
@@ -100,6 +105,9 @@ public:
       if (!(g2 > 1e-12))
         break;  // no DOF moves this pair apart
       Eigen::VectorXd dq = g * ((target_ - d) * 1.2 + 1e-4) / g2;
+      for (int i = 0; i < model_.dofCount(); ++i)
+        if (!movable(i))
+          dq[i] = 0.0;
       const double largest = dq.cwiseAbs().maxCoeff();
       if (largest > options_.max_step)
         dq *= options_.max_step / largest;
@@ -131,7 +139,7 @@ public:
       const double spread = std::min(1.0, 0.05 + k * 1.0 / options_.random_trials);
       Eigen::VectorXd candidate(model_.dofCount());
       for (int i = 0; i < model_.dofCount(); ++i)
-        candidate[i] = middle[i] + spread * half_range[i] * unit(rng);
+        candidate[i] = middle[i] + (movable(i) ? spread * half_range[i] * unit(rng) : 0.0);
       candidate = clampToLimits(model_, candidate);
       const double cost = (candidate - middle).cwiseQuotient(half_range.cwiseMax(1e-9)).norm();
       if (cost >= best_cost)
@@ -173,7 +181,11 @@ RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleMode
                                   const RestPostureOptions& options)
 {
   RestPostureResult out;
-  const Eigen::VectorXd middle = middlePosture(model, options.max_mid_range);
+  Eigen::VectorXd middle = middlePosture(model, options.max_mid_range);
+  for (int i = 0; i < model.dofCount(); ++i)
+    if (!options.movable.empty() && !options.movable[static_cast<std::size_t>(i)])
+      middle[i] = std::min(std::max(0.0, model.dofs()[static_cast<std::size_t>(i)].lower),
+                           model.dofs()[static_cast<std::size_t>(i)].upper);
   out.q = middle;
   out.method = "mid-range";
   if (capsules.pairs.empty())

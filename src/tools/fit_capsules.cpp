@@ -4,9 +4,11 @@
 //
 // Per link with geometry (its <collision>, else <visual> where the URDF has no collision at all)
 // one coarse primitive and up to N fine ones that contain it (include/.../capsule_fit.h), with
-// the fit metrics as comments; exclusions (adjacent, rigid, and the pairs random configurations
-// find ALWAYS in contact, seed and count printed); the effectors (the tips of the two longest
-// chains from the trunk, or --effector); a rest posture clear of the yellow zone; and the gain
+// the fit metrics as comments; exclusions (adjacent, rigid, and the pairs the separation search
+// over their path DOFs finds inseparable: never out of the yellow zone); a floating base as the
+// virtual planar base; the effectors (the tips of the two longest chains from the trunk that are
+// not legs, or --effector); the commanded DOFs (not the legs and fingers); a rest posture clear
+// of the yellow zone; and the gain
 // sections of a template robot YAML (default: the package's config/humanoid.yaml) with their
 // joint names mapped to this robot. The result is loaded with the core's parsers before it is
 // written; a config that would not load is an error (exit 1). The file's layout:
@@ -63,11 +65,13 @@ const char* kUsage =
     "  --template FILE      robot YAML whose gain sections are copied (default: the package's\n"
     "                       config/humanoid.yaml)\n"
     "  --template-urdf FILE the template's URDF (default: urdf/<name>.urdf next to its config/)\n"
-    "  --samples N          random configurations for the always-in-contact test (default 2000)\n"
-    "  --seed S             their seed (default 1)\n"
+    "  --samples N          random samples of the path DOFs of each pair with more than 4 of\n"
+    "                       them, in the separation search (default 2000)\n"
+    "  --seed S             their seed, also of the rest posture's random postures (default 1)\n"
     "  --max-fine-trunk N   fine primitives of the trunk links (default 10, paper Section II)\n"
     "  --max-fine-limb N    fine primitives of every other link (default 3)\n"
-    "  --fine-tolerance X   a split must lower the volume by more than X (default 0.05)\n"
+    "  --fine-tolerance X   the fewest pieces whose union volume is within X of the smallest\n"
+    "                       (default 0.05)\n"
     "  --warn-ratio X       warn where coarse volume / geometry volume exceeds X (default 3)\n"
     "  --rest-margin M      rest posture clearance beyond the yellow zone, m (default 0.01)\n"
     "  --visual-fallback    use <visual> of every link without <collision>\n"
@@ -466,13 +470,26 @@ sca::FittedPairs checkedPairs(const Options& o, const sca::KinematicModel& model
   return pairs;
 }
 
+// The rest posture with the margin asked for; where pairs that can leave the yellow zone only
+// by less than that block it, with half the margin, then with 1 mm (`margin` is the one found).
 sca::RestPostureResult restPosture(const Options& o, const sca::KinematicModel& model, const sca::FittedPairs& pairs,
-                                   const sca::Zones& zones, int& warnings)
+                                   const sca::Zones& zones, const std::vector<bool>& commanded, double& margin,
+                                   int& warnings)
 {
   sca::RestPostureOptions rest_options;
-  rest_options.margin = o.rest_margin;
   rest_options.seed = o.seed;
-  const sca::RestPostureResult rest = sca::findRestPosture(model, pairs.checked, zones, rest_options);
+  rest_options.movable = commanded;
+  sca::RestPostureResult rest;
+  for (const double m : {o.rest_margin, 0.5 * o.rest_margin, std::min(o.rest_margin, 0.001)})
+  {
+    margin = rest_options.margin = m;
+    rest = sca::findRestPosture(model, pairs.checked, zones, rest_options);
+    if (rest.clear)
+      break;
+  }
+  if (rest.clear && margin < o.rest_margin)
+    std::cerr << "fit_capsules: the rest posture is clear of the yellow zone by " << sca::fixedDecimals(margin, 4)
+              << " m only, not by --rest-margin " << sca::fixedDecimals(o.rest_margin, 4) << " m\n";
   if (!rest.clear)
   {
     ++warnings;
@@ -640,11 +657,13 @@ int run(const Options& o)
   yaml.zones = gain_template.zones;
   yaml.warn_ratio = o.warn_ratio;
   yaml.pairs = checkedPairs(o, robot.model, yaml.segments, yaml.zones);
-  yaml.rest = restPosture(o, robot.model, yaml.pairs, yaml.zones, warnings);
-  yaml.rest_margin = o.rest_margin;
-  yaml.dofs = robot.model.dofs();
-  yaml.effectors = effectors(o, robot.model, yaml.rest.q, yaml.segments);
+  // Effectors (named by side at the zero posture), then the DOFs they need commanded, then a
+  // rest posture that moves only those.
+  yaml.effectors = effectors(o, robot.model, robot.model.makeState().q, yaml.segments);
   yaml.effectors_given = !o.effectors.empty();
+  yaml.commanded = sca::commandedDofs(robot.model, yaml.effectors);
+  yaml.rest = restPosture(o, robot.model, yaml.pairs, yaml.zones, yaml.commanded, yaml.rest_margin, warnings);
+  yaml.dofs = robot.model.dofs();
   const int trunk = sca::findTrunkLink(robot.model);
   yaml.trunk = trunk < 0 ? std::string("?") : robot.model.linkName(trunk);
   templateGains(o, gain_template, robot.model, yaml, warnings);
@@ -653,7 +672,6 @@ int run(const Options& o)
     yaml.floating_base = robot.model.planarBase();
     yaml.floating_base->height = standingHeight(robot.model, yaml.segments, yaml.rest.q);
   }
-  yaml.commanded = sca::commandedDofs(robot.model, yaml.effectors);
   const std::string text = sca::robotYamlText(yaml);
   checkLoads(text, robot, o);
   writeText(text, o);

@@ -345,6 +345,9 @@ struct RestPostureOptions
   int max_iterations = 300;
   int random_trials = 2000;
   std::uint32_t seed = 1;
+  /// Per DOF, true for those the search may move (the commanded ones); the others rest at zero
+  /// clamped into their limits, the URDF's nominal stance (legs stand straight). Empty: all.
+  std::vector<bool> movable;
 };
 /// A pair that keeps the rest posture from being clear: closer than yellow_zone + margin at the
 /// best posture found, what it can reach on its own, and what to change.

@@ -17,7 +17,7 @@ zones: {warning: 0.1, yellow: 0.05, red: 0.003}
 floating_base:
   frame: odom
   joints: {x: walk_x, y: walk_y, yaw: walk_yaw}
-  height: 1.0298
+  height: 1.0435
 
 segments:
   - link: pelvis  # collision: 1 sphere; trunk link
@@ -65,9 +65,16 @@ segments:
     fine:  # 1 primitive: volume 1.76 x geometry, max protrusion 18.8 mm
       - {type: capsule, a: [-0.09, 0, -0.05], b: [0.19, 0, -0.05], radius: 0.0193}
   - link: torso_link  # collision: 1 box; trunk link
-    coarse: {type: capsule, a: [0, -0.08, 0.15], b: [0, 0.08, 0.15], radius: 0.0641}  # volume 2.47 x geometry, max protrusion 63.7 mm
-    fine:  # 1 primitive: volume 2.47 x geometry, max protrusion 63.7 mm
-      - {type: capsule, a: [0, -0.08, 0.15], b: [0, 0.08, 0.15], radius: 0.0641}
+    coarse: {type: capsule, a: [0, -0.08, 0.15], b: [0, 0.08, 0.15], radius: 0.0661}  # volume 2.66 x geometry, max protrusion 65.7 mm
+    fine:  # 8 primitives: volume 1.49 x geometry (Monte Carlo), max protrusion 23.3 mm
+      - {type: capsule, a: [-0.02, -0.08, 0.1125], b: [-0.02, 0.08, 0.1125], radius: 0.0236}
+      - {type: capsule, a: [0.02, -0.08, 0.1125], b: [0.02, 0.08, 0.1125], radius: 0.0236}
+      - {type: capsule, a: [-0.02, -0.08, 0.1375], b: [-0.02, 0.08, 0.1375], radius: 0.0236}
+      - {type: capsule, a: [0.02, -0.08, 0.1375], b: [0.02, 0.08, 0.1375], radius: 0.0236}
+      - {type: capsule, a: [-0.02, -0.08, 0.1625], b: [-0.02, 0.08, 0.1625], radius: 0.0236}
+      - {type: capsule, a: [0.02, -0.08, 0.1625], b: [0.02, 0.08, 0.1625], radius: 0.0236}
+      - {type: capsule, a: [-0.02, -0.08, 0.1875], b: [-0.02, 0.08, 0.1875], radius: 0.0236}
+      - {type: capsule, a: [0.02, -0.08, 0.1875], b: [0.02, 0.08, 0.1875], radius: 0.0236}
   - link: d435_left_imager_link  # collision: 1 sphere
     coarse: {type: sphere, center: [0, 0, 0], radius: 0.001}  # volume 1 x geometry, max protrusion 0 mm
     fine:  # 1 primitive: volume 1 x geometry, max protrusion 0 mm
@@ -115,13 +122,29 @@ segments:
 
 # Pairs never checked.
 # Adjacent (the tree path between them passes through no other segment; the loader excludes them
-# anyway): [pelvis, left_hip_yaw_link] [pelvis, right_hip_yaw_link] [pelvis, torso_link] [left_hip_yaw_link, left_hip_roll_link] [left_hip_roll_link, left_hip_pitch_link] [left_hip_pitch_link, left_knee_link] [left_knee_link, left_ankle_link] [right_hip_yaw_link, right_hip_roll_link] [right_hip_roll_link, right_hip_pitch_link] [right_hip_pitch_link, right_knee_link] [right_knee_link, right_ankle_link] [torso_link, d435_left_imager_link] [torso_link, d435_rgb_module_link] [torso_link, left_shoulder_pitch_link] [torso_link, mid360_link] [torso_link, right_shoulder_pitch_link] [left_shoulder_pitch_link, left_shoulder_roll_link] [left_shoulder_roll_link, left_shoulder_yaw_link] [left_shoulder_yaw_link, left_elbow_link] [right_shoulder_pitch_link, right_shoulder_roll_link] [right_shoulder_roll_link, right_shoulder_yaw_link] [right_shoulder_yaw_link, right_elbow_link]
-# Rigid: no DOF changes their relative pose (every joint between them is fixed), so their distance
-# is a constant of the design and the avoidance could not change it.
+# anyway): [pelvis, left_hip_yaw_link] [pelvis, right_hip_yaw_link] [pelvis, torso_link]
+# [left_hip_yaw_link, left_hip_roll_link] [left_hip_roll_link, left_hip_pitch_link]
+# [left_hip_pitch_link, left_knee_link] [left_knee_link, left_ankle_link]
+# [right_hip_yaw_link, right_hip_roll_link] [right_hip_roll_link, right_hip_pitch_link]
+# [right_hip_pitch_link, right_knee_link] [right_knee_link, right_ankle_link]
+# [torso_link, d435_left_imager_link] [torso_link, d435_rgb_module_link]
+# [torso_link, left_shoulder_pitch_link] [torso_link, mid360_link]
+# [torso_link, right_shoulder_pitch_link] [left_shoulder_pitch_link, left_shoulder_roll_link]
+# [left_shoulder_roll_link, left_shoulder_yaw_link] [left_shoulder_yaw_link, left_elbow_link]
+# [right_shoulder_pitch_link, right_shoulder_roll_link]
+# [right_shoulder_roll_link, right_shoulder_yaw_link] [right_shoulder_yaw_link, right_elbow_link]
+# Listed below, each with the rule that excludes it:
+# - rigid: no DOF changes their relative pose (every joint between them is fixed): their distance
+#   is a constant of the design that the avoidance could not change;
+# - inseparable: the largest distance of their fine models over the DOFs on the tree path between
+#   them is below the yellow zone (50 mm): no motion takes them out of it (in contact throughout
+#   where it is 0 or less).
+# Separation search of 228 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
+# (seed 1) of the path DOFs of the 117 pairs with more, each refined by a coordinate ascent.
 exclusions:
-  - [d435_left_imager_link, d435_rgb_module_link]  # rigid
-  - [d435_left_imager_link, mid360_link]  # rigid
-  - [d435_rgb_module_link, mid360_link]  # rigid
+  - [d435_left_imager_link, d435_rgb_module_link]  # rigid: 13 mm apart in every posture (no DOF between them)
+  - [d435_left_imager_link, mid360_link]  # rigid: 64.2 mm apart in every posture (no DOF between them)
+  - [d435_rgb_module_link, mid360_link]  # rigid: 69.6 mm apart in every posture (no DOF between them)
 
 # Position tasks: the tips of the two longest chains from the trunk 'torso_link'.
 effectors:
@@ -129,21 +152,21 @@ effectors:
   - {name: right_arm, frame: right_elbow_link, point: [0.17, 0, 0]}
 
 # Rest posture (the joint center of eq. 4 outside the yellow zone): mid-range.
-# Closest checked pair there: left_hip_yaw_link - left_hip_pitch_link at 0.0948 m (clear of the yellow zone + 0.01 m).
+# Closest checked pair there: left_hip_yaw_link - left_hip_pitch_link at 0.093 m (clear of the yellow zone + 0.01 m).
 rest_posture:
   walk_x: 0
   walk_y: 0
   walk_yaw: 0
   left_hip_yaw_joint: 0
   left_hip_roll_joint: 0
-  left_hip_pitch_joint: -0.305
-  left_knee_joint: 0.895
-  left_ankle_joint: -0.175
+  left_hip_pitch_joint: 0
+  left_knee_joint: 0
+  left_ankle_joint: 0
   right_hip_yaw_joint: 0
   right_hip_roll_joint: 0
-  right_hip_pitch_joint: -0.305
-  right_knee_joint: 0.895
-  right_ankle_joint: -0.175
+  right_hip_pitch_joint: 0
+  right_knee_joint: 0
+  right_ankle_joint: 0
   torso_joint: 0
   left_shoulder_pitch_joint: 0
   left_shoulder_roll_joint: 1.385
