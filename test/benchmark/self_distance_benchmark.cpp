@@ -13,6 +13,9 @@
 //   BM_FclCapsulePairNarrowPhase         FCL's capsuleCapsuleDistance called directly (no dispatch)
 //   BM_ClosedFormCapsulePair             the core's closed form (segment_distance.h), same pair
 //
+//   BM_SelfDistanceFitted/ROBOT_rest, _random  the BM_SelfDistance cycle on each fitted robot (biped7,
+//                                        the Unitree H1 and G1 fixtures) at rest and over random postures
+//
 // rest = the YAML rest posture; near = the left forearm against the left thigh (the posture of
 // the rostest, >= 3 pairs inside the warning zone). Counters per cycle: coarse/fine narrow-phase
 // calls and the pairs inside the warning zone.
@@ -32,7 +35,13 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -342,5 +351,83 @@ void BM_ClosedFormCapsulePair(benchmark::State& bench)
   }
 }
 BENCHMARK(BM_ClosedFormCapsulePair);
+
+// The fitted robots (fit_capsules' output), each with its URDF: the cycle of BM_SelfDistance at
+// the rest posture and over random postures within the joint limits (the walking DOFs at 0),
+// one posture per iteration from a fixed set.
+struct FittedRobot
+{
+  KinematicModel model;
+  RobotConfig config;
+  std::vector<Eigen::VectorXd> postures;
+};
+
+const FittedRobot& fitted(const std::string& urdf, const std::string& yaml)
+{
+  static std::map<std::string, std::unique_ptr<FittedRobot>> robots;
+  std::unique_ptr<FittedRobot>& robot = robots[urdf];
+  if (!robot)
+  {
+    const std::string source = SCA_SOURCE_DIR;
+    std::ifstream file(source + "/" + urdf);
+    std::stringstream text;
+    text << file.rdbuf();
+    const YAML::Node root = loadYamlFile(source + "/" + yaml);
+    KinematicModel model = modelFromUrdf(text.str(), root);
+    RobotConfig config = parseRobotConfig(root, model);
+    robot.reset(new FittedRobot{std::move(model), std::move(config), {}});
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int k = 0; k < 64; ++k)
+    {
+      Eigen::VectorXd q = robot->config.rest_posture;
+      for (int i = 0; i < robot->model.dofCount(); ++i)
+      {
+        const Dof& d = robot->model.dofs()[static_cast<std::size_t>(i)];
+        if (std::isfinite(d.lower) && std::isfinite(d.upper) && d.upper - d.lower < 10.0)
+          q[i] = d.lower + (d.upper - d.lower) * unit(rng);
+      }
+      robot->postures.push_back(q);
+    }
+  }
+  return *robot;
+}
+
+void BM_SelfDistanceFitted(benchmark::State& bench, const std::string& urdf, const std::string& yaml, bool random)
+{
+  const FittedRobot& robot = fitted(urdf, yaml);
+  SelfDistanceCalculator self_distance(robot.model, robot.config.capsules, robot.config.zones);
+  SelfDistanceResult result = self_distance.makeResult();
+  KinematicState state = robot.model.makeState();
+  std::size_t k = 0;
+  double calls = 0.0, pairs = 0.0, cycles = 0.0;
+  for (auto _ : bench)
+  {
+    const Eigen::VectorXd& q = random ? robot.postures[k++ % robot.postures.size()] : robot.config.rest_posture;
+    robot.model.forwardKinematics(q, state);
+    self_distance.compute(state, result);
+    benchmark::DoNotOptimize(result.minimum.distance);
+    calls += result.coarse_evaluations + result.fine_evaluations;
+    pairs += static_cast<double>(result.pairs.size());
+    cycles += 1.0;
+  }
+  bench.counters["checked_pairs"] = static_cast<double>(robot.config.capsules.pairs.size());
+  bench.counters["dofs"] = robot.model.dofCount();
+  bench.counters["links"] = robot.model.linkCount();
+  bench.counters["narrow_phase_calls"] = calls / std::max(cycles, 1.0);
+  bench.counters["warning_pairs"] = pairs / std::max(cycles, 1.0);
+}
+BENCHMARK_CAPTURE(BM_SelfDistanceFitted, biped7_rest, std::string("urdf/biped7.urdf"), std::string("config/biped7.yaml"),
+                  false);
+BENCHMARK_CAPTURE(BM_SelfDistanceFitted, biped7_random, std::string("urdf/biped7.urdf"),
+                  std::string("config/biped7.yaml"), true);
+BENCHMARK_CAPTURE(BM_SelfDistanceFitted, h1_rest, std::string("test/data/h1/h1.urdf"),
+                  std::string("test/data/h1/h1.yaml"), false);
+BENCHMARK_CAPTURE(BM_SelfDistanceFitted, h1_random, std::string("test/data/h1/h1.urdf"),
+                  std::string("test/data/h1/h1.yaml"), true);
+BENCHMARK_CAPTURE(BM_SelfDistanceFitted, g1_rest, std::string("test/data/g1/g1_29dof_rev_1_0.urdf"),
+                  std::string("test/data/g1/g1.yaml"), false);
+BENCHMARK_CAPTURE(BM_SelfDistanceFitted, g1_random, std::string("test/data/g1/g1_29dof_rev_1_0.urdf"),
+                  std::string("test/data/g1/g1.yaml"), true);
 
 }  // namespace
