@@ -116,6 +116,27 @@ double parseNumber(const std::string& flag, const std::string& text, double lo, 
   }
 }
 
+// --effector LINK or LINK:X,Y,Z (a point in the link's frame, m); a bad point is a usage error.
+std::optional<Eigen::Vector3d> effectorPoint(const std::string& e, std::string& link)
+{
+  const std::size_t colon = e.find(':');
+  link = e.substr(0, colon);
+  if (colon == std::string::npos)
+    return std::nullopt;
+  std::stringstream in(e.substr(colon + 1));
+  Eigen::Vector3d p;
+  std::string item;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (!std::getline(in, item, ','))
+      throw UsageError("--effector " + e + ": expected LINK:X,Y,Z");
+    p[k] = parseNumber("--effector " + e, item, -10.0, 10.0);
+  }
+  if (std::getline(in, item, ','))
+    throw UsageError("--effector " + e + ": expected LINK:X,Y,Z");
+  return p;
+}
+
 Options parseArguments(int argc, char** argv)
 {
   Options o;
@@ -180,6 +201,9 @@ Options parseArguments(int argc, char** argv)
   }
   if (o.urdf.empty())
     throw UsageError("no URDF given");
+  std::string link;
+  for (const std::string& e : o.effectors)
+    effectorPoint(e, link);  // refuses a bad point before any work
   return o;
 }
 
@@ -502,7 +526,6 @@ sca::RestPostureResult restPosture(const Options& o, const sca::KinematicModel& 
   return rest;
 }
 
-// --effector LINK or LINK:X,Y,Z.
 // An arm that ends in a body, not in a frame (the leaf link has geometry): the effector is the
 // far end of that body, the end of its fine primitives' axes farthest from the link origin.
 void effectorAtTheEnd(const sca::KinematicModel& model, const std::vector<sca::FittedSegment>& segments,
@@ -535,23 +558,8 @@ std::vector<sca::Effector> effectors(const Options& o, const sca::KinematicModel
   std::vector<std::optional<Eigen::Vector3d>> points;
   for (const std::string& e : o.effectors)
   {
-    const std::size_t colon = e.find(':');
-    links.push_back(e.substr(0, colon));
-    points.emplace_back();
-    if (colon == std::string::npos)
-      continue;
-    std::stringstream in(e.substr(colon + 1));
-    Eigen::Vector3d p;
-    std::string item;
-    for (int k = 0; k < 3; ++k)
-    {
-      if (!std::getline(in, item, ','))
-        throw UsageError("--effector " + e + ": expected LINK:X,Y,Z");
-      p[k] = parseNumber("--effector " + e, item, -10.0, 10.0);
-    }
-    if (std::getline(in, item, ','))
-      throw UsageError("--effector " + e + ": expected LINK:X,Y,Z");
-    points.back() = p;
+    links.emplace_back();
+    points.push_back(effectorPoint(e, links.back()));
   }
   std::vector<sca::Effector> found =
       o.effectors.empty() ? sca::findArmEffectors(model, rest) : sca::namedEffectors(model, links, rest);

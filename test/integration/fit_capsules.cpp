@@ -341,22 +341,67 @@ TEST(FitCapsules, Biped7IsFittedLoadsAndEveryPrimitiveContainsItsMesh)
   EXPECT_EQ(rules, root["exclusions"].size()) << text;
 }
 
-TEST(FitCapsules, TheShippedBiped7ConfigIsWhatTheToolWrites)
+// Every section, the gains copied from config/humanoid.yaml included: after a change there (or
+// to the fitter, or to the URDF) the fitted file must be written again.
+void expectFittedFileIsWhatTheToolWrites(const std::string& urdf, const std::string& options, const std::string& yaml)
 {
-  const ToolRun run = runTool("urdf/biped7.urdf");
+  const ToolRun run = runTool(urdf + " " + options);
   ASSERT_EQ(run.status, 0) << run.err;
-  // Every section, the gains copied from config/humanoid.yaml included: after a change there
-  // (or to the fitter, or to biped7.urdf) the shipped file must be written again.
   const YAML::Node fresh = YAML::Load(run.out);
-  const YAML::Node shipped = YAML::LoadFile(sourcePath("config/biped7.yaml"));
+  const YAML::Node shipped = YAML::LoadFile(sourcePath(yaml));
   std::set<std::string> keys;
   for (const YAML::Node& root : {fresh, shipped})
     for (const auto& entry : root)
       keys.insert(entry.first.as<std::string>());
   for (const std::string& key : keys)
-    EXPECT_EQ(emit(fresh[key]), emit(shipped[key])) << key << ": config/biped7.yaml is stale; regenerate it with "
-                                                    << "rosrun self_collision_avoidance fit_capsules urdf/biped7.urdf "
-                                                    << "--out config/biped7.yaml";
+    EXPECT_EQ(emit(fresh[key]), emit(shipped[key])) << key << ": " << yaml << " is stale; regenerate it with "
+                                                    << "rosrun self_collision_avoidance fit_capsules " << urdf << " "
+                                                    << options << (options.empty() ? "" : " ") << "--out " << yaml;
+}
+
+TEST(FitCapsules, TheShippedBiped7ConfigIsWhatTheToolWrites)
+{
+  expectFittedFileIsWhatTheToolWrites("urdf/biped7.urdf", "", "config/biped7.yaml");
+}
+
+TEST(FitCapsules, TheH1AndG1FixtureConfigsAreWhatTheToolWrites)
+{
+  expectFittedFileIsWhatTheToolWrites("test/data/h1/h1.urdf", "", "test/data/h1/h1.yaml");
+  expectFittedFileIsWhatTheToolWrites("test/data/g1/g1_29dof_rev_1_0.urdf", "--visual-fallback", "test/data/g1/g1.yaml");
+}
+
+// A real humanoid URDF as users bring them: the H1's root floats, its legs have 5 DOFs each (more
+// than its 4-DOF arms), and its arms end at the elbow link.
+TEST(FitCapsules, TheH1GetsAPlanarBaseArmEffectorsAndMeasuredLegs)
+{
+  const ToolRun run = runTool("test/data/h1/h1.urdf");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const YAML::Node root = YAML::Load(run.out);
+  ASSERT_TRUE(root["floating_base"]) << run.out;
+  EXPECT_EQ(root["floating_base"]["frame"].as<std::string>(), "odom");
+  EXPECT_GT(root["floating_base"]["height"].as<double>(), 0.9);  // the pelvis about 1 m up
+  ASSERT_EQ(root["effectors"].size(), 2u);
+  EXPECT_EQ(root["effectors"][0]["frame"].as<std::string>(), "left_elbow_link");
+  EXPECT_EQ(root["effectors"][1]["frame"].as<std::string>(), "right_elbow_link");
+  EXPECT_TRUE(root["effectors"][0]["point"]) << "the arm ends in a body: the effector is its far end";
+  std::set<std::string> commanded;
+  for (const YAML::Node& n : root["motion_control"]["commanded_joints"])
+    commanded.insert(n.as<std::string>());
+  EXPECT_TRUE(commanded.count("walk_x") && commanded.count("torso_joint") && commanded.count("left_elbow_joint"));
+  EXPECT_FALSE(commanded.count("left_knee_joint") || commanded.count("right_hip_yaw_joint"));
+  EXPECT_EQ(root["motion_control"]["walking"]["dofs"]["x"].as<std::string>(), "walk_x");
+  EXPECT_NE(run.out.find("(clear of the yellow zone"), std::string::npos) << "no clear rest posture";
+
+  // The point given on the command line.
+  const ToolRun given = runTool("test/data/h1/h1.urdf --effector left_elbow_link:0.2,0,-0.01 right_elbow_link");
+  ASSERT_EQ(given.status, 0) << given.err;
+  const YAML::Node g = YAML::Load(given.out);
+  EXPECT_DOUBLE_EQ(g["effectors"][0]["point"][0].as<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(g["effectors"][0]["point"][2].as<double>(), -0.01);
+  EXPECT_FALSE(g["effectors"][1]["point"]) << "a link given without a point is its origin";
+  const ToolRun bad = runTool("test/data/h1/h1.urdf --effector left_elbow_link:0.2,0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("expected LINK:X,Y,Z"), std::string::npos) << bad.err;
 }
 
 TEST(FitCapsules, BadInputsGetOneMessagePerLinkAndTheRestIsFitted)
