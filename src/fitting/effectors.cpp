@@ -229,9 +229,42 @@ std::vector<Effector> findArmEffectors(const KinematicModel& model, const Eigen:
     return a.dofs != b.dofs ? a.dofs > b.dofs : a.links > b.links;
   });
   std::vector<int> frames;
+  const std::vector<std::vector<int>> children = childLinks(model);
   for (std::size_t i = 0; i < branches.size() && i < 2; ++i)
-    frames.push_back(branches[i].leaf);
+  {
+    // Along the arm, the hand is where the chain splits into fingers.
+    std::vector<int> path;
+    for (int l = branches[i].leaf; l >= 0 && l != trunk; l = model.parentLink(l))
+      path.insert(path.begin(), l);
+    int frame = branches[i].leaf;
+    for (int l : path)
+      if (movableBranches(model, children, l) >= 2)
+      {
+        frame = l;
+        break;
+      }
+    frames.push_back(frame);
+  }
   return nameEffectors(model, frames, posture);
+}
+
+std::vector<int> fingerLinks(const KinematicModel& model, int hand)
+{
+  const std::vector<std::vector<int>> children = childLinks(model);
+  std::vector<int> out;
+  if (hand < 0 || movableBranches(model, children, hand) < 2)
+    return out;
+  std::vector<int> stack = children[static_cast<std::size_t>(hand)];
+  while (!stack.empty())
+  {
+    const int l = stack.back();
+    stack.pop_back();
+    out.push_back(l);
+    for (int c : children[static_cast<std::size_t>(l)])
+      stack.push_back(c);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 std::vector<Effector> namedEffectors(const KinematicModel& model, const std::vector<std::string>& frames,

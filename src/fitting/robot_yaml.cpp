@@ -116,6 +116,12 @@ std::string headerComment(const RobotYaml& c)
     for (const std::string& l : c.ignored_visual)
       s << " " << l;
   }
+  if (!c.merged_fingers.empty())
+  {
+    s << "\nFingers merged into their hand's segment (at the zero posture):";
+    for (const std::string& l : c.merged_fingers)
+      s << " " << l;
+  }
   return s.str();
 }
 

@@ -384,12 +384,47 @@ double standingHeight(const sca::KinematicModel& model, const std::vector<sca::F
 // Every link with geometry fitted (yaml.segments), bad elements (yaml.errors) and too large
 // coarse primitives reported; the links without a segment noted in `yaml`. Returns the number of
 // warnings.
-int fitLinks(const Options& o, const Robot& robot, sca::RobotYaml& yaml)
+// Fingers belong to the hand (a segment is a body between the arm's joints): their geometry at
+// the zero posture, in the hand's frame, joins the hand's; they get no segment of their own.
+void mergeFingers(const sca::KinematicModel& model, const std::vector<sca::Effector>& effectors,
+                  std::vector<sca::LinkGeometry>& geometry, sca::RobotYaml& yaml)
+{
+  sca::KinematicState state = model.makeState();
+  model.forwardKinematics(state.q, state);
+  auto find = [&](const std::string& link) {
+    return std::find_if(geometry.begin(), geometry.end(), [&](const sca::LinkGeometry& g) { return g.link == link; });
+  };
+  for (const sca::Effector& e : effectors)
+  {
+    const int hand = model.linkIndex(e.frame);
+    const auto hand_geometry = find(e.frame);
+    if (hand_geometry == geometry.end())
+      continue;
+    const Eigen::Isometry3d to_hand = state.link_poses[static_cast<std::size_t>(hand)].inverse();
+    for (int f : sca::fingerLinks(model, hand))
+    {
+      const auto finger = find(model.linkName(f));
+      if (finger == geometry.end() || finger->shapes.empty())
+        continue;
+      for (sca::Shape shape : finger->shapes)
+      {
+        shape.pose = to_hand * state.link_poses[static_cast<std::size_t>(f)] * shape.pose;
+        shape.source = finger->link + " " + shape.source;
+        hand_geometry->shapes.push_back(shape);
+      }
+      yaml.merged_fingers.push_back(finger->link + " (into " + e.frame + ")");
+      geometry.erase(finger);
+    }
+  }
+}
+
+int fitLinks(const Options& o, const Robot& robot, const std::vector<sca::Effector>& effectors, sca::RobotYaml& yaml)
 {
   const std::string urdf_dir = directoryOf(o.urdf);
-  const std::vector<sca::LinkGeometry> geometry = sca::collectGeometry(
+  std::vector<sca::LinkGeometry> geometry = sca::collectGeometry(
       *robot.urdf, robot.model.linkNames(), [&](const std::string& uri) { return loadMesh(uri, urdf_dir); },
       o.visual_fallback);
+  mergeFingers(robot.model, effectors, geometry, yaml);
   const std::vector<int> trunk = sca::trunkChain(robot.model);
   int warnings = 0;
   for (const sca::LinkGeometry& g : geometry)
@@ -526,13 +561,15 @@ sca::RestPostureResult restPosture(const Options& o, const sca::KinematicModel& 
   return rest;
 }
 
-// An arm that ends in a body, not in a frame (the leaf link has geometry): the effector is the
-// far end of that body, the end of its fine primitives' axes farthest from the link origin.
+// An arm that ends in a body, not in a frame (the leaf link, or a hand with its fingers, has
+// geometry): the effector is the far end of that body, the end of its fine primitives' axes
+// farthest from the link origin.
 void effectorAtTheEnd(const sca::KinematicModel& model, const std::vector<sca::FittedSegment>& segments,
                       sca::Effector& e)
 {
+  const bool hand = !sca::fingerLinks(model, e.link_index).empty();  // its fingers are in its segment
   for (int l = 0; l < model.linkCount(); ++l)
-    if (model.parentLink(l) == e.link_index)
+    if (model.parentLink(l) == e.link_index && !hand)
       return;
   for (const sca::FittedSegment& s : segments)
   {
@@ -551,8 +588,9 @@ void effectorAtTheEnd(const sca::KinematicModel& model, const std::vector<sca::F
   }
 }
 
-std::vector<sca::Effector> effectors(const Options& o, const sca::KinematicModel& model, const Eigen::VectorXd& rest,
-                                     const std::vector<sca::FittedSegment>& segments)
+// The effectors named by side at `posture`, with the points given on the command line; the
+// others at the end of their body once the segments are fitted (effectorAtTheEnd).
+std::vector<sca::Effector> effectors(const Options& o, const sca::KinematicModel& model, const Eigen::VectorXd& rest)
 {
   std::vector<std::string> links;
   std::vector<std::optional<Eigen::Vector3d>> points;
@@ -574,8 +612,6 @@ std::vector<sca::Effector> effectors(const Options& o, const sca::KinematicModel
       e.point = *points[k];
       e.has_point = true;
     }
-    else if (given == links.end())
-      effectorAtTheEnd(model, segments, e);
   }
   return found;
 }
@@ -656,7 +692,13 @@ int run(const Options& o)
   yaml.robot = robot.urdf->getName();
   yaml.urdf = packagePath(o.urdf);
   yaml.command_line = o.command_line;
-  int warnings = fitLinks(o, robot, yaml);
+  // Effectors first (named by side at the zero posture): their hands take in the fingers.
+  yaml.effectors = effectors(o, robot.model, robot.model.makeState().q);
+  yaml.effectors_given = !o.effectors.empty();
+  int warnings = fitLinks(o, robot, yaml.effectors, yaml);
+  if (o.effectors.empty())
+    for (sca::Effector& e : yaml.effectors)
+      effectorAtTheEnd(robot.model, yaml.segments, e);
   reportLinksWithoutSegment(*robot.urdf, yaml);
   if (yaml.segments.size() < 2)
     throw std::runtime_error("fewer than two links with usable geometry: nothing to check");
@@ -665,10 +707,7 @@ int run(const Options& o)
   yaml.zones = gain_template.zones;
   yaml.warn_ratio = o.warn_ratio;
   yaml.pairs = checkedPairs(o, robot.model, yaml.segments, yaml.zones);
-  // Effectors (named by side at the zero posture), then the DOFs they need commanded, then a
-  // rest posture that moves only those.
-  yaml.effectors = effectors(o, robot.model, robot.model.makeState().q, yaml.segments);
-  yaml.effectors_given = !o.effectors.empty();
+  // The DOFs the effectors need commanded, then a rest posture that moves only those.
   yaml.commanded = sca::commandedDofs(robot.model, yaml.effectors);
   yaml.rest = restPosture(o, robot.model, yaml.pairs, yaml.zones, yaml.commanded, yaml.rest_margin, warnings);
   yaml.dofs = robot.model.dofs();

@@ -381,11 +381,15 @@ RestPostureResult findRestPosture(const KinematicModel& model, const CapsuleMode
 
 /// The trunk: the link whose two largest branches with movable joints that are not legs
 /// (LegTest) hold the most DOFs along their longest chains (the arms meet there; deeper wins a
-/// tie); -1 if there is none. The arm effectors: the leaf links of the two branches from the
-/// trunk that are not legs with the most DOFs (ties: the longer chain), named left_arm /
+/// tie); -1 if there is none. The arm effectors: the leaf links (or the hands, fingerLinks) of the
+/// two branches from the trunk that are not legs with the most DOFs (ties: the longer chain), named left_arm /
 /// right_arm by the sign of their y coordinate in the trunk frame at the middle posture.
 int findTrunkLink(const KinematicModel& model);
 std::vector<Effector> findArmEffectors(const KinematicModel& model, const Eigen::VectorXd& posture);
+/// The fingers of a hand: every link below `hand` when at least two branches with movable joints
+/// leave it (the chain splits into fingers there); empty otherwise. Arm effectors stop at the
+/// first such link of their chain, and the fitter merges the fingers into the hand's segment.
+std::vector<int> fingerLinks(const KinematicModel& model, int hand);
 /// Effectors on the given frames, named as above; throws std::invalid_argument for an unknown link.
 std::vector<Effector> namedEffectors(const KinematicModel& model, const std::vector<std::string>& frames,
                                      const Eigen::VectorXd& posture);

@@ -56,6 +56,7 @@ struct RobotYaml
   std::vector<std::string> errors;          ///< per unreadable element, "link L: ..."
   std::vector<std::string> no_geometry;     ///< links without geometry
   std::vector<std::string> ignored_visual;  ///< links with only visual geometry, not used
+  std::vector<std::string> merged_fingers;  ///< "finger (into hand)": geometry in the hand's segment
   Zones zones;                              ///< the template's
   std::vector<FittedSegment> segments;
   double warn_ratio = 3.0;  ///< see coarseTooLarge
