@@ -95,12 +95,22 @@ segments:
 # Listed below, each with the rule that excludes it:
 # - rigid: no DOF changes their relative pose (every joint between them is fixed): their distance
 #   is a constant of the design that the avoidance could not change;
+# - neighbours: every joint between them is in one joint group, revolute joints one after the
+#   other whose axes pass within 50 mm of one point (a 2- or 3-axis joint; links on fixed
+#   joints are one body): they meet at that joint by construction, like adjacent links, whichever
+#   parts of the joint carry geometry;
 # - inseparable: the largest distance of their fine models over the DOFs on the tree path between
 #   them is below the yellow zone (50 mm): no motion takes them out of it (in contact throughout
 #   where it is 0 or less).
-# Separation search of 76 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
+# Separation search of 70 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
 # (seed 1) of the path DOFs of the 59 pairs with more, each refined by a coordinate ascent.
 exclusions:
+  - [LeftThigh, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
+  - [LeftShin, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
+  - [LeftFoot, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
+  - [RightThigh, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
+  - [RightShin, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
+  - [RightFoot, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
   - [Pelvis, LeftShin]  # rigid: 312.4 mm apart in every posture (no DOF between them)
   - [Pelvis, LeftFoot]  # rigid: 700.3 mm apart in every posture (no DOF between them)
   - [Pelvis, RightShin]  # rigid: 312.4 mm apart in every posture (no DOF between them)
@@ -123,7 +133,7 @@ effectors:
   - {name: right_arm, frame: RightPalm}
 
 # Rest posture (the joint center of eq. 4 outside the yellow zone): mid-range.
-# Closest checked pair there: LeftThigh - Torso at 0.1227 m (clear of the yellow zone + 0.01 m).
+# Closest checked pair there: LeftUpperArm - Head at 0.1669 m (clear of the yellow zone + 0.01 m).
 rest_posture:
   WalkX: 0
   WalkY: 0

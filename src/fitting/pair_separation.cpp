@@ -266,20 +266,9 @@ std::string blockerAdvice(const RestBlocker& b, double target)
 
 std::vector<int> pathDofs(const KinematicModel& model, int link_a, int link_b)
 {
-  std::vector<int> ancestors_a;
-  for (int l = link_a; l >= 0; l = model.parentLink(l))
-    ancestors_a.push_back(l);
-  std::vector<int> joints;
-  auto isAncestorOfA = [&](int l) { return std::find(ancestors_a.begin(), ancestors_a.end(), l) != ancestors_a.end(); };
-  int common = link_b;
-  for (; !isAncestorOfA(common); common = model.parentLink(common))
-    joints.push_back(model.parentJoint(common));
-  for (int l = link_a; l != common; l = model.parentLink(l))
-    joints.push_back(model.parentJoint(l));
   std::vector<int> dofs;
-  for (int j : joints)
-    if (model.joints()[j].dof >= 0)
-      dofs.push_back(model.joints()[j].dof);
+  for (int j : pathJoints(model, link_a, link_b))
+    dofs.push_back(model.joints()[j].dof);
   std::sort(dofs.begin(), dofs.end());
   dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
   return dofs;
@@ -318,8 +307,23 @@ FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>&
   out.adjacent = capsules.excluded;
   out.checked = capsules;
   out.checked.pairs.clear();
+  // Axes within the yellow zone of one point: the parts between them are no wider than the zone
+  // the avoidance keeps free, so they are parts of that joint, not bodies it could keep apart.
+  out.group_tolerance = zones.yellow_zone;
+  const std::vector<JointGroup> groups = jointGroups(model, out.group_tolerance);
   for (const SegmentPair& pair : capsules.pairs)
   {
+    const int la = capsules.segments[pair.a].link_index, lb = capsules.segments[pair.b].link_index;
+    const std::vector<int> joints = pathJoints(model, la, lb);
+    const int group = neighbourGroup(groups, joints);
+    if (group >= 0)
+    {
+      NeighbourPair n{pair, {}, groups[group].spread};
+      for (int j : joints)
+        n.joints.push_back(model.joints()[j].name);
+      out.neighbours.push_back(n);
+      continue;
+    }
     // The search stops at the yellow zone: whether the pair gets out of it is all that decides.
     const PairSeparation s = separatePair(model, capsules, pair, zones.yellow_zone, options);
     if (s.dofs.empty())
@@ -334,6 +338,8 @@ FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>&
         out.checked.pairs.push_back(pair);
     }
   }
+  for (const NeighbourPair& n : out.neighbours)
+    out.checked.excluded.push_back(n.pair);
   for (const std::vector<PairSeparation>* list : {&out.rigid, &out.inseparable})
     for (const PairSeparation& s : *list)
       out.checked.excluded.push_back(s.pair);

@@ -188,6 +188,11 @@ std::string exclusionsComment(const FittedPairs& pairs)
   s << "\nListed below, each with the rule that excludes it:\n"
     << "- rigid: no DOF changes their relative pose (every joint between them is fixed): their distance\n"
     << "  is a constant of the design that the avoidance could not change;\n"
+    << "- neighbours: every joint between them is in one joint group, revolute joints one after the\n"
+    << "  other whose axes pass within " << fixedDecimals(pairs.group_tolerance * 1e3, 1)
+    << " mm of one point (a 2- or 3-axis joint; links on fixed\n"
+    << "  joints are one body): they meet at that joint by construction, like adjacent links, whichever\n"
+    << "  parts of the joint carry geometry;\n"
     << "- inseparable: the largest distance of their fine models over the DOFs on the tree path between\n"
     << "  them is below the yellow zone (" << fixedDecimals(pairs.yellow_zone * 1e3, 1)
     << " mm): no motion takes them out of it (in contact throughout\n"
@@ -199,12 +204,15 @@ std::string exclusionsComment(const FittedPairs& pairs)
 void emitExclusions(YAML::Emitter& out, const FittedPairs& pairs)
 {
   out << YAML::Key << "exclusions" << YAML::Value;
-  if (pairs.rigid.empty() && pairs.inseparable.empty())
+  if (pairs.rigid.empty() && pairs.neighbours.empty() && pairs.inseparable.empty())
   {
     out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
     return;
   }
   out << YAML::BeginSeq;
+  for (const NeighbourPair& n : pairs.neighbours)
+    out << YAML::Flow << YAML::BeginSeq << pairs.checked.segments[n.pair.a].link
+        << pairs.checked.segments[n.pair.b].link << YAML::EndSeq << YAML::Comment(neighbourText(n));
   for (const std::vector<PairSeparation>* list : {&pairs.rigid, &pairs.inseparable})
     for (const PairSeparation& s : *list)
       out << YAML::Flow << YAML::BeginSeq << pairs.checked.segments[s.pair.a].link
@@ -382,6 +390,15 @@ std::string separationText(const PairSeparation& s)
   if (s.max_distance <= 0.0)
     return "inseparable, always in contact: overlapping by at least " + mm + " mm " + over;
   return "inseparable: at most " + mm + " mm apart " + over;
+}
+
+std::string neighbourText(const NeighbourPair& n)
+{
+  std::string names;
+  for (const std::string& j : n.joints)
+    names += (names.empty() ? "" : ", ") + j;
+  return "neighbours: one joint group between them (" + names + "; axes within " +
+         fixedDecimals(n.spread * 1e3, 1) + " mm of one point)";
 }
 
 std::string searchSummary(const FittedPairs& pairs)

@@ -4,8 +4,9 @@
 //
 // Per link with geometry (its <collision>, else <visual> where the URDF has no collision at all)
 // one coarse primitive and up to N fine ones that contain it (include/.../capsule_fit.h), with
-// the fit metrics as comments; exclusions (adjacent, rigid, and the pairs the separation search
-// over their path DOFs finds inseparable: never out of the yellow zone); a floating base as the
+// the fit metrics as comments; exclusions (adjacent, rigid, neighbours across one joint group,
+// and the pairs the separation search over their path DOFs finds inseparable: never out of the
+// yellow zone); a floating base as the
 // virtual planar base; the effectors (the tips of the two longest chains from the trunk that are
 // not legs, or --effector); the commanded DOFs (not the legs and fingers); a rest posture clear
 // of the yellow zone; and the gain
@@ -462,6 +463,9 @@ sca::FittedPairs checkedPairs(const Options& o, const sca::KinematicModel& model
   for (const sca::FittedSegment& s : fitted)
     segments.push_back(s.segment);
   const sca::FittedPairs pairs = sca::choosePairs(model, segments, zones, o.samples, o.seed);
+  for (const sca::NeighbourPair& n : pairs.neighbours)
+    std::cerr << "fit_capsules: pair " << sca::pairName(pairs.checked, n.pair) << " excluded, " << sca::neighbourText(n)
+              << "\n";
   std::cerr << "fit_capsules: " << sca::searchSummary(pairs) << ": " << pairs.inseparable.size()
             << " pair(s) inseparable, excluded\n";
   for (const sca::PairSeparation& s : pairs.inseparable)
@@ -678,8 +682,8 @@ int run(const Options& o)
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << "fit_capsules: " << yaml.segments.size() << " segments, " << yaml.pairs.checked.pairs.size()
-            << " checked pairs, " << yaml.pairs.rigid.size() << " rigid and " << yaml.pairs.inseparable.size()
-            << " inseparable pairs excluded, " << yaml.effectors.size() << " effectors; " << warnings
+            << " checked pairs, " << yaml.pairs.rigid.size() << " rigid, " << yaml.pairs.neighbours.size()
+            << " neighbour and " << yaml.pairs.inseparable.size() << " inseparable pairs excluded, " << yaml.effectors.size() << " effectors; " << warnings
             << " warning(s); " << sca::fixedDecimals(seconds, 1) << " s"
             << (o.out.empty() ? "" : "; written to " + o.out) << "\n";
   return 0;

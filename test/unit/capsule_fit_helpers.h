@@ -1,12 +1,14 @@
-// Helpers shared by the capsule fitting tests (capsule_fit_test.cpp, fit_robot_test.cpp): the
-// containment tolerance, an own sampler of primitives and distance to them (written here
-// independently of the fitter) and the containment check.
+// Helpers shared by the capsule fitting tests (capsule_fit_test.cpp, fit_robot_test.cpp,
+// joint_groups_test.cpp): the containment tolerance, an own sampler of primitives and distance to
+// them (written here independently of the fitter), the containment check and the segments of a
+// URDF fitted with the default options.
 #pragma once
 
 #include <self_collision_avoidance/fitting/capsule_fit.h>
 #include <self_collision_avoidance/segment_distance.h>
 
 #include <gtest/gtest.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Core>
 
@@ -83,6 +85,26 @@ inline void expectContains(const std::vector<sca::Primitive>& primitives, const 
   for (const Vector3d& x : points)
     worst = std::max(worst, unionDistance(primitives, x));
   EXPECT_LE(worst, kContainTolerance) << what << ": a point is " << worst << " m outside";
+}
+
+// A segment per link with geometry, fitted with the default options.
+inline std::vector<sca::Segment> fittedSegments(const std::string& urdf_text, const sca::KinematicModel& model,
+                                                const sca::MeshLoader& loader)
+{
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_text);
+  std::vector<sca::Segment> segments;
+  for (const sca::LinkGeometry& g : sca::collectGeometry(*urdf, model.linkNames(), loader))
+  {
+    if (g.shapes.empty())
+      continue;
+    const sca::LinkFit fit = sca::fitLink(g.shapes, sca::LinkFitOptions{});
+    sca::Segment s;
+    s.link = g.link;
+    s.coarse = fit.coarse;
+    s.fine = fit.fine;
+    segments.push_back(s);
+  }
+  return segments;
 }
 
 }  // namespace capsule_fit_test

@@ -1,8 +1,9 @@
 // Capsule fitting of a URDF (include/self_collision_avoidance/fitting/capsule_fit.h): its geometry
-// (one message per bad element, the rest read), and the robot level: path DOFs, rigid and
-// inseparable pairs with the separation search, the rest posture and the pairs that keep it from
-// being clear, effectors. The fitted model of urdf/humanoid.urdf is
-// compared with the hand-written config/humanoid.yaml and the differences are printed.
+// (one message per bad element, the rest read), and the robot level: path DOFs, rigid, neighbour
+// (joint_groups_test.cpp has the groups) and inseparable pairs with the separation search, the
+// rest posture and the pairs that keep it from being clear, effectors. The fitted model of
+// urdf/humanoid.urdf is compared with the hand-written config/humanoid.yaml and the differences
+// are printed.
 #include "capsule_fit_helpers.h"
 
 #include <self_collision_avoidance/fitting/capsule_fit.h>
@@ -130,25 +131,6 @@ TEST(FitRobot, BadGeometryGetsOneMessagePerElementAndTheRestIsRead)
 
 namespace
 {
-// A segment per link with geometry, fitted with the default options.
-std::vector<sca::Segment> fittedSegments(const std::string& urdf_text, const sca::KinematicModel& model)
-{
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_text);
-  std::vector<sca::Segment> segments;
-  for (const sca::LinkGeometry& g : sca::collectGeometry(*urdf, model.linkNames(), fakeLoader))
-  {
-    if (g.shapes.empty())
-      continue;
-    const sca::LinkFit fit = sca::fitLink(g.shapes, sca::LinkFitOptions{});
-    sca::Segment s;
-    s.link = g.link;
-    s.coarse = fit.coarse;
-    s.fine = fit.fine;
-    segments.push_back(s);
-  }
-  return segments;
-}
-
 // A torso with a shoulder, a 2-link arm and a rigidly attached leg:
 // - upper_arm starts at the shoulder joint, which is inside the torso's surface: always in
 //   contact with the torso, not adjacent to it (the shoulder link has a segment);
@@ -183,7 +165,7 @@ struct ArmFixture
 
   ArmFixture()
   {
-    capsules = sca::makeCapsuleModel(model, fittedSegments(kArmUrdf, model));
+    capsules = sca::makeCapsuleModel(model, fittedSegments(kArmUrdf, model, fakeLoader));
   }
   int pairIndex(const std::string& a, const std::string& b) const
   {
@@ -226,31 +208,48 @@ TEST(FitRobot, PathDofsAreTheJointsBetweenTheLinks)
   EXPECT_TRUE(names("torso", "foot").empty());
 }
 
-TEST(FitRobot, ThePairAlwaysInContactIsInseparableAndOnlyThat)
+TEST(FitRobot, TheShoulderPairsAreNeighboursAndEveryOtherPairIsChecked)
 {
   ArmFixture f;
   std::vector<sca::Segment> segments = f.capsules.segments;
   const sca::FittedPairs pairs = sca::choosePairs(f.model, segments, f.zones, 500, 42);
   EXPECT_EQ(pairs.search.samples, 500);
   EXPECT_EQ(pairs.search.seed, 42u);
+  EXPECT_DOUBLE_EQ(pairs.group_tolerance, f.zones.yellow_zone);
   ASSERT_EQ(pairs.rigid.size(), 1u);
   EXPECT_EQ(sca::pairName(pairs.checked, pairs.rigid[0].pair), "[torso, foot]");
   EXPECT_GT(pairs.rigid[0].max_distance, 0.0);
-  // The upper arm starts inside the torso: in contact whatever the shoulder does.
-  ASSERT_EQ(pairs.inseparable.size(), 1u);
-  const sca::PairSeparation& s = pairs.inseparable[0];
-  EXPECT_EQ(sca::pairName(pairs.checked, s.pair), "[torso, upper_arm]");
-  EXPECT_LE(s.max_distance, 0.0);
-  EXPECT_EQ(s.dof_names, std::vector<std::string>({"shoulder_pitch", "shoulder_roll"}));
-  EXPECT_FALSE(s.sampled);
-  EXPECT_NE(sca::separationText(s).find("always in contact"), std::string::npos) << sca::separationText(s);
-  // Every other pair is checked, the torso-forearm one (in contact in some postures) included.
-  EXPECT_EQ(pairs.checked.pairs.size() + pairs.rigid.size() + pairs.inseparable.size(), f.capsules.pairs.size());
-  EXPECT_EQ(pairs.searched, static_cast<int>(f.capsules.pairs.size()) - 1);
-  const int torso = pairs.checked.segmentIndex("torso"), forearm = pairs.checked.segmentIndex("forearm");
-  EXPECT_TRUE(std::any_of(pairs.checked.pairs.begin(), pairs.checked.pairs.end(), [&](const sca::SegmentPair& p) {
-    return (p.a == torso && p.b == forearm) || (p.a == forearm && p.b == torso);
-  }));
+  // The upper arm starts inside the torso, beyond the shoulder's two axes through one point: the
+  // shoulder is one 2-axis joint between them, and the leg is on the torso's rigid body.
+  // The shoulder link between the two axes is a part of the joint, a neighbour of the leg
+  // and the foot on the torso's rigid body.
+  std::set<std::string> neighbours;
+  for (const sca::NeighbourPair& n : pairs.neighbours)
+  {
+    neighbours.insert(sca::pairName(pairs.checked, n.pair));
+    EXPECT_NEAR(n.spread, 0.0, 1e-12);
+    if (sca::pairName(pairs.checked, n.pair) == "[torso, upper_arm]")
+    {
+      EXPECT_EQ(n.joints, std::vector<std::string>({"shoulder_pitch", "shoulder_roll"}));
+      EXPECT_EQ(sca::neighbourText(n),
+                "neighbours: one joint group between them (shoulder_pitch, shoulder_roll; axes within 0 mm of one point)");
+    }
+  }
+  EXPECT_EQ(neighbours, std::set<std::string>({"[torso, upper_arm]", "[leg, shoulder]", "[leg, upper_arm]",
+                                               "[foot, shoulder]", "[foot, upper_arm]"}));
+  EXPECT_TRUE(pairs.inseparable.empty());
+  // Every other pair is checked: across the shoulder and the elbow (torso-forearm, in contact in
+  // some postures; forearm-leg).
+  EXPECT_EQ(pairs.checked.pairs.size() + pairs.rigid.size() + pairs.neighbours.size(), f.capsules.pairs.size());
+  EXPECT_EQ(pairs.searched, static_cast<int>(f.capsules.pairs.size() - pairs.neighbours.size()) - 1);
+  auto checked = [&](const std::string& a, const std::string& b) {
+    const int ia = pairs.checked.segmentIndex(a), ib = pairs.checked.segmentIndex(b);
+    return std::any_of(pairs.checked.pairs.begin(), pairs.checked.pairs.end(), [&](const sca::SegmentPair& p) {
+      return (p.a == ia && p.b == ib) || (p.a == ib && p.b == ia);
+    });
+  };
+  EXPECT_TRUE(checked("torso", "forearm"));
+  EXPECT_TRUE(checked("forearm", "leg"));
 }
 
 namespace
@@ -278,7 +277,7 @@ struct SwingFixture
   sca::Zones zones{0.1, 0.05, 0.003};
 
   explicit SwingFixture(const std::string& urdf_text)
-    : model(sca::KinematicModel::fromUrdfString(urdf_text)), segments(fittedSegments(urdf_text, model))
+    : model(sca::KinematicModel::fromUrdfString(urdf_text)), segments(fittedSegments(urdf_text, model, fakeLoader))
   {}
 };
 }  // namespace
@@ -296,6 +295,18 @@ TEST(FitRobot, APairThatCannotLeaveTheYellowZoneIsInseparableWithItsLargestDista
   EXPECT_NEAR(s.max_distance, std::hypot(0.13, 0.02) - 0.1, 1e-6);
   EXPECT_NEAR(std::abs(s.q[0]), 1.5707963, 1e-6);
   EXPECT_EQ(sca::separationText(s), "inseparable: at most 31.5 mm apart over its 1 path DOF (swing)");
+}
+
+TEST(FitRobot, APairInContactThroughoutIsInseparableAlwaysInContact)
+{
+  // The arm's sphere turns about its own centre 0.05 m from the base's: 50 mm of overlap in every posture.
+  SwingFixture f(swingUrdf(R"(<joint name="swing" type="revolute"><limit lower="-1" upper="1" effort="1" velocity="1"/>)",
+                           "0.05 0 0", "0 0 0"));
+  const sca::FittedPairs pairs = sca::choosePairs(f.model, f.segments, f.zones, sca::SeparationOptions{});
+  ASSERT_EQ(pairs.inseparable.size(), 1u);
+  EXPECT_TRUE(pairs.neighbours.empty());  // a single joint: no joint group
+  EXPECT_LE(pairs.inseparable[0].max_distance, 0.0);
+  EXPECT_NE(sca::separationText(pairs.inseparable[0]).find("always in contact"), std::string::npos);
 }
 
 TEST(FitRobot, TheAscentFindsTheLargestDistanceBetweenGridPoints)

@@ -273,6 +273,26 @@ std::vector<int> pathDofs(const KinematicModel& model, int link_a, int link_b);
 /// the avoidance could not change it (J_p = 0 on them).
 std::vector<SegmentPair> rigidPairs(const KinematicModel& model, const CapsuleModel& capsules);
 
+/// A 2- or 3-axis joint built from single-axis joints (a shoulder of pitch, roll and yaw): joints
+/// one after the other on a chain, each revolute, whose axes pass within a tolerance of one point
+/// (at the middle posture), the bodies between them with no other movable joint. The links
+/// between its axes are parts of the joint, not bodies of their own: what they carry moves with
+/// one of its neighbours about that point. A movable joint in no such run is a group of its own.
+struct JointGroup
+{
+  std::vector<int> joints;  ///< indices into KinematicModel::joints(), root first
+  double spread = 0.0;      ///< m, the largest distance of an axis from the point nearest to all
+};
+/// Grouped from the root down: a joint joins the group of the movable joint above it if every
+/// axis of the group then passes within `tolerance` of one point.
+std::vector<JointGroup> jointGroups(const KinematicModel& model, double tolerance);
+/// The movable joints (indices into joints()) on the tree path between two links, in increasing
+/// order (a mimic joint included: it moves with the DOF it follows).
+std::vector<int> pathJoints(const KinematicModel& model, int link_a, int link_b);
+/// The group of 2 or more joints that holds every one of `path_joints` (neighbours along a
+/// chain: one multi-axis joint between them), -1 if none does or the list is empty.
+int neighbourGroup(const std::vector<JointGroup>& groups, const std::vector<int>& path_joints);
+
 /// The separation search of a pair (separatePair): its path DOFs only, the others at any value.
 struct SeparationOptions
 {
@@ -306,8 +326,20 @@ struct PairSeparation
 PairSeparation separatePair(const KinematicModel& model, const CapsuleModel& capsules, const SegmentPair& pair,
                             double stop_at, const SeparationOptions& options = {});
 
+/// A pair of links with one joint group between them (neighbourGroup).
+struct NeighbourPair
+{
+  SegmentPair pair{-1, -1};
+  std::vector<std::string> joints;  ///< the movable joints between them (pathJoints)
+  double spread = 0.0;              ///< m, JointGroup::spread
+};
+
 /// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except
 /// - rigid: no path DOF (rigidPairs);
+/// - neighbours: every movable joint on the tree path between the links is in one joint group
+///   of 2 or 3 axes (jointGroups, the axes within `group_tolerance`, the yellow zone, of one
+///   point; links on fixed joints are one rigid body): they meet at that joint by construction,
+///   like adjacent links, whichever parts of the joint carry geometry;
 /// - inseparable: the separation search over its path DOFs finds no posture where the fine
 ///   models are as far apart as the yellow zone; no motion takes the pair out of it, so the
 ///   avoidance would hold it in the yellow zone for good (in contact throughout when the
@@ -318,9 +350,11 @@ struct FittedPairs
   CapsuleModel checked;                     ///< the segments; pairs: the checked ones
   std::vector<SegmentPair> adjacent;        ///< makeCapsuleModel's exclusions (the loader's too)
   std::vector<PairSeparation> rigid;        ///< max_distance: the constant distance
+  std::vector<NeighbourPair> neighbours;    ///< one joint group between them: excluded
   std::vector<PairSeparation> inseparable;  ///< max_distance < yellow_zone: excluded
   SeparationOptions search;                 ///< the search's settings
   double yellow_zone = 0.0;                 ///< m, the threshold of the inseparable rule
+  double group_tolerance = 0.0;             ///< m, jointGroups' tolerance
   int searched = 0;                         ///< non-rigid pairs searched
   int sampled = 0;                          ///< of them by random points (more than max_grid_dofs)
 };

@@ -42,6 +42,8 @@ std::string pairName(const CapsuleModel& c, const SegmentPair& p);
 /// 31.2 mm apart over its 2 path DOFs (l_elbow, l_wrist_yaw)".
 std::string separationText(const PairSeparation& s);
 /// How choosePairs searched: the pair count, the grid bound, the random samples and their seed.
+/// The comment of a neighbour pair: its joint group and the group's spread.
+std::string neighbourText(const NeighbourPair& n);
 std::string searchSummary(const FittedPairs& pairs);
 /// A pair that keeps the rest posture from being clear: its distance there and what to change.
 std::string restBlockerText(const RestBlocker& b);

@@ -208,56 +208,82 @@ segments:
 # Listed below, each with the rule that excludes it:
 # - rigid: no DOF changes their relative pose (every joint between them is fixed): their distance
 #   is a constant of the design that the avoidance could not change;
+# - neighbours: every joint between them is in one joint group, revolute joints one after the
+#   other whose axes pass within 50 mm of one point (a 2- or 3-axis joint; links on fixed
+#   joints are one body): they meet at that joint by construction, like adjacent links, whichever
+#   parts of the joint carry geometry;
 # - inseparable: the largest distance of their fine models over the DOFs on the tree path between
 #   them is below the yellow zone (50 mm): no motion takes them out of it (in contact throughout
 #   where it is 0 or less).
-# Separation search of 560 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
+# Separation search of 506 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
 # (seed 1) of the path DOFs of the 418 pairs with more, each refined by a coordinate ascent.
 exclusions:
+  - [pelvis, left_hip_roll_link]  # neighbours: one joint group between them (left_hip_pitch_joint, left_hip_roll_joint; axes within 21.6 mm of one point)
+  - [pelvis, left_hip_yaw_link]  # neighbours: one joint group between them (left_hip_pitch_joint, left_hip_roll_joint, left_hip_yaw_joint; axes within 21.6 mm of one point)
+  - [pelvis, right_hip_roll_link]  # neighbours: one joint group between them (right_hip_pitch_joint, right_hip_roll_joint; axes within 21.6 mm of one point)
+  - [pelvis, right_hip_yaw_link]  # neighbours: one joint group between them (right_hip_pitch_joint, right_hip_roll_joint, right_hip_yaw_joint; axes within 21.6 mm of one point)
+  - [pelvis, waist_roll_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint; axes within 2 mm of one point)
+  - [pelvis, torso_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [pelvis, head_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [pelvis, logo_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [left_hip_pitch_link, left_hip_yaw_link]  # neighbours: one joint group between them (left_hip_roll_joint, left_hip_yaw_joint; axes within 21.6 mm of one point)
+  - [left_hip_pitch_link, pelvis_contour_link]  # neighbours: one joint group between them (left_hip_pitch_joint; axes within 21.6 mm of one point)
+  - [left_hip_roll_link, pelvis_contour_link]  # neighbours: one joint group between them (left_hip_pitch_joint, left_hip_roll_joint; axes within 21.6 mm of one point)
+  - [left_hip_yaw_link, pelvis_contour_link]  # neighbours: one joint group between them (left_hip_pitch_joint, left_hip_roll_joint, left_hip_yaw_joint; axes within 21.6 mm of one point)
+  - [left_knee_link, left_ankle_roll_link]  # neighbours: one joint group between them (left_ankle_pitch_joint, left_ankle_roll_joint; axes within 8.8 mm of one point)
+  - [pelvis_contour_link, right_hip_pitch_link]  # neighbours: one joint group between them (right_hip_pitch_joint; axes within 21.6 mm of one point)
+  - [pelvis_contour_link, right_hip_roll_link]  # neighbours: one joint group between them (right_hip_pitch_joint, right_hip_roll_joint; axes within 21.6 mm of one point)
+  - [pelvis_contour_link, right_hip_yaw_link]  # neighbours: one joint group between them (right_hip_pitch_joint, right_hip_roll_joint, right_hip_yaw_joint; axes within 21.6 mm of one point)
+  - [pelvis_contour_link, waist_yaw_link]  # neighbours: one joint group between them (waist_yaw_joint; axes within 2 mm of one point)
+  - [pelvis_contour_link, waist_roll_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint; axes within 2 mm of one point)
+  - [pelvis_contour_link, torso_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [pelvis_contour_link, head_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [pelvis_contour_link, logo_link]  # neighbours: one joint group between them (waist_yaw_joint, waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [right_hip_pitch_link, right_hip_yaw_link]  # neighbours: one joint group between them (right_hip_roll_joint, right_hip_yaw_joint; axes within 21.6 mm of one point)
+  - [right_knee_link, right_ankle_roll_link]  # neighbours: one joint group between them (right_ankle_pitch_joint, right_ankle_roll_joint; axes within 8.8 mm of one point)
+  - [waist_yaw_link, torso_link]  # neighbours: one joint group between them (waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [waist_yaw_link, head_link]  # neighbours: one joint group between them (waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [waist_yaw_link, logo_link]  # neighbours: one joint group between them (waist_roll_joint, waist_pitch_joint; axes within 2 mm of one point)
+  - [waist_roll_link, head_link]  # neighbours: one joint group between them (waist_pitch_joint; axes within 2 mm of one point)
+  - [waist_roll_link, logo_link]  # neighbours: one joint group between them (waist_pitch_joint; axes within 2 mm of one point)
+  - [torso_link, left_shoulder_roll_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 7.6 mm of one point)
+  - [torso_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [torso_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 7.6 mm of one point)
+  - [torso_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [head_link, left_shoulder_pitch_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint; axes within 7.6 mm of one point)
+  - [head_link, left_shoulder_roll_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 7.6 mm of one point)
+  - [head_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [head_link, right_shoulder_pitch_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint; axes within 7.6 mm of one point)
+  - [head_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 7.6 mm of one point)
+  - [head_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [left_shoulder_pitch_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [left_shoulder_pitch_link, logo_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint; axes within 7.6 mm of one point)
+  - [left_shoulder_roll_link, logo_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 7.6 mm of one point)
+  - [left_shoulder_yaw_link, left_wrist_roll_link]  # neighbours: one joint group between them (left_elbow_joint, left_wrist_roll_joint; axes within 5 mm of one point)
+  - [left_shoulder_yaw_link, logo_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [left_wrist_roll_link, left_wrist_yaw_link]  # neighbours: one joint group between them (left_wrist_pitch_joint, left_wrist_yaw_joint; axes within 23 mm of one point)
+  - [left_wrist_roll_link, left_rubber_hand]  # neighbours: one joint group between them (left_wrist_pitch_joint, left_wrist_yaw_joint; axes within 23 mm of one point)
+  - [left_wrist_pitch_link, left_rubber_hand]  # neighbours: one joint group between them (left_wrist_yaw_joint; axes within 23 mm of one point)
+  - [logo_link, right_shoulder_pitch_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint; axes within 7.6 mm of one point)
+  - [logo_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 7.6 mm of one point)
+  - [logo_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [right_shoulder_pitch_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 7.6 mm of one point)
+  - [right_shoulder_yaw_link, right_wrist_roll_link]  # neighbours: one joint group between them (right_elbow_joint, right_wrist_roll_joint; axes within 5 mm of one point)
+  - [right_wrist_roll_link, right_wrist_yaw_link]  # neighbours: one joint group between them (right_wrist_pitch_joint, right_wrist_yaw_joint; axes within 23 mm of one point)
+  - [right_wrist_roll_link, right_rubber_hand]  # neighbours: one joint group between them (right_wrist_pitch_joint, right_wrist_yaw_joint; axes within 23 mm of one point)
+  - [right_wrist_pitch_link, right_rubber_hand]  # neighbours: one joint group between them (right_wrist_yaw_joint; axes within 23 mm of one point)
   - [head_link, logo_link]  # rigid: overlapping by 6.9 mm in every posture (no DOF between them)
-  - [pelvis, left_hip_roll_link]  # inseparable, always in contact: overlapping by at least 1.5 mm over its 2 path DOFs (left_hip_pitch_joint, left_hip_roll_joint)
-  - [pelvis, right_hip_roll_link]  # inseparable, always in contact: overlapping by at least 1.2 mm over its 2 path DOFs (right_hip_pitch_joint, right_hip_roll_joint)
-  - [pelvis, waist_roll_link]  # inseparable: at most 10.3 mm apart over its 2 path DOFs (waist_yaw_joint, waist_roll_joint)
-  - [pelvis, torso_link]  # inseparable, always in contact: overlapping by at least 2.7 mm over its 3 path DOFs (waist_yaw_joint, waist_roll_joint, waist_pitch_joint)
-  - [left_hip_pitch_link, left_hip_yaw_link]  # inseparable: at most 29.4 mm apart over its 2 path DOFs (left_hip_roll_joint, left_hip_yaw_joint)
-  - [left_hip_pitch_link, pelvis_contour_link]  # inseparable, always in contact: overlapping by at least 25 mm over its 1 path DOF (left_hip_pitch_joint)
-  - [left_hip_roll_link, pelvis_contour_link]  # inseparable: at most 10.4 mm apart over its 2 path DOFs (left_hip_pitch_joint, left_hip_roll_joint)
-  - [left_knee_link, left_ankle_roll_link]  # inseparable: at most 46.9 mm apart over its 2 path DOFs (left_ankle_pitch_joint, left_ankle_roll_joint)
-  - [pelvis_contour_link, right_hip_pitch_link]  # inseparable, always in contact: overlapping by at least 32.5 mm over its 1 path DOF (right_hip_pitch_joint)
-  - [pelvis_contour_link, right_hip_roll_link]  # inseparable: at most 9.6 mm apart over its 2 path DOFs (right_hip_pitch_joint, right_hip_roll_joint)
-  - [pelvis_contour_link, waist_yaw_link]  # inseparable, always in contact: overlapping by at least 37.4 mm over its 1 path DOF (waist_yaw_joint)
-  - [pelvis_contour_link, waist_roll_link]  # inseparable: at most 10.9 mm apart over its 2 path DOFs (waist_yaw_joint, waist_roll_joint)
-  - [pelvis_contour_link, torso_link]  # inseparable, always in contact: overlapping by at least 2.3 mm over its 3 path DOFs (waist_yaw_joint, waist_roll_joint, waist_pitch_joint)
-  - [right_hip_pitch_link, right_hip_yaw_link]  # inseparable: at most 30.6 mm apart over its 2 path DOFs (right_hip_roll_joint, right_hip_yaw_joint)
-  - [right_knee_link, right_ankle_roll_link]  # inseparable: at most 46.4 mm apart over its 2 path DOFs (right_ankle_pitch_joint, right_ankle_roll_joint)
-  - [waist_yaw_link, torso_link]  # inseparable, always in contact: overlapping by at least 39.2 mm over its 2 path DOFs (waist_roll_joint, waist_pitch_joint)
-  - [torso_link, left_shoulder_roll_link]  # inseparable: at most 25.7 mm apart over its 2 path DOFs (left_shoulder_pitch_joint, left_shoulder_roll_joint)
-  - [torso_link, right_shoulder_roll_link]  # inseparable: at most 28.2 mm apart over its 2 path DOFs (right_shoulder_pitch_joint, right_shoulder_roll_joint)
-  - [head_link, left_shoulder_pitch_link]  # inseparable: at most 36.6 mm apart over its 1 path DOF (left_shoulder_pitch_joint)
-  - [head_link, right_shoulder_pitch_link]  # inseparable: at most 34.9 mm apart over its 1 path DOF (right_shoulder_pitch_joint)
-  - [left_shoulder_pitch_link, left_shoulder_yaw_link]  # inseparable: at most 29.5 mm apart over its 2 path DOFs (left_shoulder_roll_joint, left_shoulder_yaw_joint)
-  - [left_shoulder_pitch_link, logo_link]  # inseparable: at most 41 mm apart over its 1 path DOF (left_shoulder_pitch_joint)
-  - [left_shoulder_yaw_link, left_wrist_roll_link]  # inseparable: at most 26.6 mm apart over its 2 path DOFs (left_elbow_joint, left_wrist_roll_joint)
   - [left_elbow_link, left_wrist_pitch_link]  # inseparable, always in contact: overlapping by at least 14.3 mm over its 2 path DOFs (left_wrist_roll_joint, left_wrist_pitch_joint)
   - [left_elbow_link, left_wrist_yaw_link]  # inseparable: at most 34.8 mm apart over its 3 path DOFs (left_wrist_roll_joint, left_wrist_pitch_joint, left_wrist_yaw_joint)
-  - [left_wrist_roll_link, left_wrist_yaw_link]  # inseparable, always in contact: overlapping by at least 17 mm over its 2 path DOFs (left_wrist_pitch_joint, left_wrist_yaw_joint)
-  - [left_wrist_roll_link, left_rubber_hand]  # inseparable: at most 48.3 mm apart over its 2 path DOFs (left_wrist_pitch_joint, left_wrist_yaw_joint)
-  - [left_wrist_pitch_link, left_rubber_hand]  # inseparable, always in contact: overlapping by at least 0.4 mm over its 1 path DOF (left_wrist_yaw_joint)
-  - [logo_link, right_shoulder_pitch_link]  # inseparable: at most 41.6 mm apart over its 1 path DOF (right_shoulder_pitch_joint)
-  - [right_shoulder_pitch_link, right_shoulder_yaw_link]  # inseparable: at most 29.7 mm apart over its 2 path DOFs (right_shoulder_roll_joint, right_shoulder_yaw_joint)
-  - [right_shoulder_yaw_link, right_wrist_roll_link]  # inseparable: at most 26.5 mm apart over its 2 path DOFs (right_elbow_joint, right_wrist_roll_joint)
   - [right_elbow_link, right_wrist_pitch_link]  # inseparable, always in contact: overlapping by at least 14.5 mm over its 2 path DOFs (right_wrist_roll_joint, right_wrist_pitch_joint)
   - [right_elbow_link, right_wrist_yaw_link]  # inseparable: at most 34.3 mm apart over its 3 path DOFs (right_wrist_roll_joint, right_wrist_pitch_joint, right_wrist_yaw_joint)
-  - [right_wrist_roll_link, right_wrist_yaw_link]  # inseparable, always in contact: overlapping by at least 17.3 mm over its 2 path DOFs (right_wrist_pitch_joint, right_wrist_yaw_joint)
-  - [right_wrist_roll_link, right_rubber_hand]  # inseparable: at most 49.5 mm apart over its 2 path DOFs (right_wrist_pitch_joint, right_wrist_yaw_joint)
-  - [right_wrist_pitch_link, right_rubber_hand]  # inseparable: at most 0.4 mm apart over its 1 path DOF (right_wrist_yaw_joint)
 
 # Position tasks: the tips of the two longest chains from the trunk 'torso_link'.
 effectors:
   - {name: left_arm, frame: left_rubber_hand, point: [0.1221, -0.028, 0.0334]}
   - {name: right_arm, frame: right_rubber_hand, point: [0.1214, 0.0281, 0.0364]}
 
-# Rest posture (the joint center of eq. 4 outside the yellow zone): mid-range, pushed apart by the virtual-force map of eq. 9 (21 steps).
+# Rest posture (the joint center of eq. 4 outside the yellow zone): mid-range, pushed apart by the virtual-force map of eq. 9 (10 steps).
 # Closest checked pair there: left_shoulder_roll_link - left_elbow_link at 0.055 m (clear of the yellow zone + 0.005 m).
 rest_posture:
   walk_x: 0
@@ -278,16 +304,16 @@ rest_posture:
   waist_yaw_joint: 0
   waist_roll_joint: 0
   waist_pitch_joint: 0
-  left_shoulder_pitch_joint: -0.2474
-  left_shoulder_roll_joint: 0.8523
-  left_shoulder_yaw_joint: -0.0672
+  left_shoulder_pitch_joint: -0.2094
+  left_shoulder_roll_joint: 0.3317
+  left_shoulder_yaw_joint: -0.0651
   left_elbow_joint: 0.0236
   left_wrist_roll_joint: 0.0015
   left_wrist_pitch_joint: -0.0255
   left_wrist_yaw_joint: 0
-  right_shoulder_pitch_joint: -0.2388
-  right_shoulder_roll_joint: -0.797
-  right_shoulder_yaw_joint: 0.0935
+  right_shoulder_pitch_joint: -0.2094
+  right_shoulder_roll_joint: -0.3316
+  right_shoulder_yaw_joint: 0.0922
   right_elbow_joint: 0.0236
   right_wrist_roll_joint: 0
   right_wrist_pitch_joint: 0

@@ -136,12 +136,46 @@ segments:
 # Listed below, each with the rule that excludes it:
 # - rigid: no DOF changes their relative pose (every joint between them is fixed): their distance
 #   is a constant of the design that the avoidance could not change;
+# - neighbours: every joint between them is in one joint group, revolute joints one after the
+#   other whose axes pass within 50 mm of one point (a 2- or 3-axis joint; links on fixed
+#   joints are one body): they meet at that joint by construction, like adjacent links, whichever
+#   parts of the joint carry geometry;
 # - inseparable: the largest distance of their fine models over the DOFs on the tree path between
 #   them is below the yellow zone (50 mm): no motion takes them out of it (in contact throughout
 #   where it is 0 or less).
-# Separation search of 228 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
+# Separation search of 198 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
 # (seed 1) of the path DOFs of the 117 pairs with more, each refined by a coordinate ascent.
 exclusions:
+  - [pelvis, left_hip_roll_link]  # neighbours: one joint group between them (left_hip_yaw_joint, left_hip_roll_joint; axes within 19.7 mm of one point)
+  - [pelvis, left_hip_pitch_link]  # neighbours: one joint group between them (left_hip_yaw_joint, left_hip_roll_joint, left_hip_pitch_joint; axes within 19.7 mm of one point)
+  - [pelvis, right_hip_roll_link]  # neighbours: one joint group between them (right_hip_yaw_joint, right_hip_roll_joint; axes within 19.7 mm of one point)
+  - [pelvis, right_hip_pitch_link]  # neighbours: one joint group between them (right_hip_yaw_joint, right_hip_roll_joint, right_hip_pitch_joint; axes within 19.7 mm of one point)
+  - [left_hip_yaw_link, left_hip_pitch_link]  # neighbours: one joint group between them (left_hip_roll_joint, left_hip_pitch_joint; axes within 19.7 mm of one point)
+  - [right_hip_yaw_link, right_hip_pitch_link]  # neighbours: one joint group between them (right_hip_roll_joint, right_hip_pitch_joint; axes within 19.7 mm of one point)
+  - [torso_link, left_shoulder_roll_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [torso_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [torso_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [torso_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [d435_left_imager_link, left_shoulder_pitch_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint; axes within 10.3 mm of one point)
+  - [d435_left_imager_link, left_shoulder_roll_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [d435_left_imager_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [d435_left_imager_link, right_shoulder_pitch_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint; axes within 10.3 mm of one point)
+  - [d435_left_imager_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [d435_left_imager_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [d435_rgb_module_link, left_shoulder_pitch_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint; axes within 10.3 mm of one point)
+  - [d435_rgb_module_link, left_shoulder_roll_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [d435_rgb_module_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [d435_rgb_module_link, right_shoulder_pitch_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint; axes within 10.3 mm of one point)
+  - [d435_rgb_module_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [d435_rgb_module_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [left_shoulder_pitch_link, left_shoulder_yaw_link]  # neighbours: one joint group between them (left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [left_shoulder_pitch_link, mid360_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint; axes within 10.3 mm of one point)
+  - [left_shoulder_roll_link, mid360_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [left_shoulder_yaw_link, mid360_link]  # neighbours: one joint group between them (left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [mid360_link, right_shoulder_pitch_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint; axes within 10.3 mm of one point)
+  - [mid360_link, right_shoulder_roll_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint; axes within 10.3 mm of one point)
+  - [mid360_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 10.3 mm of one point)
+  - [right_shoulder_pitch_link, right_shoulder_yaw_link]  # neighbours: one joint group between them (right_shoulder_roll_joint, right_shoulder_yaw_joint; axes within 10.3 mm of one point)
   - [d435_left_imager_link, d435_rgb_module_link]  # rigid: 13 mm apart in every posture (no DOF between them)
   - [d435_left_imager_link, mid360_link]  # rigid: 64.2 mm apart in every posture (no DOF between them)
   - [d435_rgb_module_link, mid360_link]  # rigid: 69.6 mm apart in every posture (no DOF between them)
@@ -152,7 +186,7 @@ effectors:
   - {name: right_arm, frame: right_elbow_link, point: [0.17, 0, 0]}
 
 # Rest posture (the joint center of eq. 4 outside the yellow zone): mid-range.
-# Closest checked pair there: left_hip_yaw_link - left_hip_pitch_link at 0.093 m (clear of the yellow zone + 0.01 m).
+# Closest checked pair there: left_shoulder_pitch_link - right_shoulder_pitch_link at 0.1238 m (clear of the yellow zone + 0.01 m).
 rest_posture:
   walk_x: 0
   walk_y: 0
