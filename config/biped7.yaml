@@ -98,19 +98,19 @@ segments:
 # - neighbours: every joint between them is in one joint group, revolute joints one after the
 #   other whose axes pass within 50 mm of one point (a 2- or 3-axis joint; links on fixed
 #   joints are one body): they meet at that joint by construction, like adjacent links, whichever
-#   parts of the joint carry geometry;
+#   parts of the joint carry geometry (the comment gives the nearest they come);
 # - inseparable: the largest distance of their fine models over the DOFs on the tree path between
 #   them is below the yellow zone (50 mm): no motion takes them out of it (in contact throughout
 #   where it is 0 or less).
 # Separation search of 70 pairs: a grid over the limits of up to 4 path DOFs, 2000 random samples
 # (seed 1) of the path DOFs of the 59 pairs with more, each refined by a coordinate ascent.
 exclusions:
-  - [LeftThigh, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
-  - [LeftShin, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
-  - [LeftFoot, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
-  - [RightThigh, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
-  - [RightShin, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
-  - [RightFoot, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point)
+  - [LeftThigh, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point; nearest 124.6 mm)
+  - [LeftShin, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point; nearest 535.4 mm)
+  - [LeftFoot, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point; nearest 923.6 mm)
+  - [RightThigh, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point; nearest 124.6 mm)
+  - [RightShin, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point; nearest 535.4 mm)
+  - [RightFoot, Torso]  # neighbours: one joint group between them (WaistYaw, WaistPitch; axes within 0 mm of one point; nearest 923.6 mm)
   - [Pelvis, LeftShin]  # rigid: 312.4 mm apart in every posture (no DOF between them)
   - [Pelvis, LeftFoot]  # rigid: 700.3 mm apart in every posture (no DOF between them)
   - [Pelvis, RightShin]  # rigid: 312.4 mm apart in every posture (no DOF between them)

@@ -48,7 +48,8 @@ double lineSpread(const std::vector<Eigen::Vector3d>& points, const std::vector<
   return spread;
 }
 
-// The rigid body of each link: the link nearest the root reached through fixed joints only.
+}  // namespace
+
 std::vector<int> rigidBodies(const KinematicModel& model)
 {
   std::vector<int> body(model.linkCount());
@@ -62,6 +63,8 @@ std::vector<int> rigidBodies(const KinematicModel& model)
   return body;
 }
 
+namespace
+{
 // The movable joint nearest the root above the body of `link` (-1: none).
 int movableParentJoint(const KinematicModel& model, const std::vector<int>& body, int link)
 {
@@ -106,12 +109,13 @@ std::vector<JointGroup> jointGroups(const KinematicModel& model, double toleranc
       {
         g.joints.push_back(static_cast<int>(ji));
         g.spread = spread;
+        g.centre = centre;
         group_of[ji] = group_of[prev];
         continue;
       }
     }
     group_of[ji] = static_cast<int>(groups.size());
-    groups.push_back(JointGroup{{static_cast<int>(ji)}, 0.0});
+    groups.push_back(JointGroup{{static_cast<int>(ji)}, 0.0, state.joint_positions[ji]});
   }
   return groups;
 }

@@ -77,9 +77,11 @@ struct Probe
 class SeparationSearch
 {
 public:
+  // sign 1: the largest distance; -1: the smallest (distances and stop_at are then negated).
   SeparationSearch(const KinematicModel& model, const CapsuleModel& capsules, const SegmentPair& pair,
-                   const std::vector<int>& dofs, double stop_at, const SeparationOptions& options)
-    : model_(model)
+                   const std::vector<int>& dofs, double stop_at, const SeparationOptions& options, double sign = 1.0)
+    : sign_(sign)
+    , model_(model)
     , capsules_(capsules)
     , pair_(pair)
     , dofs_(dofs)
@@ -113,7 +115,7 @@ public:
   double evaluate(const Eigen::VectorXd& x)
   {
     model_.forwardKinematics(posture(x), state_);
-    const double d = fineDistance(capsules_, pair_, state_);
+    const double d = sign_ * fineDistance(capsules_, pair_, state_);
     ++evaluations_;
     if (d > best_.d)
       best_ = Probe{x, d};
@@ -223,6 +225,7 @@ private:
   const CapsuleModel& capsules_;
   const SegmentPair pair_;
   const std::vector<int>& dofs_;
+  const double sign_;
   const double stop_at_;
   const SeparationOptions& options_;
   KinematicState state_;
@@ -297,6 +300,19 @@ PairSeparation separatePair(const KinematicModel& model, const CapsuleModel& cap
   return out;
 }
 
+double closestApproach(const KinematicModel& model, const CapsuleModel& capsules, const SegmentPair& pair,
+                       double stop_below, const SeparationOptions& options)
+{
+  const std::vector<int> dofs =
+      pathDofs(model, capsules.segments[pair.a].link_index, capsules.segments[pair.b].link_index);
+  SeparationSearch search(model, capsules, pair, dofs, -stop_below, options, -1.0);
+  if (dofs.empty())
+    search.evaluate(Eigen::VectorXd());
+  else
+    search.ascend(static_cast<int>(dofs.size()) > options.max_grid_dofs ? search.randomPoints() : search.grid());
+  return -search.best().d;
+}
+
 FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>& segments, const Zones& zones,
                         const SeparationOptions& options)
 {
@@ -318,7 +334,8 @@ FittedPairs choosePairs(const KinematicModel& model, const std::vector<Segment>&
     const int group = neighbourGroup(groups, joints);
     if (group >= 0)
     {
-      NeighbourPair n{pair, {}, groups[group].spread};
+      NeighbourPair n{pair, {}, groups[group].spread,
+                      closestApproach(model, capsules, pair, zones.red_zone, options)};
       for (int j : joints)
         n.joints.push_back(model.joints()[j].name);
       out.neighbours.push_back(n);

@@ -198,7 +198,7 @@ std::string exclusionsComment(const FittedPairs& pairs)
     << "  other whose axes pass within " << fixedDecimals(pairs.group_tolerance * 1e3, 1)
     << " mm of one point (a 2- or 3-axis joint; links on fixed\n"
     << "  joints are one body): they meet at that joint by construction, like adjacent links, whichever\n"
-    << "  parts of the joint carry geometry;\n"
+    << "  parts of the joint carry geometry (the comment gives the nearest they come);\n"
     << "- inseparable: the largest distance of their fine models over the DOFs on the tree path between\n"
     << "  them is below the yellow zone (" << fixedDecimals(pairs.yellow_zone * 1e3, 1)
     << " mm): no motion takes them out of it (in contact throughout\n"
@@ -404,7 +404,8 @@ std::string neighbourText(const NeighbourPair& n)
   for (const std::string& j : n.joints)
     names += (names.empty() ? "" : ", ") + j;
   return "neighbours: one joint group between them (" + names + "; axes within " +
-         fixedDecimals(n.spread * 1e3, 1) + " mm of one point)";
+         fixedDecimals(n.spread * 1e3, 1) + " mm of one point; nearest " + fixedDecimals(n.min_distance * 1e3, 1) +
+         " mm)";
 }
 
 std::string searchSummary(const FittedPairs& pairs)

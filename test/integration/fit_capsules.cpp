@@ -330,15 +330,20 @@ TEST(FitCapsules, Biped7IsFittedLoadsAndEveryPrimitiveContainsItsMesh)
   EXPECT_EQ(root["motion_control"]["walking"]["dofs"]["x"].as<std::string>(), "WalkX");
   EXPECT_EQ(root["motion_control"]["walking"]["dofs"]["yaw"].as<std::string>(), "WalkYaw");
   // Reported on stderr: the separation search with the count and seed of its random samples.
-  EXPECT_NE(run.err.find("Separation search of 76 pairs"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("Separation search of 70 pairs"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("2000 random samples (seed 1)"), std::string::npos) << run.err;
-  // Every listed exclusion says which rule excludes it, with its figure (the legs are rigid).
+  // Every listed exclusion says which rule excludes it, with its figure (the legs are rigid; the
+  // torso is across the 2-axis waist from the pelvis' body, legs included).
   const std::string text = readFile(out);
-  std::size_t rules = 0;
-  for (std::size_t i = text.find("]  # rigid: "); i != std::string::npos; i = text.find("]  # rigid: ", i + 1))
-    ++rules;
-  EXPECT_EQ(rules, 15u) << text;
-  EXPECT_EQ(rules, root["exclusions"].size()) << text;
+  const auto count = [&](const std::string& rule) {
+    std::size_t n = 0;
+    for (std::size_t i = text.find("]  # " + rule); i != std::string::npos; i = text.find("]  # " + rule, i + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ(count("rigid: "), 15u) << text;
+  EXPECT_EQ(count("neighbours: "), 6u) << text;
+  EXPECT_EQ(count("rigid: ") + count("neighbours: ") + count("inseparable"), root["exclusions"].size()) << text;
 }
 
 // Every section, the gains copied from config/humanoid.yaml included: after a change there (or

@@ -282,7 +282,10 @@ struct JointGroup
 {
   std::vector<int> joints;  ///< indices into KinematicModel::joints(), root first
   double spread = 0.0;      ///< m, the largest distance of an axis from the point nearest to all
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< that point, root frame, middle posture
 };
+/// The rigid body of each link: the link nearest the root reached through fixed joints only.
+std::vector<int> rigidBodies(const KinematicModel& model);
 /// Grouped from the root down: a joint joins the group of the movable joint above it if every
 /// axis of the group then passes within `tolerance` of one point.
 std::vector<JointGroup> jointGroups(const KinematicModel& model, double tolerance);
@@ -332,6 +335,7 @@ struct NeighbourPair
   SegmentPair pair{-1, -1};
   std::vector<std::string> joints;  ///< the movable joints between them (pathJoints)
   double spread = 0.0;              ///< m, JointGroup::spread
+  double min_distance = 0.0;        ///< m, the smallest over its path DOFs (for the report)
 };
 
 /// The pairs of a fitted model: every pair of makeCapsuleModel's is checked except
