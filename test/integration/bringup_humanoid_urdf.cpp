@@ -7,7 +7,8 @@
 // - joint_command names exactly the commanded DOFs (no leg joint);
 // - a free hand target is reached while the legs stay where they are;
 // - a hand target on the thigh (a leg segment, measured only) brings the hand into the yellow
-//   zone and the avoidance keeps it out of the red zone without a stop;
+//   zone (where the arm reaches the thigh) and the avoidance keeps it out of the red zone
+//   without a stop;
 // - a target far in front is reached by walking: walk_request moves the base, and the base's
 //   transform follows.
 #include "avoidance_harness.h"
@@ -18,6 +19,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
 #include <set>
 
 namespace self_collision_avoidance
@@ -184,12 +186,14 @@ TEST(BringupHumanoidUrdf, HandAtTheThighIsHeldOutsideTheRedZone)
   ASSERT_GE(left, 0);
   h.clearTarget(left);
   ASSERT_TRUE(settle(h)) << "not settled at rest";
-  // The thigh: the left leg's segment nearest to the left hand at rest.
+  // The thigh: the leg segment (moved by a measured-only DOF) whose axis passes nearest to the
+  // left hand at rest; the target is just outside it on the side of the hand.
   const KinematicModel& model = h.model();
   KinematicState state = model.makeState();
   model.forwardKinematics(h.q(), state);
   const Eigen::Vector3d hand = h.wrist(left);
   const Segment* thigh = nullptr;
+  Eigen::Vector3d on_axis = Eigen::Vector3d::Zero();
   double nearest = 1e9;
   const std::vector<bool> mask = commanded(h);
   for (const Segment& s : h.config().capsules.segments)
@@ -197,20 +201,30 @@ TEST(BringupHumanoidUrdf, HandAtTheThighIsHeldOutsideTheRedZone)
     bool on_leg = false;
     for (int i = 0; i < model.dofCount(); ++i)
       on_leg = on_leg || (!mask[static_cast<std::size_t>(i)] && model.dofMovesLink(i, s.link_index));
-    const Eigen::Vector3d centre = state.link_poses[static_cast<std::size_t>(s.link_index)] * (0.5 * (s.coarse.a + s.coarse.b));
-    if (on_leg && (centre - hand).norm() < nearest)
+    const Eigen::Isometry3d& pose = state.link_poses[static_cast<std::size_t>(s.link_index)];
+    const Eigen::Vector3d a = pose * s.coarse.a, b = pose * s.coarse.b;
+    const double t = (b - a).squaredNorm() > 0.0 ? std::clamp((hand - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0) : 0.0;
+    const Eigen::Vector3d p = a + t * (b - a);
+    if (on_leg && (p - hand).norm() < nearest)
     {
-      nearest = (centre - hand).norm();
+      nearest = (p - hand).norm();
       thigh = &s;
+      // 1 cm out of the thigh's coarse capsule toward the hand: the hand's own capsule cuts in.
+      on_axis = pose.inverse() * (p + (hand - p).normalized() * (s.coarse.radius + 0.01));
     }
   }
   ASSERT_NE(thigh, nullptr) << "no segment on a measured-only leg";
   h.resetTracking();
-  const Eigen::Vector3d target = h.publishTargetIn(left, thigh->link, 0.5 * (thigh->coarse.a + thigh->coarse.b));
+  const Eigen::Vector3d target = h.publishTargetIn(left, thigh->link, on_axis);
   ros::WallDuration(1.0).sleep();
   const bool settled = settle(h);
   const double min_distance = h.trackedMinDistance();
-  EXPECT_LT(min_distance, h.config().zones.yellow_zone) << "the hand never came near the thigh";
+  // ~thigh_reachable (the .test file): false where the arm ends above the legs (the H1's hand
+  // reaches down to its hips only), which then only must not come near.
+  bool reachable = true;
+  ros::NodeHandle("~").param("thigh_reachable", reachable, true);
+  if (reachable)
+    EXPECT_LT(min_distance, h.config().zones.yellow_zone) << "the hand never came near the thigh";
   EXPECT_GT(min_distance, h.config().zones.red_zone);
   EXPECT_FALSE(h.trackedStop() || h.emergencyStop()) << h.lastState().reason;
   std::printf("[ INFO     ] target in %s: minimum distance %.1f mm, hand %.1f mm from the target, %s\n",
