@@ -163,8 +163,11 @@ TEST(Fig6Test, DisabledAvoidanceStillStopsInTheRedZone)
   harness.resetTracking();
   harness.publishTargetIn(left, kFeet, kInsideThigh);
   const bool stopped = harness.waitFor([&] { return harness.emergencyStop(); }, kReachTime);
+  ASSERT_TRUE(stopped) << "no stop with the avoidance disabled: min distance " << harness.trackedMinDistance();
+  // The avoidance_state of the stopping cycle comes on a connection of its own: it may arrive
+  // after the latched emergency_stop.
+  harness.waitFor([&] { return harness.lastState().mode == AvoidanceState::STOPPED; }, 2.0);
   const double min_distance = harness.trackedMinDistance();
-  ASSERT_TRUE(stopped) << "no stop with the avoidance disabled: min distance " << min_distance;
   EXPECT_LT(min_distance, zones.red_zone);
   EXPECT_GT(min_distance, zones.red_zone - 0.01) << "the stop latched late";
   EXPECT_EQ(harness.lastState().mode, AvoidanceState::STOPPED);
