@@ -232,7 +232,8 @@ TEST(FitRobot, TheShoulderPairsAreNeighboursAndEveryOtherPairIsChecked)
     {
       EXPECT_EQ(n.joints, std::vector<std::string>({"shoulder_pitch", "shoulder_roll"}));
       EXPECT_EQ(sca::neighbourText(n),
-                "neighbours: one joint group between them (shoulder_pitch, shoulder_roll; axes within 0 mm of one point)");
+                "neighbours: one joint group between them (shoulder_pitch, shoulder_roll; axes within 0 mm of one point; "
+                "nearest -15 mm)");
     }
   }
   EXPECT_EQ(neighbours, std::set<std::string>({"[torso, upper_arm]", "[leg, shoulder]", "[leg, upper_arm]",
