@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <list>
 #include <stdexcept>
 
 namespace self_collision_avoidance
@@ -25,12 +24,21 @@ class MinBall
 public:
   using Vec = Eigen::Matrix<double, D, 1>;
 
-  explicit MinBall(const std::vector<Vec>& points) : points_(points)
+  explicit MinBall(const std::vector<Vec>& points)
+    : points_(points), next_(points.size() + 1), prev_(points.size() + 1), end_(static_cast<int>(points.size()))
   {
-    for (int i = 0; i < static_cast<int>(points_.size()); ++i)
-      order_.push_back(i);
+    // The order is a doubly linked list over indices, node end_ its sentinel: move-to-front
+    // without a heap allocation per point.
+    const int n = end_;
+    for (int i = 0; i <= n; ++i)
+    {
+      next_[i] = i == n ? 0 : i + 1;
+      prev_[i] = i == 0 ? n : i - 1;
+    }
+    if (n == 0)
+      next_[n] = prev_[n] = n;
     support_count_ = 0;
-    moveToFront(order_.end());
+    moveToFront(end_);
     // Rounding inside the small linear systems can leave a point a hair outside: the radius is
     // the true maximum distance from the centre, so containment is exact.
     double r2 = 0.0;
@@ -65,45 +73,61 @@ private:
       squared_radius_ = 0.0;
       return;
     }
-    Eigen::Matrix<double, D, Eigen::Dynamic> A(D, k);
-    Eigen::VectorXd b(k);
+    // At most D columns: fixed maximum sizes keep the small systems off the heap.
+    using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, D, D>;
+    using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, D, 1>;
+    Eigen::Matrix<double, D, Eigen::Dynamic, 0, D, D> A(D, k);
+    Vector b(k);
     for (int j = 0; j < k; ++j)
     {
       A.col(j) = support_[j + 1] - p0;
       b[j] = 0.5 * A.col(j).squaredNorm();
     }
-    const Eigen::MatrixXd M = A.transpose() * A;
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+    const Matrix M = A.transpose() * A;
+    const Eigen::FullPivLU<Matrix> lu(M);
     // An affinely dependent support (rounding) has no circumsphere; the pseudo-solution of the
     // rank-deficient system is still a ball through the independent points, and the final radius
     // is recomputed from the data anyway.
-    const Eigen::VectorXd l =
-        lu.rank() == k ? Eigen::VectorXd(lu.solve(b)) : Eigen::VectorXd(M.completeOrthogonalDecomposition().solve(b));
+    const Vector l = lu.rank() == k ? Vector(lu.solve(b)) : Vector(M.completeOrthogonalDecomposition().solve(b));
     center_ = p0 + A * l;
     squared_radius_ = (center_ - p0).squaredNorm();
   }
 
-  void moveToFront(std::list<int>::iterator end)
+  // Welzl's recursion over the points before `end` in the current order.
+  void moveToFront(int end)
   {
     ballOfSupport();
     if (support_count_ == D + 1)
       return;
-    for (auto it = order_.begin(); it != end;)
+    for (int it = next_[end_]; it != end;)
     {
-      const auto next = std::next(it);
-      if (!contains(points_[*it]))
+      const int next = next_[it];
+      if (!contains(points_[it]))
       {
-        support_[support_count_++] = points_[*it];
+        support_[support_count_++] = points_[it];
         moveToFront(it);
         --support_count_;
-        order_.splice(order_.begin(), order_, it);
+        toFront(it);
       }
       it = next;
     }
   }
 
+  void toFront(int i)
+  {
+    if (next_[end_] == i)
+      return;
+    next_[prev_[i]] = next_[i];
+    prev_[next_[i]] = prev_[i];
+    next_[i] = next_[end_];
+    prev_[i] = end_;
+    prev_[next_[end_]] = i;
+    next_[end_] = i;
+  }
+
   const std::vector<Vec>& points_;
-  std::list<int> order_;
+  std::vector<int> next_, prev_;
+  int end_;
   Vec support_[D + 1];
   int support_count_ = 0;
   Vec center_ = Vec::Zero();
