@@ -87,10 +87,10 @@ def main(out):
     us_row("BM_Kinematics (FK + 2 effector + 2 closest-point Jacobians)", "BM_Kinematics")
 
     # The pipeline runs of scripts/bench, in its order: (report name, column heading).
-    modes = (("manager", "**one manager (bringup.launch)**"),
-             ("manager_on_joint_state", "**one manager, cycle on joint state**"),
-             ("manager_pinned", "**one manager, cycle on joint state, pinned to one CPU**"),
-             ("manager_realtime", "**one manager, cycle on joint state, pinned, SCHED_FIFO**"),
+    modes = (("default", "**bringup.launch as it ships**"),
+             ("normal_scheduling", "**the same, normal scheduling**"),
+             ("unpinned", "**normal scheduling, not pinned**"),
+             ("timer", "**normal scheduling, not pinned, on the timer**"),
              ("standalone", "**separate processes (TCPROS)**"))
     reports = {}
     for mode, _ in modes:
@@ -155,9 +155,8 @@ def main(out):
     for row in rows:
         print("| %s |" % " | ".join(row))
     print()
-    # The summary line: the one-manager run as a robot would run it (cycle on joint state, pinned,
-    # SCHED_FIFO) where the machine allowed SCHED_FIFO, else pinned, else bringup's defaults.
-    summary = next((m for m in ("manager_realtime", "manager_pinned", "manager") if m in reports), "manager")
+    # The summary line: bringup.launch as a user runs it.
+    summary = "default"
     try:
         r = reports[summary]
         jc = r["joint_command"]

@@ -1,7 +1,7 @@
 // KinematicSimNodelet: the robot without hardware. A thin adapter over KinematicSim
 // (simulation/kinematic_sim.h): integrates joint_command and publishes joint_states at
-// simulation.rate, on a timer or in lockstep with the pipeline (lockstep.h). Topics and
-// parameters: docs/ros_api.md.
+// simulation.rate, from a loop of its own as a robot's driver does (on a timer under simulated
+// time) or in lockstep with the pipeline (lockstep.h). Topics and parameters: docs/ros_api.md.
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/simulation/kinematic_sim.h>
 #include <self_collision_avoidance/lockstep.h>
@@ -22,6 +22,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -50,6 +51,9 @@ private:
   void stepAndPublish(const ros::Time& now);
   void publishJointStates(const ros::Time& stamp);  // mutex_ held
   void lockstepLoop();
+  // Real time: steps at the rate on the wall clock, one wake-up per step (a ros::Timer costs
+  // three hand-offs between threads per step: timer, callback queue manager, worker).
+  void realtimeLoop(double rate);
 
   std::shared_ptr<const KinematicModel> model_;
   ros::Publisher joint_states_pub_;
@@ -76,6 +80,7 @@ private:
   std::condition_variable command_arrived_;
   std::atomic<bool> running_{ false };
   std::thread lockstep_thread_;
+  std::thread realtime_thread_;
 };
 
 KinematicSimNodelet::~KinematicSimNodelet()
@@ -90,6 +95,8 @@ KinematicSimNodelet::~KinematicSimNodelet()
   command_arrived_.notify_all();
   if (lockstep_thread_.joinable())
     lockstep_thread_.join();
+  if (realtime_thread_.joinable())
+    realtime_thread_.join();
 }
 
 void KinematicSimNodelet::onInit()
@@ -143,10 +150,17 @@ void KinematicSimNodelet::onInit()
     running_ = true;
     lockstep_thread_ = std::thread([this] { lockstepLoop(); });
   }
-  else
+  else if (ros::Time::isSimTime())
   {
+    // Simulated time from elsewhere (a bag's /clock): the timer follows it.
     timer_ =
         nh.createTimer(ros::Duration(1.0 / config.rate), [this](const ros::TimerEvent& ev) { timerCallback(ev); });
+  }
+  else
+  {
+    running_ = true;
+    const double rate = config.rate;
+    realtime_thread_ = std::thread([this, rate] { realtimeLoop(rate); });
   }
   NODELET_INFO("KinematicSimNodelet: %d DOF at %.0f Hz, command timeout %.3f s, %s", model_->dofCount(), config.rate,
                config.command_timeout,
@@ -187,6 +201,28 @@ void KinematicSimNodelet::timerCallback(const ros::TimerEvent&)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   stepAndPublish(ros::Time::now());
+}
+
+void KinematicSimNodelet::realtimeLoop(double rate)
+{
+  // Absolute deadlines on CLOCK_MONOTONIC, so that the period does not drift with the work. A
+  // step more than one period late re-anchors (no burst of catch-up steps, as a driver would).
+  const std::chrono::nanoseconds period(static_cast<std::int64_t>(std::llround(1e9 / rate)));
+  auto next = std::chrono::steady_clock::now() + period;
+  while (running_ && ros::ok())
+  {
+    std::this_thread::sleep_until(next);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!running_)
+        break;
+      stepAndPublish(ros::Time::now());
+    }
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    if (now > next + period)
+      next = now + period;
+  }
 }
 
 void KinematicSimNodelet::lockstepLoop()

@@ -1,10 +1,12 @@
 // MotionControlNodelet: the whole-body motion control (paper Section III.A, IV) at the control
-// rate, on a timer, on each joint state (~cycle_on_joint_state) or in lockstep. A thin adapter
+// rate, on a timer, on each joint state (~cycle_on_joint_state: auto decides by the joint state
+// rate, cycle_source.h) or in lockstep. A thin adapter
 // over MotionController (motion_control.h) and HoldMonitor (hold_monitor.h): messages in, core
 // inputs; core outputs, messages out (ros/motion_control_messages.h). It never moves without a
 // fresh guard (task_intervals and joint_center), and holds every DOF while any stop source says
 // so. Topics, services and parameters: docs/ros_api.md.
 #include <self_collision_avoidance/TaskIntervals.h>
+#include <self_collision_avoidance/cycle_source.h>
 #include <self_collision_avoidance/hold_monitor.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/lockstep.h>
@@ -33,6 +35,7 @@
 #include <algorithm>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,11 +58,13 @@ private:
   // The time an avoidance output arrived, for the guard (mutex_ held).
   double arrivalTime() const;
   void controlCallback(const ros::TimerEvent& event);
-  // The control cycle, at `now`: on the timer (real time), on a joint state
-  // (cycle_on_joint_state) or on the lockstep trigger.
+  // The control cycle, at `now`: on the timer (real time), on a joint state (the cycle source
+  // says so) or on the lockstep trigger.
   void controlCycle(const ros::Time& now, bool on_joint_state);
   // Lockstep: what the trigger said, acted on (outside mutex_).
   void lockstepAction(LockstepTrigger::Action action);
+  // The timer's period for the current cycle source (mutex_ held).
+  double timerPeriod() const;
   void markerCallback(const ros::TimerEvent& event);
   void log(const LogLine& line);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -79,7 +84,6 @@ private:
   ros::Timer marker_timer_;
   ros::Timer diagnostic_timer_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
-  bool cycle_on_joint_state_ = false;
 
   // Each subscription's callbacks run one at a time, so each map has one user.
   std::vector<std::string> effector_names_;
@@ -95,6 +99,7 @@ private:
   ros::Time joint_state_stamp_;  // the header stamp of the last valid joint state
   bool was_stopped_ = false;
   StopSources stop_sources_;
+  std::unique_ptr<CycleSourceSelector> cycle_source_;
   MotionControlStatus last_status_ = MotionControlStatus::NoState;  // of the last cycle
   bool last_walking_ = false;
   bool lockstep_ = false;
@@ -149,7 +154,27 @@ void MotionControlNodelet::onInit()
   root_frame_ = model_->linkName(model_->rootLink());
   input_ = controller_->makeInput();
   input_.dt = 1.0 / config_.control_rate;
-  pnh.param("cycle_on_joint_state", cycle_on_joint_state_, false);
+  try
+  {
+    // true (or "joint_state"), false (or "timer") or "auto", the default: on each joint state
+    // while they come at the control rate (cycle_source.h).
+    CycleSourceConfig cycle;
+    cycle.control_period = 1.0 / config_.control_rate;
+    XmlRpc::XmlRpcValue value;
+    if (pnh.getParam("cycle_on_joint_state", value) && value.getType() == XmlRpc::XmlRpcValue::TypeBoolean)
+      cycle.mode = static_cast<bool>(value) ? CycleSourceConfig::Mode::JointState : CycleSourceConfig::Mode::Timer;
+    else if (value.valid() && value.getType() == XmlRpc::XmlRpcValue::TypeString)
+      cycle.mode = parseCycleSourceMode(static_cast<std::string>(value), pnh.resolveName("cycle_on_joint_state"));
+    else if (value.valid())
+      throw std::invalid_argument(pnh.resolveName("cycle_on_joint_state") +
+                                  ": must be true, false, 'auto', 'joint_state' or 'timer'");
+    cycle_source_ = std::make_unique<CycleSourceSelector>(cycle);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("MotionControlNodelet: %s", e.what());
+    throw;
+  }
   checks_ = robot_config.input_checks;
   joint_state_map_ = makeJointStateMap(*model_, checks_);
   joint_center_map_ = std::make_unique<JointNameMap>(*model_);
@@ -183,16 +208,9 @@ void MotionControlNodelet::onInit()
       [this](int e) { clearTarget(e); });
 
   // ros::Timer (not WallTimer): runs on simulated time too. Lockstep: no timer, the trigger.
-  // Cycling on joint states, the timer only has to notice that they stopped: twice per
-  // joint_state_timeout (a stop is held within 1.5 timeouts), not at the control rate.
   if (!lockstep_)
-  {
-    const double timer_period = cycle_on_joint_state_
-                                    ? std::max(1.0 / config_.control_rate, 0.5 * config_.joint_state_timeout)
-                                    : 1.0 / config_.control_rate;
-    control_timer_ = nh.createTimer(ros::Duration(timer_period),
+    control_timer_ = nh.createTimer(ros::Duration(timerPeriod()),
                                     [this](const ros::TimerEvent& ev) { controlCallback(ev); });
-  }
   marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
                                  [this](const ros::TimerEvent& ev) { markerCallback(ev); });
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -228,8 +246,17 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
     return;
   }
   LockstepTrigger::Action action = LockstepTrigger::Action::Wait;
+  bool on_joint_state = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!lockstep_ && cycle_source_->jointStateArrived(ros::Time::now().toSec()))
+    {
+      control_timer_.setPeriod(ros::Duration(timerPeriod()));
+      NODELET_INFO("MotionControlNodelet: cycling on %s (joint states every %.3f ms, control period %.3f ms)",
+                   cycleSourceName(cycle_source_->source()), 1e3 * cycle_source_->meanInterval(),
+                   1e3 / config_.control_rate);
+    }
+    on_joint_state = cycle_source_->source() == CycleSource::JointState;
     // (A repeated stamp, LockstepTrigger's Resend, never gets here: answered above, before the
     // checks that refuse it as a duplicate.)
     if (lockstep_)
@@ -241,7 +268,7 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
   }
   if (lockstep_)
     lockstepAction(action);
-  else if (cycle_on_joint_state_)
+  else if (on_joint_state)
     controlCycle(ros::Time::now(), true);
 }
 
@@ -254,6 +281,15 @@ void MotionControlNodelet::lockstepAction(LockstepTrigger::Action action)
   ros::Time stamp;
   stamp.fromNSec(static_cast<std::uint64_t>(trigger_.lastStepped()));
   controlCycle(stamp, true);
+}
+
+double MotionControlNodelet::timerPeriod() const
+{
+  // Cycling on joint states, the timer only has to notice that they stopped: twice per
+  // joint_state_timeout (a stop is held within 1.5 timeouts), not at the control rate.
+  const double period = 1.0 / config_.control_rate;
+  return cycle_source_->source() == CycleSource::JointState ? std::max(period, 0.5 * config_.joint_state_timeout)
+                                                            : period;
 }
 
 void MotionControlNodelet::acceptTarget(int effector, const Eigen::Vector3d& target)
@@ -357,6 +393,7 @@ void MotionControlNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper&
   // decision at this moment.
   const HoldState hold = monitor_->haveJointState() ? monitor_->state() : monitor_->evaluate(now);
   diagnoseMotionControl(hold, *monitor_, now, stop_sources_, last_status_, last_walking_, status);
+  status.add("cycle source", lockstep_ ? "lockstep" : cycleSourceName(cycle_source_->source()));
 }
 
 void MotionControlNodelet::controlCallback(const ros::TimerEvent&)
@@ -377,7 +414,7 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
     for (const LogLine& line : holdChangeLog(hold))
       log(line);
     const bool stale = hold.cause != HoldCause::None;
-    if (cycle_on_joint_state_ && !on_joint_state && hold.cause != HoldCause::JointStates)
+    if (cycle_source_->source() == CycleSource::JointState && !on_joint_state && hold.cause != HoldCause::JointStates)
       return;  // the joint-state callback runs the cycle; the timer only holds
     if (input_.emergency_stop != was_stopped_)
     {

@@ -1,0 +1,192 @@
+// rostest of the motion control's cycle source (cycle_source.h) on bringup.launch as it ships:
+// with the simulator's joint states at the control rate the motion control cycles on each joint
+// state (diagnostics "cycle source", and every joint_command carries the stamp of a joint state
+// of its own: none computed again from the previous one); with the joint states at a quarter of
+// the control rate (cycle_source_slow.test) it cycles on its timer, several commands per joint
+// state. ~expected_source: the diagnostics value expected. RealtimeExec: the manager's launch
+// prefix (scripts/realtime_exec) pins, raises the scheduling where allowed, and where refused
+// warns once and runs the command anyway.
+#include <self_collision_avoidance/ros/topic_names.h>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace names = self_collision_avoidance::names;
+
+namespace
+{
+constexpr double kStartupTimeout = 60.0;  // s: the source is decided after the first window
+constexpr double kWindow = 2.0;           // s of joint states and commands compared
+
+std::string expectedSource()
+{
+  std::string value;
+  ros::NodeHandle("~").param<std::string>("expected_source", value, "each joint state");
+  return value;
+}
+
+TEST(CycleSource, TheMotionControlReportsTheExpectedSourceAndCommandsFollowIt)
+{
+  ros::NodeHandle nh;
+  const std::string expected = expectedSource();
+  std::mutex mutex;
+  std::string source;
+  ros::Subscriber diagnostics = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 10, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
+        for (const diagnostic_msgs::DiagnosticStatus& status : msg->status)
+          for (const diagnostic_msgs::KeyValue& kv : status.values)
+            if (kv.key == "cycle source")
+            {
+              std::lock_guard<std::mutex> lock(mutex);
+              source = kv.value;
+            }
+      });
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kStartupTimeout);
+  while (ros::ok() && ros::WallTime::now() < deadline)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (source == expected)
+        break;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    ASSERT_EQ(source, expected) << "the motion control's diagnostics, 'cycle source'";
+  }
+
+  std::set<std::uint64_t> state_stamps;
+  std::vector<std::uint64_t> command_stamps;
+  bool counting = true;
+  ros::Subscriber states = nh.subscribe<sensor_msgs::JointState>(
+      names::kJointStates, 5000,
+      [&](const sensor_msgs::JointState::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (counting)
+          state_stamps.insert(msg->header.stamp.toNSec());
+      },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  ros::Subscriber commands = nh.subscribe<sensor_msgs::JointState>(
+      names::kJointCommand, 5000,
+      [&](const sensor_msgs::JointState::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (counting)
+          command_stamps.push_back(msg->header.stamp.toNSec());
+      },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  ros::WallDuration(kWindow).sleep();
+  std::lock_guard<std::mutex> lock(mutex);
+  counting = false;
+  ASSERT_GT(state_stamps.size(), 10u);
+  ASSERT_GT(command_stamps.size(), 10u);
+  if (expected == "each joint state")
+  {
+    // One command per joint state: no stamp twice (the subscriptions start at different
+    // moments, so the first and last few need not match).
+    const std::set<std::uint64_t> distinct(command_stamps.begin(), command_stamps.end());
+    EXPECT_EQ(distinct.size(), command_stamps.size()) << "commands computed again from the previous joint state";
+    std::size_t from_states = 0;
+    for (std::uint64_t s : command_stamps)
+      from_states += state_stamps.count(s);
+    EXPECT_GE(from_states + 10, command_stamps.size()) << "commands stamped with no joint state's stamp";
+  }
+  else
+  {
+    // The timer at the control rate, the joint states at a quarter of it: several commands per
+    // joint state (at least two, room for a loaded machine).
+    EXPECT_GT(command_stamps.size(), 2 * state_stamps.size())
+        << command_stamps.size() << " commands, " << state_stamps.size() << " joint states";
+  }
+}
+
+struct ShellRun
+{
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+ShellRun shell(const std::string& command)
+{
+  ShellRun r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe)
+    return r;
+  std::array<char, 512> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe))
+    r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+const std::string kExec = std::string(SCA_SOURCE_DIR) + "/scripts/realtime_exec";
+
+TEST(RealtimeExec, AutoPinsToTheLastCpuAndPassesTheExitStatusOn)
+{
+  const ShellRun r = shell(kExec + " --priority 0 --cpus auto -- sh -c 'taskset -pc $$; exit 3'");
+  EXPECT_EQ(r.status, 3) << r.output;
+  const unsigned cpus = std::thread::hardware_concurrency();
+  if (cpus > 1)
+    EXPECT_NE(r.output.find("affinity list: " + std::to_string(cpus - 1) + "\n"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("WARNING"), std::string::npos) << r.output;
+}
+
+TEST(RealtimeExec, SchedFifoWhereAllowed)
+{
+  if (shell("chrt -f 50 true").status != 0)
+    GTEST_SKIP() << "SCHED_FIFO is not allowed here";
+  const ShellRun r = shell(kExec + " --priority 50 --cpus '' -- sh -c 'chrt -p $$'");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("SCHED_FIFO"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("priority: 50"), std::string::npos) << r.output;
+}
+
+TEST(RealtimeExec, RefusedSchedulingWarnsOnceWithWhatToSetAndStillRuns)
+{
+  // No rtprio limit and no CAP_SYS_NICE: what an unprivileged user has by default.
+  const std::string drop = "prlimit --rtprio=0 setpriv --inh-caps=-sys_nice --bounding-set=-sys_nice ";
+  if (shell(drop + "true").status != 0)
+    GTEST_SKIP() << "prlimit / setpriv cannot drop the privilege here";
+  const ShellRun r = shell(drop + kExec + " --priority 50 --cpus '' -- sh -c 'chrt -p $$; exit 4'");
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("SCHED_OTHER"), std::string::npos) << r.output;
+  const std::size_t first = r.output.find("WARNING");
+  ASSERT_NE(first, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("WARNING", first + 1), std::string::npos) << "one message: " << r.output;
+  EXPECT_NE(r.output.find("rtprio"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("realtime_priority:=0"), std::string::npos) << r.output;
+}
+
+TEST(RealtimeExec, BadArgumentsAreRefused)
+{
+  ShellRun r = shell(kExec + " --priority 100 -- true");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--priority"), std::string::npos) << r.output;
+  r = shell(kExec + " --priority 10");
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = shell(kExec + " --priority 0 --cpus 100000 -- true");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("refused"), std::string::npos) << r.output;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "cycle_source_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
