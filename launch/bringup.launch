@@ -6,6 +6,7 @@
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf" doc="URDF path (overrides robot)"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml" doc="robot YAML path (overrides robot)"/>
   <arg name="sim" default="true" doc="start the kinematic simulator"/>
+  <arg name="display_rate" default="100.0" doc="Hz (sim): the simulator's joint states again on sca/display_joint_states, which robot_state_publisher reads (the pipeline reads joint_states at the control rate)"/>
   <arg name="rviz" default="false" doc="open rviz with the shipped config and the hand-target interactive markers"/>
   <arg name="record" default="false" doc="record a bag of every pipeline topic into record_dir"/>
   <arg name="record_dir" default="$(env HOME)/.ros" doc="folder for the bag (record:=true)"/>
@@ -28,6 +29,7 @@
   <include file="$(find self_collision_avoidance)/launch/include/robot.launch">
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="config" value="$(arg config)"/>
+    <arg name="joint_states" value="$(eval 'sca/display_joint_states' if sim else 'joint_states')"/>
   </include>
   <include if="$(eval start_manager and not standalone)"
            file="$(find self_collision_avoidance)/launch/include/manager.launch">
@@ -63,6 +65,7 @@
         args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)">
     <param if="$(eval control_rate != '')" name="control_rate" type="double" value="$(arg control_rate)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="display_rate" type="double" value="$(arg display_rate)"/>
   </node>
 
   <include if="$(arg rviz)" file="$(find self_collision_avoidance)/launch/include/rviz.launch"/>

@@ -57,6 +57,9 @@ private:
 
   std::shared_ptr<const KinematicModel> model_;
   ros::Publisher joint_states_pub_;
+  ros::Publisher display_pub_;  // ~display_rate > 0 only
+  double display_period_ = 0.0;  // s; 0: no display copy
+  ros::Time last_display_;
   ros::Subscriber command_sub_;
   static constexpr double kBaseTfPeriod = 0.02;  // s
   tf2_ros::TransformBroadcaster base_tf_;
@@ -137,6 +140,19 @@ void KinematicSimNodelet::onInit()
   }
 
   joint_states_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointStates, names::kRecordedQueueSize);
+  double display_rate = 0.0;
+  try
+  {
+    if (readRateOverride(pnh, "display_rate", display_rate))
+      display_period_ = 1.0 / display_rate;
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_FATAL("KinematicSimNodelet: %s", e.what());
+    throw;
+  }
+  if (display_period_ > 0.0)
+    display_pub_ = nh.advertise<sensor_msgs::JointState>(names::kDisplayJointStates, names::kLatestOnlyQueueSize);
   command_sub_ = nh.subscribe(names::kJointCommand, 1, &KinematicSimNodelet::commandCallback, this,
                               ros::TransportHints().tcpNoDelay());
   emergency_stop_sub_ = nh.subscribe(names::kEmergencyStop, 1, &KinematicSimNodelet::emergencyStopCallback, this);
@@ -292,7 +308,13 @@ void KinematicSimNodelet::publishJointStates(const ros::Time& now)
     toJointStateMsg(*model_, sim_->positions(), sim_->velocities(), *msg);
   }
   msg->header.stamp = now;
-  joint_states_pub_.publish(sensor_msgs::JointStateConstPtr(msg));
+  const sensor_msgs::JointStateConstPtr published(msg);
+  joint_states_pub_.publish(published);
+  if (display_period_ > 0.0 && (now < last_display_ || (now - last_display_).toSec() >= display_period_))
+  {
+    last_display_ = now;
+    display_pub_.publish(published);  // the same message, no copy
+  }
   publishBaseTransform(now);
 }
 

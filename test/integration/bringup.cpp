@@ -1,7 +1,8 @@
 // rostest of launch/bringup.launch as a user starts it: the four nodelets in the one
 // manager (its `list` service), every pipeline topic published by that manager and at its
-// designed rate, and the markers on sca/markers (zone capsules of the self distance, target
-// spheres of the motion control, task-interval boxes of the avoidance).
+// designed rate (the display copy of the joint states too), and the markers on sca/markers
+// (zone capsules of the self distance, target spheres of the motion control, task-interval
+// boxes of the avoidance).
 //
 // The rates are message counts over a window of wall time, against generous bounds (a loaded
 // machine must not fail the test, a dead or a wrongly clocked topic must): the expected rates
@@ -121,7 +122,8 @@ TEST(BringupTest, NodeletsTopicsRatesMarkers)
       {names::kJointStates, control_rate},   {names::kJointCommand, control_rate},
       {names::kWalkRequest, control_rate},   {names::kSelfDistance, control_rate},
       {names::kJointCenter, control_rate},   {names::kTaskIntervals, control_rate},
-      {names::kAvoidanceState, control_rate}, {"tf", requireParam("/robot_state_publisher/publish_frequency")}};
+      {names::kAvoidanceState, control_rate}, {"tf", requireParam("/robot_state_publisher/publish_frequency")},
+      {names::kDisplayJointStates, requireParam("/kinematic_sim/display_rate")}};
   std::map<std::string, Counter> counters;
   counters[names::kJointStates].subscribe<sensor_msgs::JointState>(nh, names::kJointStates);
   counters[names::kJointCommand].subscribe<sensor_msgs::JointState>(nh, names::kJointCommand);
@@ -131,6 +133,7 @@ TEST(BringupTest, NodeletsTopicsRatesMarkers)
   counters[names::kTaskIntervals].subscribe<TaskIntervals>(nh, names::kTaskIntervals);
   counters[names::kAvoidanceState].subscribe<AvoidanceState>(nh, names::kAvoidanceState);
   counters["tf"].subscribe<tf2_msgs::TFMessage>(nh, "tf");
+  counters[names::kDisplayJointStates].subscribe<sensor_msgs::JointState>(nh, names::kDisplayJointStates);
   Counter& stop_counter = counters[names::kEmergencyStop];
   stop_counter.subscribe<std_msgs::Bool>(nh, names::kEmergencyStop);
 
@@ -220,7 +223,9 @@ TEST(BringupTest, NodeletsTopicsRatesMarkers)
     std::printf("[ bringup ] %-16s %8.1f Hz (expected %.1f Hz)\n", e.topic.c_str(), rate, e.rate);
     EXPECT_GE(rate, kLowest * e.rate) << e.topic << ": too slow or dead";
     EXPECT_LE(rate, kHighest * e.rate) << e.topic << ": faster than designed";
-    RecordProperty(e.topic + "_hz", std::to_string(rate));
+    std::string property = e.topic + "_hz";
+    std::replace(property.begin(), property.end(), '/', '_');  // an XML attribute name
+    RecordProperty(property, std::to_string(rate));
   }
   // emergency_stop: latched, published at start-up and on changes only.
   EXPECT_GE(stop_counter.total(), 1) << names::kEmergencyStop << " (latched) never received";

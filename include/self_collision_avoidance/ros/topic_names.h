@@ -20,6 +20,10 @@ constexpr std::uint32_t kLatestOnlyQueueSize = 1;
 
 /// Topics.
 constexpr char kJointStates[] = "joint_states";      ///< sensor_msgs/JointState: rad, m, rad/s
+/// The kinematic simulator's joint states again at ~display_rate, for robot_state_publisher and
+/// other processes that only display them (each 1 kHz message to another process costs the
+/// manager a wake-up of its network thread).
+constexpr char kDisplayJointStates[] = "sca/display_joint_states";
 constexpr char kJointCommand[] = "joint_command";    ///< sensor_msgs/JointState: position + velocity
 constexpr char kSelfDistance[] = "self_distance";    ///< SelfDistance: m, root frame
 constexpr char kJointCenter[] = "joint_center";      ///< sensor_msgs/JointState: q~ (rad, m)
