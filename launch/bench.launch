@@ -11,9 +11,9 @@
   <arg name="warmup" default="5.0" doc="s before the measurement starts"/>
   <arg name="report_file" default="" doc="where the probe writes its report (YAML)"/>
   <arg name="manager" default="sca_manager"/>
-  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager (on one CPU more threads only add hand-offs; two, so that a slow service call does not hold up the control cycle)"/>
-  <arg name="realtime_priority" default="$(optenv SCA_REALTIME_PRIORITY 50)" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO at this priority (needs root or an rtprio limit; where refused: one warning saying what to set, and normal scheduling)"/>
-  <arg name="cpu_affinity" default="$(optenv SCA_CPU_AFFINITY auto)" doc="auto: every thread of the manager on the last CPU (when there are several); empty: any CPU; a CPU list (taskset -c, e.g. 1): those CPUs only"/>
+  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager (on one CPU more threads only add hand-offs; two, so that a callback that blocks does not hold up the control cycle)"/>
+  <arg name="realtime_priority" default="$(optenv SCA_REALTIME_PRIORITY 50)" doc="as bringup.launch"/>
+  <arg name="cpu_affinity" default="$(optenv SCA_CPU_AFFINITY auto)" doc="as bringup.launch"/>
   <arg name="cycle_on_joint_state" default="auto" doc="auto, true or false: as bringup.launch"/>
   <arg name="stage_topics" default="false" doc="the probe also measures joint_states and self_distance (more load)"/>
 

@@ -19,9 +19,9 @@
   <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
 
   <arg name="bond" default="true" doc="false: the loaders keep no bond with the manager, so a nodelet unloaded (and loaded again) through the manager's unload_nodelet / load_nodelet services does not end the launch (test/integration/faults.test)"/>
-  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager (on one CPU more threads only add hand-offs; two, so that a slow service call does not hold up the control cycle)"/>
-  <arg name="realtime_priority" default="$(optenv SCA_REALTIME_PRIORITY 50)" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO at this priority (needs root or an rtprio limit; where refused: one warning saying what to set, and normal scheduling)"/>
-  <arg name="cpu_affinity" default="$(optenv SCA_CPU_AFFINITY auto)" doc="auto: every thread of the manager on the last CPU (when there are several); empty: any CPU; a CPU list (taskset -c, e.g. 1): those CPUs only"/>
+  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager (on one CPU more threads only add hand-offs; two, so that a callback that blocks does not hold up the control cycle)"/>
+  <arg name="realtime_priority" default="$(optenv SCA_REALTIME_PRIORITY 50)" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO at this priority (needs root or an rtprio limit; where refused: one warning saying what to set, and normal scheduling); lockstep: always normal scheduling"/>
+  <arg name="cpu_affinity" default="$(optenv SCA_CPU_AFFINITY auto)" doc="auto: every thread of the manager on the last CPU (when there are several) if it runs at SCHED_FIFO, else any CPU; empty: any CPU; a CPU list (taskset -c, e.g. 1): those CPUs only"/>
   <arg name="cycle_on_joint_state" default="auto" doc="auto: the motion control cycles on each joint state while they come at the control rate, on its timer otherwise; true: always on each joint state; false: always on its timer"/>
 
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
@@ -35,7 +35,8 @@
            file="$(find self_collision_avoidance)/launch/include/manager.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
-    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <!-- Lockstep computes as fast as it can: at SCHED_FIFO that would hold its CPU busy. -->
+    <arg name="realtime_priority" value="$(eval 0 if lockstep else realtime_priority)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
   </include>
 

@@ -88,7 +88,7 @@ def main(out):
 
     # The pipeline runs of scripts/bench, in its order: (report name, column heading).
     modes = (("default", "**bringup.launch as it ships**"),
-             ("normal_scheduling", "**the same, normal scheduling**"),
+             ("normal_scheduling", "**the same, normal scheduling, pinned**"),
              ("unpinned", "**normal scheduling, not pinned**"),
              ("timer", "**normal scheduling, not pinned, on the timer**"),
              ("standalone", "**separate processes (TCPROS)**"))

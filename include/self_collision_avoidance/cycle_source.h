@@ -9,10 +9,15 @@
 /// rate instead. `Auto` decides from the last `window` arrival intervals, with hysteresis so that
 /// a few late messages do not toggle it:
 ///
-///   to JointState  the mean interval is within `rate_tolerance` of the control period and at
-///                  least `on_time_fraction` of the intervals are at most 1.5 periods;
-///   to Timer       the mean interval is more than twice `rate_tolerance` off the period, or fewer
-///                  than `on_time_fraction` - 0.05 of the intervals are on time.
+///   to JointState  the mean interval is at most `rate_tolerance` longer and at most 2 % shorter
+///                  than the control period, and at least `on_time_fraction` of the intervals
+///                  are at most 1.5 periods;
+///   to Timer       the mean interval is more than twice `rate_tolerance` longer or more than 5 %
+///                  shorter than the period, or fewer than `on_time_fraction` - 0.05 of the
+///                  intervals are on time.
+///
+/// Shorter intervals are held to a clock's drift: each cycle integrates one control period, so
+/// cycling faster than the control rate would move the joints faster than their limits.
 #pragma once
 
 #include <cstddef>

@@ -6,6 +6,12 @@
 
 namespace self_collision_avoidance
 {
+namespace
+{
+constexpr double kFasterEnter = 0.02;  // relative: joint states at most this much faster to cycle on them
+constexpr double kFasterLeave = 0.05;  // relative: back to the timer when they come this much faster
+}  // namespace
+
 const char* cycleSourceName(CycleSource source)
 {
   return source == CycleSource::JointState ? "each joint state" : "the control timer";
@@ -43,7 +49,8 @@ bool CycleSourceSelector::jointStateArrived(double t)
     return false;
   if (!have_last_ || t < last_)
   {
-    // The first arrival, or time jumped back (a restarted simulated clock): start over.
+    // The first arrival, or time jumped back (a restarted simulated clock): no interval from it;
+    // the window keeps the intervals before.
     have_last_ = true;
     last_ = t;
     return false;
@@ -65,13 +72,19 @@ bool CycleSourceSelector::jointStateArrived(double t)
     return false;
   const double n = static_cast<double>(intervals_.size());
   mean_interval_ = sum_ / n;
-  const double deviation = std::abs(mean_interval_ - config_.control_period) / config_.control_period;
+  // > 0: the joint states come slower than the control rate; < 0: faster.
+  const double deviation = (mean_interval_ - config_.control_period) / config_.control_period;
   const double on_time = static_cast<double>(on_time_) / n;
   const CycleSource before = source_;
-  if (source_ == CycleSource::Timer && deviation <= config_.rate_tolerance && on_time >= config_.on_time_fraction)
+  // Every cycle integrates one control period (MotionControlInput::dt): cycling faster than the
+  // control rate would move the joints faster than their velocity limits by that fraction, so
+  // the band on that side is only as wide as a clock's drift (kFasterEnter, kFasterLeave).
+  if (source_ == CycleSource::Timer && deviation >= -kFasterEnter && deviation <= config_.rate_tolerance &&
+      on_time >= config_.on_time_fraction)
     source_ = CycleSource::JointState;
   else if (source_ == CycleSource::JointState &&
-           (deviation > 2.0 * config_.rate_tolerance || on_time < config_.on_time_fraction - 0.05))
+           (deviation < -kFasterLeave || deviation > 2.0 * config_.rate_tolerance ||
+            on_time < config_.on_time_fraction - 0.05))
     source_ = CycleSource::Timer;
   return source_ != before;
 }

@@ -180,7 +180,8 @@ void KinematicSimNodelet::onInit()
   }
   NODELET_INFO("KinematicSimNodelet: %d DOF at %.0f Hz, command timeout %.3f s, %s", model_->dofCount(), config.rate,
                config.command_timeout,
-               lockstep_ ? "lockstep (simulated time on /clock, one period per command)" : "real time");
+               lockstep_ ? "lockstep (simulated time on /clock, one period per command)"
+                         : (ros::Time::isSimTime() ? "on a timer of simulated time" : "real time, a loop of its own"));
 }
 
 void KinematicSimNodelet::commandCallback(const sensor_msgs::JointState::ConstPtr& msg)
@@ -221,8 +222,9 @@ void KinematicSimNodelet::timerCallback(const ros::TimerEvent&)
 
 void KinematicSimNodelet::realtimeLoop(double rate)
 {
-  // Absolute deadlines on CLOCK_MONOTONIC, so that the period does not drift with the work. A
-  // step more than one period late re-anchors (no burst of catch-up steps, as a driver would).
+  // Absolute deadlines on the steady clock, so that the period does not drift with the work. A
+  // step that ends more than a period past the next deadline re-anchors there (no burst of
+  // catch-up steps, as a driver would).
   const std::chrono::nanoseconds period(static_cast<std::int64_t>(std::llround(1e9 / rate)));
   auto next = std::chrono::steady_clock::now() + period;
   while (running_ && ros::ok())

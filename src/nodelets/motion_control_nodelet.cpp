@@ -117,11 +117,11 @@ MotionControlNodelet::~MotionControlNodelet()
   // Each shutdown waits for its callback in flight, so none runs while the members it uses are
   // destroyed (members go in reverse order of declaration, the state before the handles).
   target_listener_.reset();  // its thread first: it calls into the members below
+  for (ros::Subscriber& s : subscribers_)
+    s.shutdown();  // before the timers: the joint state callback sets the control timer's period
   control_timer_.stop();
   marker_timer_.stop();
   diagnostic_timer_.stop();
-  for (ros::Subscriber& s : subscribers_)
-    s.shutdown();
 }
 
 void MotionControlNodelet::onInit()

@@ -1,17 +1,20 @@
-// rostest of the motion control's cycle source (cycle_source.h) on bringup.launch as it ships:
-// with the simulator's joint states at the control rate the motion control cycles on each joint
-// state (diagnostics "cycle source", and every joint_command carries the stamp of a joint state
-// of its own: none computed again from the previous one); with the joint states at a quarter of
-// the control rate (cycle_source_slow.test) it cycles on its timer, several commands per joint
-// state. ~expected_source: the diagnostics value expected. RealtimeExec: the manager's launch
-// prefix (scripts/realtime_exec) pins, raises the scheduling where allowed, and where refused
-// warns once and runs the command anyway.
+// rostest of the motion control's cycle source (cycle_source.h) on bringup.launch:
+// - cycle_source.test, as it ships (auto): with the simulator's joint states at the control rate
+//   the motion control reports cycling on each joint state (diagnostics "cycle source");
+// - cycle_source_joint_state.test (cycle_on_joint_state:=true): every joint_command carries the
+//   stamp of a joint state of its own, none computed again from the previous one;
+// - cycle_source_slow.test (auto, joint states at a quarter of the control rate): it cycles on
+//   its timer, several commands per joint state.
+// ~expected_source: the diagnostics value expected; ~check_commands: compare the commands with
+// the joint states. RealtimeExec: the manager's launch prefix (scripts/realtime_exec) pins and
+// raises the scheduling where allowed, and where refused warns once and runs the command anyway.
 #include <self_collision_avoidance/ros/topic_names.h>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <sched.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -33,6 +36,13 @@ std::string expectedSource()
 {
   std::string value;
   ros::NodeHandle("~").param<std::string>("expected_source", value, "each joint state");
+  return value;
+}
+
+bool checkCommands()
+{
+  bool value = true;
+  ros::NodeHandle("~").param("check_commands", value, true);
   return value;
 }
 
@@ -66,6 +76,8 @@ TEST(CycleSource, TheMotionControlReportsTheExpectedSourceAndCommandsFollowIt)
     std::lock_guard<std::mutex> lock(mutex);
     ASSERT_EQ(source, expected) << "the motion control's diagnostics, 'cycle source'";
   }
+  if (!checkCommands())
+    return;
 
   std::set<std::uint64_t> state_stamps;
   std::vector<std::uint64_t> command_stamps;
@@ -133,24 +145,48 @@ ShellRun shell(const std::string& command)
 
 const std::string kExec = std::string(SCA_SOURCE_DIR) + "/scripts/realtime_exec";
 
-TEST(RealtimeExec, AutoPinsToTheLastCpuAndPassesTheExitStatusOn)
+// The CPUs this process may use, as taskset prints them.
+std::string allowedCpus(int* last)
 {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::string list;
+  *last = -1;
+  if (sched_getaffinity(0, sizeof(set), &set) != 0)
+    return list;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &set))
+    {
+      list += (list.empty() ? "" : ",") + std::to_string(cpu);
+      *last = cpu;
+    }
+  return list;
+}
+
+TEST(RealtimeExec, AtNormalSchedulingAutoLeavesEveryCpuAndPassesTheExitStatusOn)
+{
+  int last = -1;
+  const std::string cpus = allowedCpus(&last);
   const ShellRun r = shell(kExec + " --priority 0 --cpus auto -- sh -c 'taskset -pc $$; exit 3'");
   EXPECT_EQ(r.status, 3) << r.output;
-  const unsigned cpus = std::thread::hardware_concurrency();
-  if (cpus > 1)
-    EXPECT_NE(r.output.find("affinity list: " + std::to_string(cpus - 1) + "\n"), std::string::npos) << r.output;
+  // taskset prints ranges (0-3) where a list (0,1,2,3) has more than two in a row.
+  if (cpus.find(',') == cpus.rfind(','))
+    EXPECT_NE(r.output.find("affinity list: " + cpus + "\n"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("WARNING"), std::string::npos) << r.output;
 }
 
-TEST(RealtimeExec, SchedFifoWhereAllowed)
+TEST(RealtimeExec, SchedFifoWhereAllowedOnTheLastAllowedCpu)
 {
   if (shell("chrt -f 50 true").status != 0)
     GTEST_SKIP() << "SCHED_FIFO is not allowed here";
-  const ShellRun r = shell(kExec + " --priority 50 --cpus '' -- sh -c 'chrt -p $$'");
+  int last = -1;
+  const std::string cpus = allowedCpus(&last);
+  const ShellRun r = shell(kExec + " --priority 50 --cpus auto -- sh -c 'chrt -p $$; taskset -pc $$'");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("SCHED_FIFO"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("priority: 50"), std::string::npos) << r.output;
+  if (cpus.find(',') != std::string::npos)  // more than one CPU allowed: pinned to the last
+    EXPECT_NE(r.output.find("affinity list: " + std::to_string(last) + "\n"), std::string::npos) << r.output;
 }
 
 TEST(RealtimeExec, RefusedSchedulingWarnsOnceWithWhatToSetAndStillRuns)

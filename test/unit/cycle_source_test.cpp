@@ -34,6 +34,15 @@ double feed(sca::CycleSourceSelector& selector, double t, int n, double period, 
   }
   return t;
 }
+
+// From the joint-state source: the switch back is what these exercise.
+sca::CycleSourceSelector onJointStates(double* t)
+{
+  sca::CycleSourceSelector selector(autoConfig());
+  *t = feed(selector, 0.0, 101, 1e-3);
+  EXPECT_EQ(selector.source(), sca::CycleSource::JointState);
+  return selector;
+}
 }  // namespace
 
 TEST(CycleSource, AutoStartsOnTheTimerAndCyclesOnJointStatesAtTheControlRate)
@@ -49,9 +58,8 @@ TEST(CycleSource, AutoStartsOnTheTimerAndCyclesOnJointStatesAtTheControlRate)
 
 TEST(CycleSource, AFewLateJointStatesKeepTheJointStateSource)
 {
-  sca::CycleSourceSelector selector(autoConfig());
-  double t = feed(selector, 0.0, 101, 1e-3);
-  ASSERT_EQ(selector.source(), sca::CycleSource::JointState);
+  double t = 0.0;
+  sca::CycleSourceSelector selector = onJointStates(&t);
   // 2 % late by one period: as a loaded machine delivers them.
   feed(selector, t, 2000, 1e-3, 0.02, 1e-3);
   EXPECT_EQ(selector.source(), sca::CycleSource::JointState);
@@ -59,17 +67,51 @@ TEST(CycleSource, AFewLateJointStatesKeepTheJointStateSource)
 
 TEST(CycleSource, SlowOrUnevenJointStatesGoToTheTimer)
 {
+  double t = 0.0;
   {
-    sca::CycleSourceSelector selector(autoConfig());
-    double t = feed(selector, 0.0, 101, 1e-3);
-    ASSERT_EQ(selector.source(), sca::CycleSource::JointState);
+    sca::CycleSourceSelector selector = onJointStates(&t);
     feed(selector, t, 101, 4e-3);  // a robot publishing at 250 Hz
     EXPECT_EQ(selector.source(), sca::CycleSource::Timer);
   }
   {
-    sca::CycleSourceSelector selector(autoConfig());
-    feed(selector, 0.0, 1000, 1e-3, 0.3, 1.5e-3);  // 30 % of them late
+    sca::CycleSourceSelector selector = onJointStates(&t);
+    feed(selector, t, 1000, 1e-3, 0.3, 1.5e-3);  // 30 % of them late: the mean too long
     EXPECT_EQ(selector.source(), sca::CycleSource::Timer);
+  }
+  {
+    // The right mean, but a fifth of the intervals late (1.6 periods, the others 0.85): uneven.
+    sca::CycleSourceSelector selector = onJointStates(&t);
+    for (int i = 0; i < 500; ++i)
+      selector.jointStateArrived(t += (i % 5 == 0 ? 1.6e-3 : 0.85e-3));
+    EXPECT_NEAR(selector.meanInterval(), 1e-3, 1e-5);
+    EXPECT_EQ(selector.source(), sca::CycleSource::Timer);
+  }
+  {
+    sca::CycleSourceSelector selector(autoConfig());
+    feed(selector, 0.0, 1000, 1e-3, 0.3, 1.5e-3);  // never steady enough to leave the timer
+    EXPECT_EQ(selector.source(), sca::CycleSource::Timer);
+  }
+}
+
+// Each cycle integrates one control period: joint states faster than the control rate must not
+// drive the cycle (the joints would move faster than their limits).
+TEST(CycleSource, FasterJointStatesNeverDriveTheCycle)
+{
+  {
+    sca::CycleSourceSelector selector(autoConfig());
+    feed(selector, 0.0, 1000, 1e-3 / 1.1);  // 1.1 kHz from the start
+    EXPECT_EQ(selector.source(), sca::CycleSource::Timer);
+  }
+  double t = 0.0;
+  {
+    sca::CycleSourceSelector selector = onJointStates(&t);
+    feed(selector, t, 1000, 1e-3 / 1.06);  // 6 % faster
+    EXPECT_EQ(selector.source(), sca::CycleSource::Timer);
+  }
+  {
+    sca::CycleSourceSelector selector = onJointStates(&t);
+    feed(selector, t, 1000, 1e-3 / 1.01);  // 1 %: a clock's drift
+    EXPECT_EQ(selector.source(), sca::CycleSource::JointState);
   }
   {
     sca::CycleSourceSelector selector(autoConfig());
@@ -103,15 +145,18 @@ TEST(CycleSource, FixedModesNeverChange)
   EXPECT_EQ(joint_state.source(), sca::CycleSource::JointState);
 }
 
-TEST(CycleSource, TimeGoingBackStartsOverAndNonFiniteTimesAreIgnored)
+TEST(CycleSource, TimeGoingBackAndNonFiniteTimesGiveNoInterval)
 {
   sca::CycleSourceSelector selector(autoConfig());
-  double t = feed(selector, 100.0, 101, 1e-3);
+  feed(selector, 100.0, 101, 1e-3);
   ASSERT_EQ(selector.source(), sca::CycleSource::JointState);
   EXPECT_FALSE(selector.jointStateArrived(std::numeric_limits<double>::quiet_NaN()));
   EXPECT_FALSE(selector.jointStateArrived(1.0));  // a restarted clock: no negative interval
   EXPECT_EQ(selector.source(), sca::CycleSource::JointState);
-  (void)t;
+  // From the new time on, the intervals count as before (no -99 s interval in the window).
+  feed(selector, 1.0, 500, 1e-3);
+  EXPECT_EQ(selector.source(), sca::CycleSource::JointState);
+  EXPECT_NEAR(selector.meanInterval(), 1e-3, 1e-9);
 }
 
 TEST(CycleSource, BadConfigAndModeNamesAreRefused)
