@@ -34,6 +34,8 @@ enum class CycleSource
 
 const char* cycleSourceName(CycleSource source);
 
+/// How the cycle source is chosen: the mode, and for `Auto` the control period and the window
+/// and tolerances of the decision.
 struct CycleSourceConfig
 {
   enum class Mode
@@ -52,6 +54,8 @@ struct CycleSourceConfig
 /// Parses "auto", "joint_state" or "timer"; throws std::invalid_argument naming `name` otherwise.
 CycleSourceConfig::Mode parseCycleSourceMode(const std::string& value, const std::string& name);
 
+/// Decides from the arrival times of the joint states whether the motion control cycles on each
+/// joint state or on its timer (the rules in the file comment).
 class CycleSourceSelector
 {
 public:
