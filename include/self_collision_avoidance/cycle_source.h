@@ -68,7 +68,7 @@ public:
 
   CycleSource source() const { return source_; }
   /// s, the mean arrival interval of the full window (0 before the window is full).
-  double meanInterval() const { return mean_interval_; }
+  double meanInterval() const { return full_ ? sum_ / static_cast<double>(intervals_.size()) : 0.0; }
 
 private:
   CycleSourceConfig config_;
@@ -80,6 +80,5 @@ private:
   bool have_last_ = false;
   double sum_ = 0.0;
   std::size_t on_time_ = 0;
-  double mean_interval_ = 0.0;
 };
 }  // namespace self_collision_avoidance

@@ -70,11 +70,9 @@ bool CycleSourceSelector::jointStateArrived(double t)
   full_ = full_ || next_ == 0;
   if (!full_ || config_.mode != CycleSourceConfig::Mode::Auto)
     return false;
-  const double n = static_cast<double>(intervals_.size());
-  mean_interval_ = sum_ / n;
   // > 0: the joint states come slower than the control rate; < 0: faster.
-  const double deviation = (mean_interval_ - config_.control_period) / config_.control_period;
-  const double on_time = static_cast<double>(on_time_) / n;
+  const double deviation = (meanInterval() - config_.control_period) / config_.control_period;
+  const double on_time = static_cast<double>(on_time_) / static_cast<double>(intervals_.size());
   const CycleSource before = source_;
   // Every cycle integrates one control period (MotionControlInput::dt): cycling faster than the
   // control rate would move the joints faster than their velocity limits by that fraction, so

@@ -35,8 +35,6 @@ public:
       next_[i] = i == n ? 0 : i + 1;
       prev_[i] = i == 0 ? n : i - 1;
     }
-    if (n == 0)
-      next_[n] = prev_[n] = n;
     support_count_ = 0;
     moveToFront(end_);
     // Rounding inside the small linear systems can leave a point a hair outside: the radius is

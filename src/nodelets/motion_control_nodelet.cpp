@@ -35,7 +35,6 @@
 #include <algorithm>
 #include <memory>
 #include <mutex>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -160,14 +159,7 @@ void MotionControlNodelet::onInit()
     // while they come at the control rate (cycle_source.h).
     CycleSourceConfig cycle;
     cycle.control_period = 1.0 / config_.control_rate;
-    XmlRpc::XmlRpcValue value;
-    if (pnh.getParam("cycle_on_joint_state", value) && value.getType() == XmlRpc::XmlRpcValue::TypeBoolean)
-      cycle.mode = static_cast<bool>(value) ? CycleSourceConfig::Mode::JointState : CycleSourceConfig::Mode::Timer;
-    else if (value.valid() && value.getType() == XmlRpc::XmlRpcValue::TypeString)
-      cycle.mode = parseCycleSourceMode(static_cast<std::string>(value), pnh.resolveName("cycle_on_joint_state"));
-    else if (value.valid())
-      throw std::invalid_argument(pnh.resolveName("cycle_on_joint_state") +
-                                  ": must be true, false, 'auto', 'joint_state' or 'timer'");
+    cycle.mode = readCycleSourceMode(pnh, "cycle_on_joint_state", CycleSourceConfig::Mode::Auto);
     cycle_source_ = std::make_unique<CycleSourceSelector>(cycle);
   }
   catch (const std::exception& e)

@@ -10,6 +10,27 @@
 
 namespace self_collision_avoidance
 {
+CycleSourceConfig::Mode readCycleSourceMode(const ros::NodeHandle& pnh, const std::string& name,
+                                            CycleSourceConfig::Mode fallback)
+{
+  XmlRpc::XmlRpcValue value;
+  if (!pnh.getParam(name, value))
+    return fallback;
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeBoolean)
+    return static_cast<bool>(value) ? CycleSourceConfig::Mode::JointState : CycleSourceConfig::Mode::Timer;
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeString)
+    throw ConfigError(pnh.resolveName(name) + ": must be true, false, 'auto', 'joint_state' or 'timer', got '" +
+                      value.toXml() + "'");
+  try
+  {
+    return parseCycleSourceMode(static_cast<std::string>(value), pnh.resolveName(name));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw ConfigError(e.what());
+  }
+}
+
 YAML::Node toYaml(const XmlRpc::XmlRpcValue& value)
 {
   // XmlRpcValue's accessors are non-const.

@@ -79,28 +79,25 @@ TEST(CycleSource, TheMotionControlReportsTheExpectedSourceAndCommandsFollowIt)
   if (!checkCommands())
     return;
 
-  std::set<std::uint64_t> state_stamps;
-  std::vector<std::uint64_t> command_stamps;
+  std::vector<std::uint64_t> state_list, command_stamps;
   bool counting = true;
-  ros::Subscriber states = nh.subscribe<sensor_msgs::JointState>(
-      names::kJointStates, 5000,
-      [&](const sensor_msgs::JointState::ConstPtr& msg) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (counting)
-          state_stamps.insert(msg->header.stamp.toNSec());
-      },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-  ros::Subscriber commands = nh.subscribe<sensor_msgs::JointState>(
-      names::kJointCommand, 5000,
-      [&](const sensor_msgs::JointState::ConstPtr& msg) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (counting)
-          command_stamps.push_back(msg->header.stamp.toNSec());
-      },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  // The stamps of a topic's messages while counting.
+  auto stampsOf = [&](const char* topic, std::vector<std::uint64_t>& stamps) {
+    return nh.subscribe<sensor_msgs::JointState>(
+        topic, 5000,
+        [&](const sensor_msgs::JointState::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (counting)
+            stamps.push_back(msg->header.stamp.toNSec());
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  };
+  ros::Subscriber states = stampsOf(names::kJointStates, state_list);
+  ros::Subscriber commands = stampsOf(names::kJointCommand, command_stamps);
   ros::WallDuration(kWindow).sleep();
   std::lock_guard<std::mutex> lock(mutex);
   counting = false;
+  const std::set<std::uint64_t> state_stamps(state_list.begin(), state_list.end());
   ASSERT_GT(state_stamps.size(), 10u);
   ASSERT_GT(command_stamps.size(), 10u);
   if (expected == "each joint state")

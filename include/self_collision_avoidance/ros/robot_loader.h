@@ -4,6 +4,7 @@
 /// the core.
 #pragma once
 
+#include <self_collision_avoidance/cycle_source.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/robot_config.h>
 
@@ -30,6 +31,12 @@ LoadedRobot loadRobot(const ros::NodeHandle& nh);
 /// A private rate override in Hz (e.g. ~control_rate): false when the parameter is not set, else
 /// true with `rate` set; throws ConfigError naming the parameter when it is not a number > 0.
 bool readRateOverride(const ros::NodeHandle& pnh, const std::string& name, double& rate);
+
+/// The cycle source of a private parameter (e.g. ~cycle_on_joint_state): true or "joint_state",
+/// false or "timer", "auto"; not set: `fallback`. Throws ConfigError naming the parameter for
+/// anything else.
+CycleSourceConfig::Mode readCycleSourceMode(const ros::NodeHandle& pnh, const std::string& name,
+                                            CycleSourceConfig::Mode fallback);
 
 /// The parameter server's value as a YAML node (maps, lists, scalars), for the core's parsers.
 YAML::Node toYaml(const XmlRpc::XmlRpcValue& value);
