@@ -3,7 +3,7 @@
 # expect: the outcome classes that count as the case behaving (see target_run.h).
 cases:
   - name: fig6_crossing
-    description: "paper Fig. 6: start and target outside the yellow zone, the straight path past the thigh through it"
+    description: "paper Fig. 6: start and target outside the yellow zone, the straight path past the thigh through it; no walking"
     effector: left_arm
     # The crossing of avoidance_fig6.test (test/integration/avoidance_fig6.cpp): past the thigh,
     # where the straight path enters the yellow zone. A path in front of the belly stays outside
@@ -12,15 +12,18 @@ cases:
     target: [-0.20, 0.15, 0.55]
     expect: [reached]
   - name: fig5b_inside_yellow
-    description: "paper Fig. 5(b): a hand target inside the yellow zone next to the thigh"
+    description: "paper Fig. 5(b): a hand target inside the yellow zone next to the thigh: held at the edge of its task interval until the hand stalls, then walked to"
     effector: left_arm
+    # The equilibrium of Fig. 5(b) itself, on a standing robot: avoidance_fig5b.test (walking off).
     target: [0.05, 0.10, 0.64]
-    expect: [interval]
-  - name: fig7_walk
-    description: "paper Fig. 7: a target beyond the arm's reach in front of the robot"
+    expect: [walked]
+  - name: fig7_inside_body
+    description: "paper Fig. 7: a left-hand target inside the torso: the avoidance holds the hand back, the robot walks and reaches it"
+    effector: left_arm
+    target: [0.0, 0.0, 1.0]
+    expect: [walked]
+  - name: walk_beyond_reach
+    description: "Section IV: a target beyond the arm's reach in front of the robot: the stretched hand stalls, the robot walks and reaches it"
     effector: right_arm
-    # More than the 50 mm walking threshold beyond the stretched arm's reach (which ends about
-    # 0.71 m in front of the base at this height), so that the paper's own rule walks it; a
-    # target closer than that is left to the stall trigger (docs/method.md, departure 4).
     target: [0.85, -0.20, 0.85]
     expect: [walked]

@@ -250,6 +250,10 @@ collision_avoidance:
   # it at a few mm/s; with `separate` it glides at up to approach_distance per trajectory time
   # constant (docs/method.md, departure 2).
   approach_limit: separate
+  # m, beyond the paper: over this much penetration into the yellow zone the joint center moves
+  # from the rest posture to q + dq and the approach limit comes in, smoothly (smoothstep), so that
+  # a hand on the boundary does not hover in and out of it; 0: the paper's step (docs/method.md).
+  activation_band: 0.005
   # Hz, the rviz markers of the avoidance (task_intervals, virtual_force); 0: none.
   marker_rate: 10.0
 
@@ -307,18 +311,21 @@ motion_control:
   walking:                     # Section IV: walk when the target cannot be reached
     enabled: true
     dofs: {x: walk_x, y: walk_y, yaw: walk_yaw}
-    threshold: 0.05            # m, horizontal deviation that starts walking (paper: 50 mm)
-    delay: 0.5                 # s, the deviation must stay above the threshold this long
-    gain: 1.0                  # 1/s, base velocity per metre of horizontal deviation
+    # A hand walks when it has stalled short of its target: the distance to the target stays
+    # above `threshold` and shrinks by less than stall_progress over stall_time, held back by the
+    # avoidance (paper Fig. 7) or at the end of its reach. The paper's threshold is 50 mm; a hand
+    # 1-50 mm short would stay there (include/self_collision_avoidance/motion_control.h,
+    # docs/method.md, departure 4).
+    threshold: 0.0005          # m
+    stall_progress: 0.001      # m, a hand that gets closer by less than this ...
+    stall_time: 0.3            # s, ... over this long has stalled
+    re_reach: true             # a walk that cannot help releases the hand once to reach again
+                               # from where its rest position is above or below the target
+    gain: 2.0                  # 1/s, base velocity per metre of the anchor's horizontal offset from the target
     max_speed: 0.3             # m/s, per walking x/y DOF
     max_yaw_rate: 0.3          # rad/s
-    stop_speed: 0.005          # m/s, walking stops below the threshold once the base is slower
+    stop_speed: 0.005          # m/s, walking stops once no hand is stalled and the base is slower
     stop_yaw_rate: 0.02        # rad/s, and turns slower than this
-    # Stall trigger (not in the paper): a hand stopped short of its target, which the paper's
-    # 50 mm threshold would leave there, walks too (include/self_collision_avoidance/motion_control.h).
-    stall_threshold: 0.002     # m, horizontal distance to the commanded target that still counts as short
-    stall_progress: 0.001      # m, a hand that gets closer by less than this ...
-    stall_time: 1.0            # s, ... over this long has stalled
 
 # Kinematic simulator (KinematicSimNodelet, include/self_collision_avoidance/simulation/kinematic_sim.h).
 simulation:

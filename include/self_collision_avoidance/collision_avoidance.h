@@ -38,9 +38,9 @@
 ///            x_disp -= o_c (1 - approach_distance / |o_c|) (with x_disp = 0, as `all`). In
 ///            recovery x_disp -= o: the target is ignored, the effector follows the joint center
 ///            alone.
-///   box    lower = min(0, x_disp), upper = max(0, x_disp) per axis (Fig. 3); displacement and
-///            box low-pass filtered; commanded target = target + clip(x_disp, box)
-///            (commandedTarget(), task_interval.h).
+///   box    x_disp low-pass filtered; the box lower = min(0, x_disp), upper = max(0, x_disp)
+///            per axis (Fig. 3, spannedBox); commanded target = target + x_disp, the box's far
+///            corner (commandedTarget(), task_interval.h).
 ///
 /// H is taken around the unfiltered center q + dq rather than the filtered q~ so that the
 /// displacement is zero outside the yellow zone: the rest-posture pull of the joint center is the
@@ -64,18 +64,25 @@
 /// a target some posture can reach outside the yellow zone is reached in the end (forearm
 /// against the body) and an unreachable one settles at a smaller penetration than the bound
 /// (unit test ClosedLoopTest: a wrist target inside the thigh/pelvis settles inside the yellow
-/// zone, above half its depth, at the edge of the task interval; without the avoidance the hand
-/// enters the red zone). With `all`, inside the yellow zone
+/// zone, above half its depth, at the edge of the task interval, on a standing robot; with
+/// walking the held hand stalls and the robot walks to the target, Fig. 7; without the avoidance
+/// the hand enters the red zone). With `all`, inside the yellow zone
 /// the hand moves at most about approach_distance / tau_trajectory in any direction, and a deep
 /// target's pull into the body, which eq. 10 cancels, takes most of that: a hand held off such a
-/// target glides slowly along the body toward it (the failed targets of the
-/// experiment, docs/experiment.md). `separate` keeps the bound against x_disp (the penetration bound above)
+/// target glides slowly along the body toward it. `separate` keeps the bound against x_disp (the penetration bound above)
 /// and gives the pull along the body its own approach_distance. `pairs: all` (shipped default,
 /// beyond the paper) adds the forces of every pair inside the yellow zone, so that a second pair
 /// closing in while the first is the smallest is pushed before it becomes the smallest (with
 /// `smallest` it has no force until then, and when two pairs alternate as the smallest each
 /// pushes only part of the time). The random-target experiment in the core mode (docs/method.md) gives
-/// the evidence for both, for the four combinations.
+/// the evidence for both.
+///
+/// Activation band (beyond the paper, activation_band; 0: the paper's step): over the first
+/// activation_band of penetration the joint center moves from the rest posture to q + dq and
+/// the reach bound comes in, both by the smoothstep s of the penetration (s = 0 at the zone
+/// boundary, 1 from activation_band inside): q~ = rest + s (q + dq - rest), x_disp = x_disp,10 +
+/// s (x_disp,reach - x_disp,10). Without it both jump at the boundary and a hand there hovers in
+/// and out of the zone.
 ///
 /// Modes: Normal; Stopped (red zone: latched, joint center and intervals hold, motion control
 /// freezes); Recovery (after a reset inside the yellow zone: targets ignored, the virtual force
@@ -175,6 +182,10 @@ struct CollisionAvoidanceParams
   /// direction or only against eq. 10's displacement (approach_limit); see the top of the file.
   double approach_distance = 0.0;
   ApproachLimit approach_limit = ApproachLimit::All;
+  /// m, beyond the paper (0: its step at the zone boundary): over the first activation_band of
+  /// penetration into the yellow zone the joint center moves from the rest posture to q + dq and
+  /// the approach limit comes in, smoothly (see the top of the file).
+  double activation_band = 0.0;
   double joint_center_time_constant = 0.0;  ///< s, 0: no filtering
   double interval_time_constant = 0.0;      ///< s, displacement and box; 0: no filtering
   /// After a reset inside the red zone the stop latches again only if the distance falls this
@@ -286,10 +297,14 @@ private:
   void addVirtualForces(const KinematicState& state, const SelfDistanceResult& distances, AvoidanceOutput& out);
   // Adds the force of one pair inside the yellow zone to dq_, dx_sum_, f_sum_.
   void addPair(const KinematicState& state, const PairDistance& pair);
-  void updateJointCenter(const Eigen::VectorXd& q, bool pushing, double dt);
+  // activation: 0 at the yellow zone's boundary .. 1 activation_band inside it.
+  void updateJointCenter(const Eigen::VectorXd& q, bool pushing, double activation, double dt);
   // False (the cycle refused) if a displacement is not finite.
   bool updateTaskIntervals(const KinematicState& state, const std::vector<EffectorTarget>& targets, bool pushing,
-                           double dt, AvoidanceOutput& out);
+                           double activation, double dt, AvoidanceOutput& out);
+  // The share of the avoidance's posture and reach terms at the smallest distance d (smoothstep
+  // over activation_band; 1 without a band).
+  double activation(double d) const;
   Eigen::Vector3d jointCenterDisplacement(const KinematicState& state, std::size_t effector);
   // offset: target - effector.
   void limitTargetPull(const Eigen::Vector3d& offset, Eigen::Vector3d& displacement) const;

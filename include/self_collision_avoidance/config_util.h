@@ -45,6 +45,10 @@ Eigen::Vector3d requireVector3(const YAML::Node& node, const std::string& key,
 
 /// The names of the keys of a map node, in file order.
 std::vector<std::string> mapKeys(const YAML::Node& node, const std::string& path);
+/// Refuses a key of the map `node` that is not in `known`: a misspelt key, or one an older
+/// release had, would otherwise be ignored without a word. ConfigError "path.key: unknown key
+/// (expected one of a, b, ...)".
+void requireKnownKeys(const YAML::Node& node, const std::string& path, const std::vector<std::string>& known);
 
 /// A command-line value of the tools (src/tools): the whole of `text` a finite number in
 /// [lo, hi]; else a ConfigError naming the option, e.g. "--rate: expected a number in [1, 1e+06],

@@ -93,32 +93,38 @@
 ///  6. q_cmd = q_ref + qdot dt (clamped into the position limits), qdot_cmd = qdot.
 ///
 /// Walking (Section IV: "if the target cannot be reached and the position error exceeds a
-/// threshold, the robot starts to walk"; Fig. 7: the deviation between trajectory and actual
-/// position triggers it). Per effector a reference point follows the commanded target (the
-/// user's target moved by the task interval, so that walking never undoes the avoidance) through
-/// the same low pass as the trajectory; the horizontal part of its
-/// deviation from the actual position is the walk deviation (walking moves the robot over the
-/// ground; a target too high stays out of reach wherever the robot stands). When it stays above
-/// walking.threshold for walking.delay, the robot walks: the walking DOFs (prismatic x, y and
-/// revolute yaw of the base, named in the config) join the IK with their ik_weights and speed
-/// bounds, so the whole body including the base tracks the task, and their nullspace criterion
-/// moves the base toward the user's target
-/// (walking.gain times the mean horizontal deviation of the effectors above the threshold), so
-/// that the arms can relax toward their joint center while the base carries the effector. The
-/// robot stops walking once every deviation is below the threshold and the base has settled
-/// (speed below stop_speed, yaw rate below stop_yaw_rate); the arms finish the reach. Stopping
-/// at the threshold alone would leave an arm stretched toward a target still up to 50 mm away,
-/// which it then could not reach. The walking DOFs' velocities are the walk request (zero when
-/// not walking); a kinematic simulator executes them as ordinary joints.
+/// threshold, the robot starts to walk"; Fig. 7: a target inside the body, the avoidance holds
+/// the hand back, the robot walks and reaches it). An effector walks when it has stalled: its
+/// distance to the user's target stays above walking.threshold and has not shrunk by
+/// walking.stall_progress (or a quarter of what is left, for a hand close to its target) for
+/// walking.stall_time, whether the avoidance holds the hand back or the target lies beyond the
+/// arm's reach. A hand that still closes in does not walk: a crossing of the yellow zone (Fig. 6)
+/// or a loop that lags behind its trajectory is not a target that cannot be reached. While
+/// walking, the walking DOFs (prismatic x, y and revolute yaw of the base, named in the config)
+/// join the IK with their ik_weights and speed bounds, so the whole body including the base
+/// tracks the task, and their nullspace criterion moves the base toward the anchor: the base
+/// position from which the effector's rest position (at the rest posture, in the walking base's
+/// frame) lies above or below the target (walking.gain times the mean horizontal offset of the
+/// stalled effectors' targets from their anchors). The arm then ends near its joint center, and
+/// as the base carries the body away from between the hand and its target, the avoidance lets go
+/// and the hand reaches the target. A stalled effector walks until it is within the threshold;
+/// walking stops when none is stalled and the base has settled (speed below stop_speed, yaw rate
+/// below stop_yaw_rate). The walking DOFs' velocities are the walk request (zero when not
+/// walking); a kinematic simulator executes them as ordinary joints.
 ///
-/// The stall trigger (not in the paper). The paper's rule leaves a dead band: a target less than
-/// walking.threshold (50 mm) beyond the stretched arm never starts the walk, and the hand settles
-/// short of it. So a hand also walks when it has stalled: its horizontal distance to the
-/// commanded target stays above walking.stall_threshold and has not shrunk by
-/// walking.stall_progress for walking.stall_time, and walking removes most of it (the horizontal
-/// part is at least the vertical one). Not while the avoidance holds the hand (the
-/// task interval's displacement is larger than stall_threshold): walking must not undo the
-/// avoidance. A stalled hand keeps the walk going until it is within stall_threshold.
+/// A walk that cannot help: once the base has arrived (slower than stop_speed, or after a bounded
+/// time), a walk that has brought the hand no closer for stall_time ends. The first time
+/// (walking.re_reach), the hand is released instead: its task rows are dropped, the arm relaxes
+/// toward its joint center in the nullspace while the base walks to the anchor, and once the base
+/// has arrived the reach starts again from there (out of postures no gradient leaves, e.g. a low
+/// target behind the body reached by twisting and leaning back). The second time walking ends for
+/// that target until it changes (the rest of the error is vertical, or something holds the hand
+/// at a fixed offset): the base never runs away.
+///
+/// Two departures from the paper, measured in docs/method.md: the trigger is the stall, not the
+/// deviation between trajectory and actual position (which a held-back hand crossing the yellow
+/// zone, Fig. 6, or a slow loop also exceeds, and then walks); and the threshold is well below
+/// the paper's 50 mm (a hand less than 50 mm short of its target would otherwise stay there).
 ///
 /// Emergency stop (input): every DOF holds the measured position of the cycle the stop began in
 /// (zero velocity, walking stopped) until released; trajectories restart from the actual
@@ -151,17 +157,19 @@ struct WalkingConfig
   int x_dof = -1;             ///< prismatic DOF moving the robot along the ground (e.g. walk_x)
   int y_dof = -1;             ///< prismatic DOF, the other ground direction (walk_y)
   int yaw_dof = -1;           ///< revolute DOF turning the robot about the vertical (walk_yaw)
-  double threshold = 0.05;    ///< m, horizontal walk deviation that starts walking (paper: 50 mm)
-  double delay = 0.5;         ///< s, how long the deviation must stay above the threshold
-  double gain = 1.0;          ///< 1/s, base velocity per metre of horizontal deviation (nullspace)
+  /// m, the distance to the target above which a stalled hand walks (the paper's position error
+  /// threshold, 50 mm there; see the header comment)
+  double threshold = 0.0005;
+  double gain = 2.0;          ///< 1/s, base velocity per metre of the anchor's horizontal offset (nullspace)
   double max_speed = 0.3;     ///< m/s, bound on each of the x and y walking DOFs
   double max_yaw_rate = 0.3;  ///< rad/s, bound on the yaw walking DOF
   double stop_speed = 0.005;  ///< m/s, base speed below which walking may stop
   double stop_yaw_rate = 0.02;  ///< rad/s, base yaw rate below which walking may stop
-  /// The stall trigger (beyond the paper; see the header comment):
-  double stall_threshold = 0.002;  ///< m, horizontal distance to the commanded target of a stalled hand
-  double stall_progress = 0.001;   ///< m, less progress than this ...
-  double stall_time = 1.0;         ///< s, ... over this long: the hand has stalled
+  double stall_progress = 0.001;  ///< m, a hand that gets closer by less than this ...
+  double stall_time = 0.3;        ///< s, ... over this long has stalled (cannot reach its target)
+  /// A walk that cannot help releases the hand once to reach again from the anchor (see the
+  /// header comment); false: that walk ends, and so does walking for the target.
+  bool re_reach = true;
 };
 
 /// YAML section motion_control (config/humanoid.yaml documents every entry).
@@ -316,8 +324,8 @@ struct EffectorOutput
   Eigen::Vector3d trajectory = Eigen::Vector3d::Zero();        ///< x_traj tracked this cycle
   Eigen::Vector3d position = Eigen::Vector3d::Zero();          ///< actual, at the measured q
   Eigen::Vector3d error = Eigen::Vector3d::Zero();             ///< target - position
-  double walk_deviation = 0.0;  ///< m, horizontal |reference - position| (vs walking.threshold)
-  bool walk_demand = false;     ///< deviation above the threshold for at least walking.delay
+  double walk_deviation = 0.0;  ///< m, |target - position| (vs walking.threshold)
+  bool walk_demand = false;     ///< the effector has stalled beyond the threshold: it walks
 };
 
 /// The motion control's outputs of one cycle: commanded positions and velocities, walking velocity, status.
@@ -376,19 +384,30 @@ private:
     TaskInterval interval;
     bool trajectory_valid = false;
     Eigen::Vector3d trajectory = Eigen::Vector3d::Zero();
-    Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // low pass of the user's target
-    double deviation_time = 0.0;                          // s above the walking threshold
-    // Stall trigger: the smallest horizontal distance to the commanded target since the last
+    // Walk trigger: the smallest distance to the target since the last
     // progress, how long ago that was, and whether the hand has stalled (walks).
     double stall_best = std::numeric_limits<double>::infinity();
     double stall_time = 0.0;
     bool stalled = false;
+    bool walk_failed = false;    // a walk for this target brought the hand no closer
+    bool repositioning = false;  // released, while the base walks to the anchor
+    bool repositioned = false;   // this target has had its one repositioning
+    double arrival_time = 0.0;   // s the base has been on its way without the hand closing in
+    // A new walk history (after a hold, a re-reach): the outcome of this target's walks so far
+    // (walk_failed, repositioned) stays until the target changes (newTarget).
     void resetWalkTriggers()
     {
-      deviation_time = 0.0;
       stall_best = std::numeric_limits<double>::infinity();
       stall_time = 0.0;
+      arrival_time = 0.0;
       stalled = false;
+      repositioning = false;
+    }
+    void newTarget()
+    {
+      resetWalkTriggers();
+      walk_failed = false;
+      repositioned = false;
     }
   };
 
@@ -433,6 +452,11 @@ private:
   std::vector<bool> walking_dof_;
   Eigen::VectorXd inverse_weights_;
   std::vector<std::vector<bool>> moves_effector_;  // [effector][dof]: the DOF moves its frame
+  // The walking base (the link the walking DOFs carry; -1 without walking DOFs) and, per
+  // effector, its position at the rest posture in that link's frame (the walk's anchor).
+  int walking_base_ = -1;
+  std::vector<Eigen::Vector3d> rest_in_base_;
+  Eigen::MatrixXd J_anchor_;  // the walking DOFs' columns at an anchor (addWalkingBias)
 
   // State.
   std::vector<EffectorState> state_;

@@ -277,8 +277,9 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   if (recovery_ && d >= params_.zones.yellow_zone)
     recovery_ = false;  // out of the yellow zone: targets count again
 
-  updateJointCenter(state.q, pushing, dt);
-  if (!updateTaskIntervals(state, targets, pushing, dt, out))
+  const double share = activation(d);
+  updateJointCenter(state.q, pushing, share, dt);
+  if (!updateTaskIntervals(state, targets, pushing, share, dt, out))
     return;
 
   out.joint_center = center_;
@@ -339,10 +340,23 @@ void CollisionAvoidance::addVirtualForces(const KinematicState& state, const Sel
 // Joint center q~ of eq. 4: q + dq (eq. 9) inside the yellow zone, the rest posture outside;
 // inside the joint limits; low-pass filtered so that zone changes and pair switches (Fig. 6, t3)
 // do not jump.
-void CollisionAvoidance::updateJointCenter(const Eigen::VectorXd& q, bool pushing, double dt)
+double CollisionAvoidance::activation(double d) const
 {
+  const double band = params_.activation_band;
+  if (!(band > 0.0))
+    return 1.0;
+  const double r = std::min(std::max((params_.zones.yellow_zone - d) / band, 0.0), 1.0);
+  return r * r * (3.0 - 2.0 * r);
+}
+
+void CollisionAvoidance::updateJointCenter(const Eigen::VectorXd& q, bool pushing, double activation, double dt)
+{
+  // With an activation band the center moves from the rest posture (outside) to q + dq (deeper
+  // than the band) continuously: the nullspace's pull does not switch at the zone boundary.
   if (pushing)
-    raw_center_ = (q + dq_).cwiseMax(lower_).cwiseMin(upper_);
+    raw_center_ = (params_.rest_posture + activation * (q + dq_ - params_.rest_posture))
+                      .cwiseMax(lower_)
+                      .cwiseMin(upper_);
   else
     raw_center_ = params_.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
   if (!initialized_)
@@ -359,7 +373,7 @@ void CollisionAvoidance::updateJointCenter(const Eigen::VectorXd& q, bool pushin
 // Task intervals (eq. 10, Fig. 3), one per effector with a target, low-pass filtered (Section
 // IV). False if a displacement is not finite: the cycle is refused.
 bool CollisionAvoidance::updateTaskIntervals(const KinematicState& state, const std::vector<EffectorTarget>& targets,
-                                             bool pushing, double dt, AvoidanceOutput& out)
+                                             bool pushing, double activation, double dt, AvoidanceOutput& out)
 {
   const double interval_gain = filterGain(dt, params_.interval_time_constant);
   for (std::size_t e = 0; e < effectors_.size(); ++e)
@@ -382,7 +396,12 @@ bool CollisionAvoidance::updateTaskIntervals(const KinematicState& state, const 
       displacement = jointCenterDisplacement(state, e);
       const Eigen::Vector3d offset =
           targets[e].position - state.link_poses[effectors_[e].link_index].translation();
+      // The limit comes in over the activation band (in recovery it is whole: the target is
+      // ignored), so the commanded target does not jump at the zone boundary.
+      const Eigen::Vector3d unlimited = displacement;
       limitTargetPull(offset, displacement);
+      if (!recovery_)
+        displacement = unlimited + activation * (displacement - unlimited);
     }
     if (!displacement.allFinite())
     {
@@ -391,12 +410,8 @@ bool CollisionAvoidance::updateTaskIntervals(const KinematicState& state, const 
       refuseCycle("task interval: displacement not finite", out);
       return false;
     }
-    // The box spans from the target to the displacement (Fig. 3); all three filtered.
-    const Eigen::Vector3d lower = displacement.cwiseMin(0.0);
-    const Eigen::Vector3d upper = displacement.cwiseMax(0.0);
-    interval.displacement += interval_gain * (displacement - interval.displacement);
-    interval.lower += interval_gain * (lower - interval.lower);
-    interval.upper += interval_gain * (upper - interval.upper);
+    // The displacement low-pass filtered (Section IV), the box spanned by it (Fig. 3).
+    interval = spannedBox(interval.displacement + interval_gain * (displacement - interval.displacement));
     out.intervals[e] = interval;
     out.commanded_targets[e] = commandedTarget(targets[e].position, interval);
   }

@@ -19,21 +19,6 @@ namespace
   throw ConfigError(path + ": " + what);
 }
 
-// Refuses keys the section does not know: a misspelt key would otherwise be ignored silently.
-void requireKnownKeys(const YAML::Node& node, const std::string& path,
-                      const std::vector<std::string>& known)
-{
-  for (const std::string& key : mapKeys(node, path))
-  {
-    if (std::find(known.begin(), known.end(), key) != known.end())
-      continue;
-    std::string list;
-    for (const std::string& name : known)
-      list += (list.empty() ? "" : ", ") + name;
-    fail(joinPath(path, key), "unknown key (expected one of " + list + ")");
-  }
-}
-
 // A per-DOF vector from {default: v, joints: {name: v, ...}}; every value > 0 (or >= 0).
 Eigen::VectorXd perJointVector(const YAML::Node& section, const std::string& key,
                                const std::string& path, const KinematicModel& model,
@@ -153,7 +138,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                    {"enabled", "pairs", "spring_constant", "compliance", "compliance_scale",
                     "step_width", "max_displacement",
                     "joint_center_time_constant", "interval_time_constant",
-                    "recovery_tolerance", "approach_distance", "approach_limit", "marker_rate",
+                    "recovery_tolerance", "approach_distance", "approach_limit", "activation_band", "marker_rate",
                     "red_zone_stop"});
   CollisionAvoidanceParams params;
   params.zones = robot.zones;
@@ -206,6 +191,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
   const std::string limit = requireString(section, "approach_limit", path);
   if (!parseApproachLimit(limit, params.approach_limit))
     fail(joinPath(path, "approach_limit"), "must be " + approachLimitChoices() + ", got '" + limit + "'");
+  params.activation_band = requireNonNegative(section, "activation_band", path);
   params.marker_rate = requireNonNegative(section, "marker_rate", path);
   validateCollisionAvoidanceParams(params, model, path);
   return params;
@@ -233,6 +219,11 @@ void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
   non_negative(params.interval_time_constant, "interval_time_constant");
   non_negative(params.recovery_tolerance, "recovery_tolerance");
   non_negative(params.approach_distance, "approach_distance");
+  non_negative(params.activation_band, "activation_band");
+  if (!(params.activation_band < params.zones.yellow_zone - params.zones.red_zone))
+    fail(joinPath(path, "activation_band"), "must be < yellow_zone - red_zone (" +
+                                                formatNumber(params.zones.yellow_zone - params.zones.red_zone) +
+                                                " m), got " + formatNumber(params.activation_band));
   non_negative(params.marker_rate, "marker_rate");
   auto per_dof = [&](const Eigen::VectorXd& v, const std::string& name, bool allow_zero) {
     if (v.size() != n)

@@ -1,9 +1,9 @@
 // Reading the robot YAML with errors that start with the path of the offending entry.
 #include <self_collision_avoidance/config_util.h>
 
-#include <cstdio>
-
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -163,6 +163,19 @@ std::vector<std::string> mapKeys(const YAML::Node& node, const std::string& path
     keys.push_back(entry.first.Scalar());
   }
   return keys;
+}
+
+void requireKnownKeys(const YAML::Node& node, const std::string& path, const std::vector<std::string>& known)
+{
+  for (const std::string& key : mapKeys(node, path))
+  {
+    if (std::find(known.begin(), known.end(), key) != known.end())
+      continue;
+    std::string list;
+    for (const std::string& name : known)
+      list += (list.empty() ? "" : ", ") + name;
+    fail(joinPath(path, key), "unknown key (expected one of " + list + ")");
+  }
 }
 
 namespace

@@ -107,6 +107,21 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
 
   state_.assign(effectors_.size(), EffectorState());
   joint_center_ = robot.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
+  if (has_walking_dofs)
+  {
+    // The link the walking joints carry: the child of the one of them that all three move.
+    for (const Joint& j : model_->joints())
+      if ((j.dof == w.x_dof || j.dof == w.y_dof || j.dof == w.yaw_dof) && model_->dofMovesLink(w.x_dof, j.child_link) &&
+          model_->dofMovesLink(w.y_dof, j.child_link) && model_->dofMovesLink(w.yaw_dof, j.child_link))
+        walking_base_ = j.child_link;
+    if (walking_base_ < 0)
+      throw std::invalid_argument("MotionController: the walking DOFs do not carry one base link");
+    KinematicState rest = model_->makeState();
+    model_->forwardKinematics(joint_center_, rest);
+    const Eigen::Isometry3d base_inverse = rest.link_poses[static_cast<std::size_t>(walking_base_)].inverse();
+    for (const Effector& e : effectors_)
+      rest_in_base_.push_back(base_inverse * rest.link_poses[static_cast<std::size_t>(e.link_index)].translation());
+  }
   hold_q_ = joint_center_;
 
   kin_ = model_->makeState();
@@ -114,6 +129,7 @@ MotionController::MotionController(std::shared_ptr<const KinematicModel> model, 
   q_ref_ = joint_center_;
   J_full_ = Eigen::MatrixXd::Zero(m_, n_);
   J_masked_ = Eigen::MatrixXd::Zero(m_, n_);
+  J_anchor_ = Eigen::MatrixXd::Zero(3, n_);
   xdot_ = Eigen::VectorXd::Zero(m_);
   xdot_reduced_ = Eigen::VectorXd::Zero(m_);
   residual_ = Eigen::VectorXd::Zero(m_);
@@ -206,7 +222,7 @@ void MotionController::acceptInputs(const MotionControlInput& input, bool positi
       {
         s.has_target = false;
         s.trajectory_valid = false;
-        s.resetWalkTriggers();
+        s.newTarget();
       }
       else if (!allFinite(in.target))
       {
@@ -233,9 +249,16 @@ void MotionController::acceptInputs(const MotionControlInput& input, bool positi
       {
         s.has_target = true;
         s.target = in.target;
-        s.resetWalkTriggers();  // a new target: its own stall history
+        s.newTarget();  // its own walk history
       }
-      if (isValidInterval(in.interval))
+      // A valid box, and a commanded target (target + displacement) no further from the effector
+      // than a target may be: a displacement that would send the hand elsewhere is refused.
+      const bool interval_near =
+          !positions_known || !s.has_target ||
+          (commandedTarget(s.target, in.interval) -
+           kin_.link_poses[static_cast<std::size_t>(effectors_[e].link_index)].translation())
+                  .norm() <= max_target_distance_;
+      if (isValidInterval(in.interval) && interval_near)
         s.interval = in.interval;
       else
       {

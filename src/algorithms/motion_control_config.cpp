@@ -126,6 +126,10 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
 
   const YAML::Node walking = requireNode(node, "walking", path);
   const std::string walking_path = joinPath(path, "walking");
+  // Every entry named: a misspelt one, or one an older release had, is refused, not ignored.
+  requireKnownKeys(walking, walking_path,
+                   {"enabled", "dofs", "threshold", "gain", "max_speed", "max_yaw_rate", "stop_speed", "stop_yaw_rate",
+                    "stall_progress", "stall_time", "re_reach"});
   WalkingConfig& w = config.walking;
   w.enabled = requireBool(walking, "enabled", walking_path);
   // A fixed-base robot has no walking DOFs: dofs may be absent when walking is off.
@@ -140,18 +144,14 @@ MotionControlConfig parseMotionControlConfig(const YAML::Node& node, const Kinem
       throw ConfigError(joinPath(dofs_path, "y") + ": must differ from x");
   }
   w.threshold = requirePositive(walking, "threshold", walking_path);
-  w.delay = requireNonNegative(walking, "delay", walking_path);
   w.gain = requireNonNegative(walking, "gain", walking_path);
   w.max_speed = requirePositive(walking, "max_speed", walking_path);
   w.max_yaw_rate = requireNonNegative(walking, "max_yaw_rate", walking_path);
   w.stop_speed = requirePositive(walking, "stop_speed", walking_path);
   w.stop_yaw_rate = requirePositive(walking, "stop_yaw_rate", walking_path);
-  w.stall_threshold = requirePositive(walking, "stall_threshold", walking_path);
   w.stall_progress = requirePositive(walking, "stall_progress", walking_path);
   w.stall_time = requirePositive(walking, "stall_time", walking_path);
-  if (w.stall_threshold >= w.threshold)
-    throw ConfigError(joinPath(walking_path, "stall_threshold") + ": must be < threshold (" +
-                      formatNumber(w.threshold) + " m), the dead band it closes");
+  w.re_reach = requireBool(walking, "re_reach", walking_path);
   config.commanded = parseCommandedJoints(node, path, model);
   // The walk request is the walking DOFs' velocity: they are commanded while walking is on.
   if (w.enabled)

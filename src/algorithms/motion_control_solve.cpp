@@ -10,6 +10,10 @@ namespace self_collision_avoidance
 {
 namespace
 {
+// A walk's base gets at most this many stall times to arrive (at the anchor, or where the hand
+// stops closing in) before the walk is judged: walking and a release never go on unbounded.
+constexpr double kArrivalStallTimes = 30.0;
+
 // Moves `point` toward `goal` by the first-order low pass of time constant tau over dt, at
 // most max_step; returns the step taken.
 Eigen::Vector3d lowPassStep(Eigen::Vector3d& point, const Eigen::Vector3d& goal, double dt, double tau,
@@ -77,19 +81,28 @@ bool MotionController::trackTrajectories(double dt)
       continue;
     }
     any_target = true;
+    if (s.repositioning)
+    {
+      // Released (header comment, Walking): no task; the arm relaxes toward its joint center
+      // while the base walks to the anchor, then the reach starts again from there.
+      o.trajectory = o.position;
+      o.walk_deviation = (s.target - o.position).norm();
+      o.walk_demand = true;
+      any_demand = true;
+      s.stall_time += dt;
+      const bool arrived = walking_ && out_.walk_velocity.head<2>().norm() < w.stop_speed;
+      if ((s.stall_time >= w.stall_time && arrived) || s.stall_time >= kArrivalStallTimes * w.stall_time)
+        s.trajectory_valid = false;  // arrived: reach again (resetWalkTriggers below ends the release)
+      else
+        continue;
+    }
     if (!s.trajectory_valid)
     {
       s.trajectory = o.position;
-      s.reference = o.position;
       s.trajectory_valid = true;
       s.resetWalkTriggers();
     }
     const Eigen::Vector3d step = lowPassStep(s.trajectory, o.commanded_target, dt, tau, vmax * dt);
-    // The walking reference follows the commanded target (target + the task interval's
-    // displacement, Section III.C), not the user's target: a hand the avoidance holds back is
-    // not out of reach, and walking must not undo the avoidance (it would move the body under
-    // the hand). Outside the yellow zone the two are the same.
-    lowPassStep(s.reference, o.commanded_target, dt, tau, vmax * dt);
     Eigen::Vector3d xdot = step / dt + config_.tracking_gain * (s.trajectory - o.position);
     const double speed = xdot.norm();
     if (speed > vmax)
@@ -109,43 +122,70 @@ bool MotionController::trackTrajectories(double dt)
   return any_target;
 }
 
-// The walk deviation (Section IV: the position error that starts walking) and the stall trigger
-// of one effector with a target; returns its walk demand.
+// The walk trigger of one effector with a target (header comment, Walking): Section IV's "the
+// target cannot be reached and the position error exceeds a threshold", measured as a hand that
+// has stopped short of the user's target, held back by the avoidance (Fig. 7) or at the end of
+// its reach. Returns its walk demand.
 bool MotionController::updateWalkTriggers(EffectorState& s, EffectorOutput& o, double dt) const
 {
   const WalkingConfig& w = config_.walking;
-  // Walking moves the robot over the ground: only the horizontal part of the deviation is
-  // something walking can remove (a target too high stays out of reach wherever it stands).
-  o.walk_deviation = (s.reference - o.position).head<2>().norm();
-  if (w.enabled && o.walk_deviation > w.threshold)
-    s.deviation_time += dt;
-  else
-    s.deviation_time = 0.0;
-  // The stall trigger (header comment): the hand has stopped short of its commanded target
-  // by more than stall_threshold, and the avoidance does not hold it there.
-  // Only where walking removes most of what is left: the horizontal part at least as large as
-  // the vertical one (a target far above the hand stays out of reach wherever the robot stands).
-  const Eigen::Vector3d short_of = o.commanded_target - o.position;
-  const double stall_distance = short_of.head<2>().norm();
-  const bool held_by_avoidance = (o.commanded_target - s.target).norm() > w.stall_threshold;
-  const bool walking_helps = stall_distance >= std::abs(short_of.z());
-  if (!w.enabled || held_by_avoidance || !walking_helps || stall_distance <= w.stall_threshold)
+  // The position error of Section IV. Walking moves the robot over the ground; whether that
+  // removes the error is what the walk's progress tells (a walk that does not help ends).
+  o.walk_deviation = (s.target - o.position).norm();
+  // Progress: stall_progress, or a quarter of what is left for a hand close to its target (an
+  // exponential approach, of the arm or of the walk, removes more than that per stall_time).
+  const double progress = std::min(w.stall_progress, 0.25 * s.stall_best);
+  if (!w.enabled || o.walk_deviation <= w.threshold)
   {
-    s.stall_best = stall_distance;
+    s.stall_best = o.walk_deviation;
     s.stall_time = 0.0;
     s.stalled = false;
   }
-  else if (stall_distance < s.stall_best - w.stall_progress)
+  else if (o.walk_deviation < s.stall_best - progress)
   {
-    s.stall_best = stall_distance;
+    // Still closing in (a crossing of the yellow zone, Fig. 6; a loop that lags; a walk that
+    // helps): no new walk, and a walk goes on.
+    s.stall_best = o.walk_deviation;
     s.stall_time = 0.0;
+    s.arrival_time = 0.0;
+  }
+  else if (s.stalled && walking_ && out_.walk_velocity.head<2>().norm() >= w.stop_speed &&
+           s.arrival_time < kArrivalStallTimes * w.stall_time)
+  {
+    // The base is still on its way: the walk's progress is judged once it has arrived.
+    s.stall_time = 0.0;
+    s.arrival_time += dt;
   }
   else
   {
     s.stall_time += dt;
-    s.stalled = s.stalled || s.stall_time >= w.stall_time;
+    if (s.stall_time >= w.stall_time && !s.stalled && !s.walk_failed)
+    {
+      s.stalled = true;  // walks; the clock now times the walk's progress
+      s.stall_time = 0.0;
+    }
+    else if (s.stall_time >= w.stall_time && s.stalled)
+    {
+      // The base has arrived and the hand has come no closer for stall_time: walking cannot
+      // help (the hand is held at a fixed offset, or the rest of the error is vertical). This
+      // target walks no more.
+      s.stalled = false;
+      s.stall_time = 0.0;
+      if (s.repositioned || !w.re_reach)
+        s.walk_failed = true;
+      else
+      {
+        // Once per target: walking from where the arm is held has not helped (a local
+        // optimum: e.g. reaching behind the body by twisting it). Release the hand, let the
+        // base walk to where the target lies above or below the arm's rest position, and
+        // reach again from there.
+        s.repositioning = true;
+        s.repositioned = true;
+        return true;
+      }
+    }
   }
-  return w.enabled && ((s.deviation_time >= w.delay && o.walk_deviation > w.threshold) || s.stalled);
+  return s.stalled;
 }
 
 // The joint limit term's share: it hands over to the collision avoidance as a task interval's
@@ -190,21 +230,25 @@ void MotionController::computeNullspaceMotion()
 void MotionController::addWalkingBias()
 {
   const WalkingConfig& w = config_.walking;
-  // Mean horizontal deviation of the effectors above the threshold, as x/y DOF velocities
-  // through the horizontal rows of their columns (identity for a base translating along the
-  // root frame's x and y).
+  // Mean horizontal offset of the stalled (or released) effectors' targets from their anchors,
+  // as x/y DOF velocities through the horizontal rows of the walking DOFs' columns at the
+  // anchor (identity for a base translating along the root frame's x and y).
   Eigen::Vector2d deviation = Eigen::Vector2d::Zero();
   Eigen::Matrix2d base = Eigen::Matrix2d::Zero();
   int count = 0;
   for (std::size_t e = 0; e < state_.size(); ++e)
   {
-    const EffectorOutput& o = out_.effectors[e];
-    if (!state_[e].has_target || !(o.walk_deviation > w.threshold || state_[e].stalled))
+    if (!state_[e].has_target || !(state_[e].stalled || state_[e].repositioning))
       continue;
-    const int row = 3 * static_cast<int>(e);
-    deviation += (state_[e].reference - o.position).head<2>();
-    base.col(0) += J_full_.block<2, 1>(row, w.x_dof);
-    base.col(1) += J_full_.block<2, 1>(row, w.y_dof);
+    // Toward the base position from which the effector's rest position lies below or above the
+    // target: the arm ends near its joint center, reaching from where it reaches best (a target
+    // behind the body or low beside it is reached from in front of the body, not by twisting).
+    const Eigen::Vector3d anchor =
+        kin_.link_poses[static_cast<std::size_t>(walking_base_)] * rest_in_base_[e];
+    deviation += (state_[e].target - anchor).head<2>();
+    model_->pointJacobian(kin_, walking_base_, anchor, J_anchor_);
+    base.col(0) += J_anchor_.block<2, 1>(0, w.x_dof);
+    base.col(1) += J_anchor_.block<2, 1>(0, w.y_dof);
     ++count;
   }
   if (count > 0 && std::abs(base.determinant()) > 1e-6 * count * count)
@@ -295,7 +339,7 @@ void MotionController::slowNullspaceNearSingularities()
   xi_gain_.setOnes();
   for (std::size_t e = 0; e < state_.size(); ++e)
   {
-    if (!state_[e].has_target)
+    if (!state_[e].has_target || state_[e].repositioning)  // (released: its rows are zero)
       continue;
     const int row = 3 * static_cast<int>(e);
     const Eigen::Matrix3d block = A.block<3, 3>(row, row);
@@ -430,7 +474,7 @@ void MotionController::writeCommand(double dt)
   out_.walking = walking_;
 }
 
-// Walking ends when every deviation is below the threshold and the base has settled.
+// Walking ends when no effector is stalled (each within the threshold) and the base has settled.
 void MotionController::stopWalkingWhenSettled()
 {
   if (!walking_)
@@ -438,15 +482,11 @@ void MotionController::stopWalkingWhenSettled()
   const WalkingConfig& w = config_.walking;
   bool below = true;
   for (std::size_t e = 0; e < state_.size(); ++e)
-    if (state_[e].has_target && (out_.effectors[e].walk_deviation > w.threshold || state_[e].stalled))
+    if (state_[e].has_target && (state_[e].stalled || state_[e].repositioning))
       below = false;
   if (below && out_.walk_velocity.head<2>().norm() < w.stop_speed &&
       std::abs(out_.walk_velocity[2]) < w.stop_yaw_rate)
-  {
-    walking_ = false;
-    for (EffectorState& s : state_)
-      s.resetWalkTriggers();
-  }
+    walking_ = false;  // (a failed walk stays failed: the target walks no more)
 }
 
 }  // namespace self_collision_avoidance

@@ -7,7 +7,6 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 
 namespace self_collision_avoidance
@@ -33,22 +32,6 @@ namespace
 std::string indexed(const std::string& path, std::size_t index)
 {
   return path + "[" + std::to_string(index) + "]";
-}
-
-// Refuses keys a map entry does not know: a misspelt optional key (say "fnie") would otherwise
-// be ignored without a word.
-void requireKnownKeys(const YAML::Node& node, const std::string& path, const std::set<std::string>& known)
-{
-  for (const std::string& key : mapKeys(node, path))
-  {
-    if (known.count(key) == 0)
-    {
-      std::string list;
-      for (const std::string& name : known)
-        list += (list.empty() ? "" : ", ") + name;
-      throw ConfigError(joinPath(path, key) + ": unknown key (expected one of " + list + ")");
-    }
-  }
 }
 
 Primitive parsePrimitive(const YAML::Node& node, const std::string& path)

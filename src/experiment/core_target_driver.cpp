@@ -62,15 +62,17 @@ bool CoreTargetDriver::goTo(int effector, const Eigen::Vector3d& base_target, Ta
   for (std::size_t e = 0; e < targets_.size(); ++e)
     targets_[e] = {static_cast<int>(e) == effector, target};
   long cycle = 0;
+  Eigen::VectorXd previous = loop_->positions();
   while (!run.finished())  // a run finishes by itself at its time limit
   {
     loop_->step(targets_);
-    const TargetRunSample s = sample(effector);
+    TargetRunSample s = sample(effector);
+    s.joint_speed = robot_.jointSpeed(loop_->q(), previous, loop_->period());
+    previous = loop_->q();
     run.add(s);
     if (run.finished())
     {
       final_limits_ = dofsAtLimit(robot_.model(), loop_->q(), arm, config_.joint_limit_tolerance);
-      final_q_ = loop_->q();
     }
     if (scored && trace_ && (cycle % trace_every_ == 0 || run.finished()))
       trace_->write(trace_name_, s, target, loop_->avoidance(), effector,

@@ -11,13 +11,6 @@ namespace self_collision_avoidance
 {
 namespace
 {
-std::string millimetres(double metres)
-{
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.1f", 1000.0 * metres);
-  return text;
-}
-
 // The row of one class: count, mean settle time, largest error, smallest distance.
 void printClass(TargetOutcome o, const std::vector<const ExperimentResult*>& list)
 {
@@ -39,6 +32,45 @@ void printClass(TargetOutcome o, const std::vector<const ExperimentResult*>& lis
     std::printf("%-13s %6zu %14.2f %14.1f %16.1f\n", targetOutcomeName(o), list.size(),
                 settled ? settle / settled : std::nan(""), 1000.0 * error, 1000.0 * dmin);
 }
+// The p-th percentile (0..100) of `values` (nearest rank), NaN if empty.
+double percentile(std::vector<double> values, double p)
+{
+  if (values.empty())
+    return std::nan("");
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(values.size())));
+  return values[std::min(values.size() - 1, rank > 0 ? rank - 1 : 0)];
+}
+
+// The figures of the paper's claim (every reachable target reached) and of a smooth, settled
+// motion.
+void printReachAndSmoothness(const std::vector<ExperimentResult>& results)
+{
+  int reachable = 0, reached = 0, entries_max = 0;
+  long entries = 0;
+  std::vector<double> settle, speed;
+  for (const ExperimentResult& r : results)
+  {
+    const bool got = r.outcome == TargetOutcome::Reached || r.outcome == TargetOutcome::Walked;
+    reachable += r.reachable ? 1 : 0;
+    reached += r.reachable && got ? 1 : 0;
+    entries += r.yellow_entries;
+    entries_max = std::max(entries_max, r.yellow_entries);
+    if (std::isfinite(r.settle_time))
+      settle.push_back(r.settle_time);
+    if (std::isfinite(r.settled_joint_speed))
+      speed.push_back(r.settled_joint_speed);
+  }
+  std::printf("[experiment] reachable by the whole-body search (walking included): %d of %zu; reached or walked: %d "
+              "(%.1f %%)\n",
+              reachable, results.size(), reached, reachable ? 100.0 * reached / reachable : 100.0);
+  std::printf("[experiment] settle time s: p50 %.2f p99 %.2f max %.2f (%zu of %zu settled)\n", percentile(settle, 50),
+              percentile(settle, 99), percentile(settle, 100), settle.size(), results.size());
+  std::printf("[experiment] yellow-zone entries per target: mean %.2f max %d; joint speed after settling rad/s: p99 "
+              "%.2e max %.2e\n",
+              results.empty() ? 0.0 : static_cast<double>(entries) / static_cast<double>(results.size()), entries_max,
+              percentile(speed, 99), percentile(speed, 100));
+}
 }  // namespace
 
 void printExperimentResult(const ExperimentResult& r, const std::string& effector_name, int index, int count,
@@ -51,7 +83,7 @@ void printExperimentResult(const ExperimentResult& r, const std::string& effecto
               targetOutcomeName(r.outcome), 1000.0 * r.error, 1000.0 * r.min_distance, r.settle_time,
               r.walked > walk_distance ? "  walked" : "", r.red_zone ? "  RED ZONE" : "",
               r.limits.empty() ? "" : ("  at limit: " + r.limits).c_str(),
-              r.closer_from_rest ? ("  from rest: " + millimetres(r.reachable_from_rest) + " mm").c_str() : "",
+              r.yellow_entries > 1 ? ("  yellow entries: " + std::to_string(r.yellow_entries)).c_str() : "",
               r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
 }
 
@@ -75,13 +107,7 @@ void printExperimentSummary(const std::vector<ExperimentResult>& results, const 
     writeExperimentCsv(csv, results, label);
     std::printf("[experiment] CSV: %s\n", csv.c_str());
   }
-  const auto& out_of_reach = by_class[TargetOutcome::OutOfReach];
-  if (!out_of_reach.empty())
-    std::printf("[experiment] out_of_reach targets that a search from the rest posture (the base where it settled) "
-                "gets more than reach_tolerance closer to, outside the yellow zone: %ld of %zu\n",
-                static_cast<long>(std::count_if(out_of_reach.begin(), out_of_reach.end(),
-                                                [](const ExperimentResult* r) { return r->closer_from_rest; })),
-                out_of_reach.size());
+  printReachAndSmoothness(results);
   std::printf("targets: %zu reached: %zu walked: %zu interval: %zu out_of_reach: %zu failed: %zu red_zone_entries: %d "
               "min_distance_mm: %.1f\n",
               results.size(), by_class[TargetOutcome::Reached].size(), by_class[TargetOutcome::Walked].size(),
@@ -94,14 +120,14 @@ void writeExperimentCsv(const std::string& path, const std::vector<ExperimentRes
 {
   std::ofstream out(path);
   out << "label,name,effector_index,target_x,target_y,target_z,outcome,reason,error_m,min_distance_m,settle_time_s,"
-         "walked_m,red_zone,as_expected,dofs_at_limit,nearest_reachable_m,reachable_from_rest_m,"
-         "rest_search_self_distance_m\n";
+         "walked_m,red_zone,as_expected,dofs_at_limit,nearest_reachable_m,reachable,yellow_entries,"
+         "settled_joint_speed\n";
   for (const ExperimentResult& r : results)
     out << label << ',' << r.c.name << ',' << r.c.effector << ',' << r.c.target.x() << ',' << r.c.target.y() << ','
         << r.c.target.z() << ',' << targetOutcomeName(r.outcome) << ",\"" << r.reason << "\"," << r.error << ','
         << r.min_distance << ',' << r.settle_time << ',' << r.walked << ',' << (r.red_zone ? 1 : 0) << ','
-        << (r.as_expected ? 1 : 0) << ',' << r.limits << ',' << r.nearest_reachable << ',' << r.reachable_from_rest
-        << ',' << r.rest_search_distance << '\n';
+        << (r.as_expected ? 1 : 0) << ',' << r.limits << ',' << r.nearest_reachable << ',' << (r.reachable ? 1 : 0)
+        << ',' << r.yellow_entries << ',' << r.settled_joint_speed << '\n';
 }
 
 }  // namespace self_collision_avoidance

@@ -4,6 +4,7 @@
 #include <self_collision_avoidance/motion_control.h>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace self_collision_avoidance
@@ -63,11 +64,10 @@ ExperimentRobot::ExperimentRobot(std::shared_ptr<const KinematicModel> model, co
       if (own)
         effector_dofs_.back().push_back(d);
     }
-    // The DOFs the proof of out_of_reach may move: all that move the effector but walking.
+    // The DOFs the proof of out_of_reach may move: all that move the effector, walking included.
     reach_dofs_.emplace_back();
     for (int d = 0; d < m.dofCount(); ++d)
-      if (m.dofMovesLink(d, e.link_index) &&
-          std::find(walking_dofs_.begin(), walking_dofs_.end(), d) == walking_dofs_.end())
+      if (m.dofMovesLink(d, e.link_index))
         reach_dofs_.back().push_back(d);
   }
   KinematicState state = m.makeState();
@@ -113,18 +113,38 @@ std::string ExperimentRobot::dofNames(const std::vector<int>& dofs) const
 }
 
 ReachSearchResult ExperimentRobot::nearestReachable(int effector, const Eigen::VectorXd& q,
-                                                    const Eigen::Vector3d& target, bool from_rest) const
+                                                    const Eigen::Vector3d& target) const
 {
-  Eigen::VectorXd start = q;
-  if (from_rest)
-  {
-    start = config_.rest_posture;
-    for (int d : walking_dofs_)
-      start[d] = q[d];
-  }
   const std::size_t e = static_cast<std::size_t>(effector);
-  return self_collision_avoidance::nearestReachable(*model_, config_.effectors[e].link_index, target, reach_dofs_[e],
-                                                    {start}, reach_search_);
+  const int link = config_.effectors[e].link_index;
+  std::vector<Eigen::VectorXd> starts{q, config_.rest_posture};
+  for (int d : walking_dofs_)
+    starts[1][d] = q[d];
+  // The arm at rest with the base stepped so that the effector is above or below the target:
+  // what is left is the arm's vertical reach (the walking x and y DOFs translate along the
+  // root frame's x and y; where they do not, the search corrects it).
+  if (walking_dofs_.size() >= 2)
+  {
+    Eigen::VectorXd stepped = starts[1];
+    KinematicState state = model_->makeState();
+    model_->forwardKinematics(stepped, state);
+    const Eigen::Vector3d offset = target - state.link_poses[static_cast<std::size_t>(link)].translation();
+    stepped[walking_dofs_[0]] += offset.x();
+    stepped[walking_dofs_[1]] += offset.y();
+    starts.push_back(stepped);
+  }
+  return self_collision_avoidance::nearestReachable(*model_, link, target, reach_dofs_[e], starts, reach_search_);
+}
+
+double ExperimentRobot::jointSpeed(const Eigen::VectorXd& q, const Eigen::VectorXd& previous, double dt) const
+{
+  double speed = 0.0;
+  if (!(dt > 0.0) || q.size() != previous.size())
+    return speed;
+  for (Eigen::Index d = 0; d < q.size(); ++d)
+    if (std::find(walking_dofs_.begin(), walking_dofs_.end(), static_cast<int>(d)) == walking_dofs_.end())
+      speed = std::max(speed, std::abs(q[d] - previous[d]) / dt);
+  return speed;
 }
 
 double ExperimentRobot::selfDistance(const Eigen::VectorXd& q)

@@ -53,6 +53,13 @@ void TargetRun::abort(const std::string& reason)
     finish(TargetOutcome::Failed, reason);
 }
 
+double TargetRun::askNearestReachable()
+{
+  if (std::isnan(nearest_reachable_distance_) && nearest_reachable_)
+    nearest_reachable_distance_ = nearest_reachable_();
+  return nearest_reachable_distance_;
+}
+
 void TargetRun::add(const TargetRunSample& s)
 {
   if (finished_)
@@ -70,13 +77,37 @@ void TargetRun::add(const TargetRunSample& s)
   }
   min_distance_ = std::min(min_distance_, s.min_distance);
   red_zone_entered_ = red_zone_entered_ || s.zone == Zone::Red;
-  error_ = (s.effector - target_).norm();
-  walked_distance_ = std::max(walked_distance_, (s.base - start_base_).head<2>().norm());
+  const bool in_yellow = s.zone == Zone::Yellow || s.zone == Zone::Red;
+  yellow_entries_ += in_yellow && !in_yellow_ ? 1 : 0;
+  in_yellow_ = in_yellow;
   if (s.emergency_stop)
   {
+    settled_ = false;
+    askNearestReachable();  // reported: was the target reachable at all?
     finish(TargetOutcome::Failed, "emergency stop");
     return;
   }
+  if (settled_)
+  {
+    // Observed after settling. A robot that moves on (a walk that starts late, a slow glide)
+    // had not settled: the run goes on and is classified when it settles again.
+    const bool moved_on = (s.effector - settled_at_.effector).norm() > config_.settle_speed * config_.settle_window ||
+                          (s.base - settled_at_.base).norm() > config_.settle_speed * config_.settle_window;
+    if (!moved_on)
+    {
+      settled_joint_speed_ = std::max(settled_joint_speed_, s.joint_speed);
+      if (s.time >= settled_until_)
+        finished_ = true;
+      return;
+    }
+    settled_ = false;
+    settle_time_ = std::numeric_limits<double>::quiet_NaN();
+    settled_joint_speed_ = std::numeric_limits<double>::quiet_NaN();
+    nearest_reachable_distance_ = std::numeric_limits<double>::quiet_NaN();
+    window_.clear();
+  }
+  error_ = (s.effector - target_).norm();
+  walked_distance_ = std::max(walked_distance_, (s.base - start_base_).head<2>().norm());
 
   window_.push_back(s);
   while (window_.size() > 2 && window_.back().time - window_[1].time >= config_.settle_window)
@@ -94,35 +125,43 @@ void TargetRun::add(const TargetRunSample& s)
         max_step < config_.settle_speed * config_.settle_window)
     {
       settle_time_ = s.time - start_time_;
-      const bool walked = walked_distance_ > config_.walk_distance;
-      if (error_ < config_.reach_tolerance)
-        finish(walked ? TargetOutcome::Walked : TargetOutcome::Reached, "");
-      else if (s.avoidance_active && s.interval_active)
-        finish(TargetOutcome::Interval, "");
-      else if (!s.avoidance_active)
-      {
-        // Out of reach only if no motion within the joint limits brings the effector closer
-        // than reach_tolerance more (the same tolerance that makes a target reached).
-        const double nearest = nearest_reachable_ ? nearest_reachable_() : std::numeric_limits<double>::quiet_NaN();
-        nearest_reachable_distance_ = nearest;
-        if (error_ - nearest < config_.reach_tolerance)
-          finish(TargetOutcome::OutOfReach, "");
-        else if (std::isnan(nearest))
-          finish(TargetOutcome::Failed, "settled away from the target with the avoidance inactive and no search for "
-                                        "the nearest reachable point");
-        else
-          finish(TargetOutcome::Failed, "settled away from the target with the avoidance inactive, " +
-                                            formatNumber(1e3 * (error_ - nearest)) +
-                                            " mm further than the nearest reachable point (" +
-                                            formatNumber(1e3 * nearest) + " mm from it)");
-      }
-      else
-        finish(TargetOutcome::Failed, "settled away from the target with the avoidance active but no task interval");
+      classify(s);
+      settled_ = true;
+      settled_at_ = s;
+      settled_until_ = s.time + config_.observe_time;
+      settled_joint_speed_ = s.joint_speed;
+      finished_ = config_.observe_time <= 0.0;
       return;
     }
   }
   if (s.time - start_time_ > config_.time_limit)
+  {
+    askNearestReachable();  // reported: was the target reachable at all?
     finish(TargetOutcome::Failed, "no settling within the time limit");
+  }
+}
+
+void TargetRun::classify(const TargetRunSample& s)
+{
+  outcome_ = TargetOutcome::Failed;
+  reason_.clear();
+  if (error_ < config_.reach_tolerance)
+  {
+    outcome_ = walked_distance_ > config_.walk_distance ? TargetOutcome::Walked : TargetOutcome::Reached;
+    return;
+  }
+  const double nearest = askNearestReachable();
+  if (s.avoidance_active && s.interval_active && error_ <= config_.interval_distance)
+    outcome_ = TargetOutcome::Interval;
+  else if (error_ - nearest < config_.reach_tolerance && nearest >= config_.reach_tolerance)
+    outcome_ = TargetOutcome::OutOfReach;
+  else if (std::isnan(nearest))
+    reason_ = "settled away from the target, no search for the nearest reachable point";
+  else
+    reason_ = std::string("settled ") + formatNumber(1e3 * error_) + " mm from the target (" +
+              (s.avoidance_active ? "avoidance active" : "avoidance inactive") + "), " +
+              formatNumber(1e3 * (error_ - nearest)) + " mm further than the whole-body search reaches (" +
+              formatNumber(1e3 * nearest) + " mm from it)";
 }
 
 TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& path)
@@ -133,6 +172,8 @@ TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& 
   c.settle_window = requirePositive(node, "settle_window", path);
   c.walk_distance = requirePositive(node, "walk_distance", path);
   c.time_limit = requirePositive(node, "time_limit", path);
+  c.observe_time = requireNonNegative(node, "observe_time", path);
+  c.interval_distance = requirePositive(node, "interval_distance", path);
   if (c.time_limit <= c.settle_window)
     throw ConfigError(joinPath(path, "time_limit") + ": must be longer than settle_window");
   return c;

@@ -68,6 +68,7 @@ const std::vector<Row>& rows()
       value("approach_distance", &Params::approach_distance, &Config::approach_distance),
       choice("approach_limit", &Params::approach_limit, &Config::approach_limit, parseApproachLimit,
              approachLimitName, approachLimitChoices),
+      value("activation_band", &Params::activation_band, &Config::activation_band),
       value("joint_center_time_constant", &Params::joint_center_time_constant, &Config::joint_center_time_constant),
       value("interval_time_constant", &Params::interval_time_constant, &Config::interval_time_constant),
       value("recovery_tolerance", &Params::recovery_tolerance, &Config::recovery_tolerance),

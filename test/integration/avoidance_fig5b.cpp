@@ -1,5 +1,6 @@
-// rostest, paper Fig. 5(b): a left-wrist target inside the yellow zone next to the thigh (here:
-// inside the thigh/pelvis, which no posture reaches). The hand settles at the edge of its task
+// rostest, paper Fig. 5(b), a standing robot (walking off in the launch): a left-wrist target
+// inside the yellow zone next to the thigh (here: inside the thigh/pelvis, which no posture of
+// the standing robot reaches). The hand settles at the edge of its task
 // interval (velocity < 1e-4 m/s), the distance between the red and the yellow zone, no stop;
 // once the target is moved out of the yellow zone the interval decays and the target is reached.
 #include "avoidance_harness.h"
@@ -20,10 +21,9 @@ constexpr double kReachTime = 30.0;                // s
 
 TEST(Fig5bTest, TargetInsideTheYellowZoneSettlesAtTheIntervalEdge)
 {
-  // Never destroyed: the spinner threads may still call back into it at exit.
-  AvoidanceHarness& harness = *new AvoidanceHarness();
-  ASSERT_TRUE(harness.waitFor([&] { return harness.haveJointState() && harness.haveState(); }, 60.0))
-      << "no joint_states / avoidance_state: is the pipeline up?";
+  bool up = false;
+  AvoidanceHarness& harness = pipelineHarness(up);
+  ASSERT_TRUE(up) << "no joint_states / avoidance_state: is the pipeline up?";
   const int left = harness.effector("left_arm");
   ASSERT_GE(left, 0);
   const Zones& zones = harness.config().zones;
@@ -47,17 +47,10 @@ TEST(Fig5bTest, TargetInsideTheYellowZoneSettlesAtTheIntervalEdge)
   EXPECT_GT(harness.trackedMinDistance(), zones.red_zone);
   EXPECT_GT(state.min_distance, zones.red_zone);
   EXPECT_LT(state.min_distance, zones.yellow_zone);  // held inside the yellow zone, pushing
-  // The interval is open and the wrist sits at its edge: at the commanded target, which is a
-  // corner of the box (the box spans from the target to the displacement, Fig. 3).
+  // The interval is open and the wrist sits at its edge: at the commanded target, x_task + x_disp.
   EXPECT_GT((interval.upper - interval.lower).norm(), 1e-3);
   EXPECT_GT((wrist - kInside).norm(), 5e-3);
   EXPECT_LT((wrist - commanded).norm(), kReachTolerance);
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const double d = interval.displacement[axis];
-    EXPECT_TRUE(std::abs(d - interval.lower[axis]) < 1e-6 || std::abs(d - interval.upper[axis]) < 1e-6)
-        << "axis " << axis;
-  }
 
   // Out of the yellow zone: the interval decays to zero and the target is reached exactly.
   harness.publishTarget(left, kOutside);
@@ -78,12 +71,5 @@ TEST(Fig5bTest, TargetInsideTheYellowZoneSettlesAtTheIntervalEdge)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "avoidance_fig5b_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return self_collision_avoidance::test::runPipelineTests(argc, argv, "avoidance_fig5b_test");
 }

@@ -103,10 +103,9 @@ TEST(Fig6Test, PipelineProcesses)
 
 TEST(Fig6Test, CrossingTheYellowZoneWithAndWithoutAvoidance)
 {
-  // Never destroyed: the spinner threads may still call back into it at exit.
-  AvoidanceHarness& harness = *new AvoidanceHarness();
-  ASSERT_TRUE(harness.waitFor([&] { return harness.haveJointState() && harness.haveState(); }, 60.0))
-      << "no joint_states / avoidance_state: is the pipeline up?";
+  bool up = false;
+  AvoidanceHarness& harness = pipelineHarness(up);
+  ASSERT_TRUE(up) << "no joint_states / avoidance_state: is the pipeline up?";
   const int left = harness.effector("left_arm");
   ASSERT_GE(left, 0);
   const Zones& zones = harness.config().zones;
@@ -189,12 +188,5 @@ TEST(Fig6Test, DisabledAvoidanceStillStopsInTheRedZone)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "avoidance_fig6_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return self_collision_avoidance::test::runPipelineTests(argc, argv, "avoidance_fig6_test");
 }

@@ -26,6 +26,7 @@
 #include <std_msgs/Empty.h>
 
 #include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <deque>
@@ -35,6 +36,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,39 @@ namespace test
 {
 constexpr double kReachTolerance = 1e-3;  // m: reached within 1 mm
 constexpr double kSettleSpeed = 1e-4;     // m/s: settled at a velocity < 1e-4 m/s
+
+// A case of config/demo_cases.yaml (the paper's scripted cases).
+struct DemoCase
+{
+  std::string effector;
+  Eigen::Vector3d target;  // in the frame `feet`
+};
+
+inline DemoCase demoCase(const std::string& name)
+{
+  const YAML::Node cases = YAML::LoadFile(std::string(SCA_SOURCE_DIR) + "/config/demo_cases.yaml")["cases"];
+  for (const YAML::Node& c : cases)
+    if (c["name"].as<std::string>() == name)
+    {
+      const std::vector<double> t = c["target"].as<std::vector<double>>();
+      return {c["effector"].as<std::string>(), Eigen::Vector3d(t.at(0), t.at(1), t.at(2))};
+    }
+  throw std::runtime_error("config/demo_cases.yaml: no case " + name);
+}
+
+// The main() of a gtest node over the pipeline: the tests run while `threads` spinner threads
+// serve the subscriptions.
+inline int runPipelineTests(int argc, char** argv, const char* node_name, int threads = 2)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, node_name);
+  ros::AsyncSpinner spinner(threads);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}
 
 // The nodes publishing each topic (resolved names), from the master: where the pipeline runs.
 inline std::map<std::string, std::set<std::string>> topicPublishers()
@@ -368,6 +403,15 @@ private:
   bool have_intervals_ = false;
   bool emergency_stop_ = false;
 };
+
+// A harness that lives until the process ends (the spinner threads may still call back into it
+// at exit); `up`: the pipeline published joint states and avoidance states within `timeout` s.
+inline AvoidanceHarness& pipelineHarness(bool& up, double timeout = 60.0)
+{
+  AvoidanceHarness& harness = *new AvoidanceHarness();
+  up = harness.waitFor([&] { return harness.haveJointState() && harness.haveState(); }, timeout);
+  return harness;
+}
 
 }  // namespace test
 }  // namespace self_collision_avoidance

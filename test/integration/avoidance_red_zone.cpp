@@ -251,12 +251,5 @@ TEST(RedZoneTest, StopLatchesResetRefusedForcedResetRecovers)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "avoidance_red_zone_test");
-  ros::AsyncSpinner spinner(3);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return self_collision_avoidance::test::runPipelineTests(argc, argv, "avoidance_red_zone_test", 3);
 }

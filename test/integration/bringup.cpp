@@ -43,24 +43,6 @@ constexpr double kReachTimeout = 30.0;   // s, generous (real time on a shared m
 // so that the task interval opens and its box is drawn.
 const std::string kCase = "fig5b_inside_yellow";
 
-struct DemoCase
-{
-  std::string effector;
-  Eigen::Vector3d target;  // in the frame `feet`
-};
-
-DemoCase demoCase(const std::string& name)
-{
-  const YAML::Node cases = YAML::LoadFile(std::string(SCA_SOURCE_DIR) + "/config/demo_cases.yaml")["cases"];
-  for (const YAML::Node& c : cases)
-    if (c["name"].as<std::string>() == name)
-    {
-      const std::vector<double> t = c["target"].as<std::vector<double>>();
-      return {c["effector"].as<std::string>(), Eigen::Vector3d(t.at(0), t.at(1), t.at(2))};
-    }
-  throw std::runtime_error("config/demo_cases.yaml: no case " + name);
-}
-
 double requireParam(const std::string& name)
 {
   double value = 0.0;
@@ -249,12 +231,5 @@ TEST(BringupTest, NodeletsTopicsRatesMarkers)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bringup_test");
-  ros::AsyncSpinner spinner(4);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return self_collision_avoidance::test::runPipelineTests(argc, argv, "bringup_test", 4);
 }

@@ -4,18 +4,18 @@ core_experiment.test.
 
 sca_experiment runs the cases on the nodelets' cores in closed loop in its own process. Checked
 through what it prints and writes, as a user reads them:
-- the paper's three scripted cases (config/demo_cases.yaml) behave as each expects: the Fig. 6
-  crossing reached, the Fig. 5(b) target held at its task interval, the Fig. 7 target walked to;
-  exit status 0, no red-zone entry;
+- the scripted cases (config/demo_cases.yaml) behave as each expects: the Fig. 6 crossing
+  reached without walking, the Fig. 5(b) and Fig. 7 targets inside the body held back and walked
+  to, the target beyond reach walked to; exit status 0, no red-zone entry;
 - with --no-avoidance the same cases show what the avoidance does: the Fig. 6 crossing passes
-  deeper into the yellow zone and the Fig. 5(b) target is reached through it;
+  deeper into the yellow zone and the Fig. 5(b) target is reached through it, standing;
 - seeded random targets give the one-line summary (counts that add up, a CSV row per
   target), and the box they come from makes the humanoid both reach and walk;
 - --time-limit replaces config/experiment.yaml's: with 1 s the Fig. 5(b) target, which settles
   after many seconds, fails for not settling;
 - --no-avoidance without --cores is refused (the pipeline's switch is a launch argument);
 - --trace writes the run of a case as rows every trace_period that agree with its CSV row (the
-  last row is the sample that finished it: its error, the interval it settled at), and is refused
+  last row is the sample that finished it, observe_time after it settled), and is refused
   without --cores.
 """
 import csv
@@ -93,7 +93,7 @@ class CoreExperimentTest(unittest.TestCase):
         on_rows = self.on[2]
         crossing, inside = "fig6_crossing", "fig5b_inside_yellow"
         self.assertLess(float(rows[crossing]["min_distance_m"]), float(on_rows[crossing]["min_distance_m"]))
-        self.assertEqual(on_rows[inside]["outcome"], "interval")
+        self.assertEqual(on_rows[inside]["outcome"], "walked")
         self.assertEqual(rows[inside]["outcome"], "reached", output)
 
     def test_random_targets_summary(self):
@@ -135,7 +135,7 @@ class CoreExperimentTest(unittest.TestCase):
             os.remove(trace_path)
         self.assertEqual(status, 0, output)
         row = rows[inside]
-        self.assertEqual(row["outcome"], "interval")
+        self.assertEqual(row["outcome"], "walked")
         self.assertEqual({r["name"] for r in trace}, {inside})
         with open(os.path.join(SOURCE, "config", "experiment.yaml")) as f:
             period = yaml.safe_load(f)["trace_period"]
@@ -145,10 +145,16 @@ class CoreExperimentTest(unittest.TestCase):
         for step in steps[:-1]:  # the last row is the finishing sample, at any time after the one before
             self.assertAlmostEqual(step, period, delta=1e-6)
         self.assertGreater(steps[-1], 0.0)
-        self.assertAlmostEqual(times[-1] - times[0], float(row["settle_time_s"]), delta=1e-6)
+        with open(os.path.join(SOURCE, "config", "experiment.yaml")) as f:
+            judge = yaml.safe_load(f)["target_run"]
+        self.assertAlmostEqual(times[-1] - times[0], float(row["settle_time_s"]) + judge["observe_time"], delta=period)
         last = trace[-1]
-        self.assertAlmostEqual(float(last["error_m"]), float(row["error_m"]), delta=1e-6)
-        self.assertEqual((last["avoidance_active"], last["interval_active"], last["zone"]), ("1", "1", "yellow"))
+        # At rest while observed: it moved less than a settled run may.
+        self.assertAlmostEqual(float(last["error_m"]), float(row["error_m"]),
+                               delta=judge["settle_speed"] * judge["settle_window"])
+        # Held back on the way: the interval was open inside the yellow zone before the walk.
+        self.assertTrue(any(r["interval_active"] == "1" and r["zone"] == "yellow" for r in trace))
+        self.assertGreater(float(last["base_x"]) ** 2 + float(last["base_y"]) ** 2, 0.02 ** 2)
         # The run's minimum is over every cycle, the trace's over its rows.
         self.assertGreaterEqual(min(float(r["min_distance_m"]) for r in trace), float(row["min_distance_m"]) - 1e-6)
         status, fields, rows, output = run("--n", "0", "--cases", CASES, "--trace", "/tmp/unused_trace.csv")

@@ -540,8 +540,8 @@ TEST(MotionControl, EmergencyStopHoldsEveryJointUntilReleased)
 }
 
 // Out of reach (2 m above the shoulder): the wrist ends at the nearest point it can reach (the
-// walking DOFs included if it walked), approaching it monotonically (no oscillation), and the
-// motion dies out.
+// walking DOFs included if it walked), approaching it monotonically unless it walked (no
+// oscillation), and the motion dies out.
 TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
 {
   Harness& h = *harness;
@@ -577,7 +577,18 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   EXPECT_LT(joint_speed, 1e-3) << "commanded joint velocities still up to this (rad/s, m/s): chatter";
   std::printf("out of reach: distance %.4f m (from %.4f), final speed %.3g m/s, max increase %.3g m\n",
               distance.back(), distance.front(), speed, max_increase);
-  EXPECT_LT(max_increase, 1e-6) << "the distance to the target grew: oscillation";
+  if (h.walkMaxSpeed() > 0.0)
+  {
+    // A walk that does not help releases the hand once to reach again from elsewhere
+    // (motion_control.h, Walking): the distance may grow meanwhile, but it ends at the nearest
+    // it has been, and settles there (no oscillation).
+    EXPECT_LT(distance.back(), *std::min_element(distance.begin(), distance.end()) + 1e-6)
+        << "it ended further than it had been";
+  }
+  else
+  {
+    EXPECT_LT(max_increase, 1e-6) << "the distance to the target grew: oscillation";
+  }
   EXPECT_LT(speed, judge.settle_speed) << "not settled within the experiment's time limit";
   EXPECT_LT(distance.back(), distance.front() - 0.3) << "it did reach up";
   // Nearest reachable point: no DOF that is free to move brings the wrist closer (first-order
@@ -589,9 +600,8 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   h.model().forwardKinematics(q, state);
   Eigen::MatrixXd J(3, h.model().dofCount());
   h.model().pointJacobian(state, h.config().effectors[left].link_index, x, J);
-  // The paper's rule may walk on the way up (the stretched arm swings toward the vertical slowly,
-  // and the hand can stay more than the threshold off horizontally for longer than the delay):
-  // then walking must have ended, with the wrist below the target within the threshold.
+  // A hand that stalls more than the threshold off horizontally walks under the target: then
+  // walking must have ended, with the wrist below the target within the threshold.
   const bool walked = h.walkMaxSpeed() > 0.0;
   EXPECT_EQ(h.walkLastSpeed(), 0.0) << "still walking";
   EXPECT_LT((target - x).head<2>().norm(), h.control().walking.threshold) << "the wrist is not below the target";
@@ -599,7 +609,7 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   {
     const Dof& d = h.model().dofs()[i];
     if (d.name.rfind("walk_", 0) == 0 && !walked)
-      continue;  // walking starts only for a horizontal deviation above its threshold
+      continue;  // walking starts only for a horizontal error above its threshold
     const double rate = direction.dot(J.col(i));
     const bool blocked = (rate > 0 && q[i] >= d.upper - 1e-9) || (rate < 0 && q[i] <= d.lower + 1e-9);
     if (!blocked)

@@ -74,9 +74,13 @@ def zones():
 
 class Targets:
     """Publishes effector targets (as `rostopic pub` or the interactive markers would) and
-    watches the effectors through tf."""
+    watches the effectors through tf. A target given in the frame of the demo cases (the feet,
+    which move when the robot walks) is fixed in the world frame once, when it is first sent, and
+    sent and watched there."""
 
     FRAME = "feet"  # the frame of the demo cases
+    WORLD = "odom"  # the robot's root frame: fixed while it walks
+    REPUBLISH_PERIOD = 1.0  # s
 
     def __init__(self):
         self._pubs = {}
@@ -84,42 +88,65 @@ class Targets:
         self._tf = tf2_ros.Buffer()
         self._listener = tf2_ros.TransformListener(self._tf)
 
-    def publish(self, effector, point):
+    def _lookup(self, target_frame, source_frame, timeout=0.5):
+        """The transform, or None while tf lacks it."""
+        try:
+            return self._tf.lookup_transform(target_frame, source_frame, rospy.Time(0), rospy.Duration(timeout))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+
+    def to_world(self, point, timeout=10.0):
+        """`point` (frame FRAME, as tf has it now) in the frame WORLD."""
+        t = self._lookup(self.WORLD, self.FRAME, timeout)
+        if t is None:
+            raise AssertionError(f"no transform {self.FRAME} -> {self.WORLD} within {timeout} s")
+        q, p = t.transform.rotation, t.transform.translation
+        # Rotate by the unit quaternion q, then translate.
+        x, y, z = point
+        ix = q.w * x + q.y * z - q.z * y
+        iy = q.w * y + q.z * x - q.x * z
+        iz = q.w * z + q.x * y - q.y * x
+        iw = -q.x * x - q.y * y - q.z * z
+        return (ix * q.w + iw * -q.x + iy * -q.z - iz * -q.y + p.x,
+                iy * q.w + iw * -q.y + iz * -q.x - ix * -q.z + p.y,
+                iz * q.w + iw * -q.z + ix * -q.y - iy * -q.x + p.z)
+
+    def publish(self, effector, point, frame=None):
         if effector not in self._pubs:
             self._pubs[effector] = rospy.Publisher(f"{effector}/target", PointStamped, queue_size=1, latch=True)
             time.sleep(0.5)  # let the subscribers connect
         msg = PointStamped()
-        msg.header.frame_id = self.FRAME
+        msg.header.frame_id = frame or self.FRAME
         msg.header.stamp = rospy.Time(0)  # the latest transform: the target is fixed on arrival
         msg.point.x, msg.point.y, msg.point.z = point
         self._pubs[effector].publish(msg)
 
-    def distance(self, effector, point):
-        """The effector's distance to `point` (frame FRAME) in m; inf while tf lacks it."""
-        try:
-            t = self._tf.lookup_transform(self.FRAME, self._frames[effector], rospy.Time(0), rospy.Duration(0.5))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+    def distance(self, effector, point, frame=None):
+        """The effector's distance to `point` (frame `frame`, default FRAME) in m; inf while tf
+        lacks it."""
+        t = self._lookup(frame or self.FRAME, self._frames[effector])
+        if t is None:
             return float("inf")
         p = t.transform.translation
         return ((p.x - point[0]) ** 2 + (p.y - point[1]) ** 2 + (p.z - point[2]) ** 2) ** 0.5
 
-    REPUBLISH_PERIOD = 1.0  # s
-
     def go(self, effector, point, tolerance, timeout):
-        """Publishes the target and waits until the effector is within `tolerance` (or `timeout`
-        s passed); returns the last distance. The target is published again every
-        REPUBLISH_PERIOD s, as an operator would: a target that arrives before the motion
-        control's tf buffer has the frames is refused (untransformable) and not retried."""
-        self.publish(effector, point)
+        """Publishes the target (frame FRAME, fixed in WORLD now) and waits until the effector is
+        within `tolerance` (or `timeout` s passed); returns the last distance. The target is
+        published again every REPUBLISH_PERIOD s, as an operator would: a target that arrives
+        before the motion control's tf buffer has the frames is refused (untransformable) and not
+        retried."""
+        world = self.to_world(point)
+        self.publish(effector, world, self.WORLD)
         end = time.monotonic() + timeout
         next_publish = time.monotonic() + self.REPUBLISH_PERIOD
-        d = self.distance(effector, point)
+        d = self.distance(effector, world, self.WORLD)
         while d > tolerance and time.monotonic() < end and not rospy.is_shutdown():
             time.sleep(0.1)
             if time.monotonic() >= next_publish:
-                self.publish(effector, point)
+                self.publish(effector, world, self.WORLD)
                 next_publish += self.REPUBLISH_PERIOD
-            d = self.distance(effector, point)
+            d = self.distance(effector, world, self.WORLD)
         return d
 
 

@@ -4,7 +4,9 @@
 Fig. 6 crossing (config/demo_cases.yaml, fig6_crossing); then scripts/plot_bag turns the bag into
 a PNG. Checks: the tool exits 0 and prints the PNG, which is a real image (not blank); the figure
 has the three panels of Fig. 6 (distance of the closest pairs with the zone thresholds, virtual
-force, hand position against the task-interval bounds), each with data read from the bag.
+force, hand position against the task-interval bounds), each with data read from the bag; the
+figure of Fig. 7 has the hand's distance to its target and the base's walk (none: the crossing
+is reached without walking).
 The bag and the PNG stay in ROS_HOME/test_artifacts/plot_bag (path printed)."""
 import glob
 import importlib.machinery
@@ -75,6 +77,7 @@ class PlotBagTest(unittest.TestCase):
         self.assertEqual(run.returncode, 0, run.stdout + run.stderr)
         pngs = [line.strip() for line in run.stdout.splitlines() if line.strip().endswith(".png")]
         self.assertIn(os.path.join(out, f"{left}_fig6.png"), pngs, run.stdout)
+        self.assertIn(os.path.join(out, f"{left}_fig7.png"), pngs, run.stdout)
         for png in pngs:
             print(f"[ plot_bag ] PNG {png}")
             from PIL import Image
@@ -109,6 +112,17 @@ class PlotBagTest(unittest.TestCase):
         self.assertGreaterEqual(len(finite(position[0].get_ydata())), MIN_SAMPLES, "no hand position from tf")
         self.assertIn("task interval", lines)
         self.assertIn("target", lines)
+
+        walk = plot_bag.make_walk_figure(data, tf_buffer, root, left, frame, plot_bag.DEFAULT_BASE, "test")
+        self.assertEqual(len(walk.axes), 2, "expected the two panels of Fig. 7")
+        error_panel, walk_panel = walk.axes
+        errors = {line.get_label(): line for line in error_panel.get_lines()}
+        error = finite(errors["distance to the target"].get_ydata())
+        self.assertGreaterEqual(len(error), MIN_SAMPLES)
+        self.assertLess(error[-1], 1000 * REACH_TOLERANCE, "the plotted distance ends at the target")
+        walked = finite(walk_panel.get_lines()[0].get_ydata())
+        self.assertGreaterEqual(len(walked), MIN_SAMPLES, "no base position from tf")
+        self.assertLess(max(walked), 0.02, "the Fig. 6 crossing walked")
 
 
 if __name__ == "__main__":

@@ -95,12 +95,8 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
           self_collision_avoidance::loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"],
           "target_run")
           .reach_tolerance;
-  const double yellow_zone =
-      self_collision_avoidance::parseZones(
-          self_collision_avoidance::loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/humanoid.yaml")["zones"], "zones")
-          .yellow_zone;
   for (const char* name : { "name", "outcome", "reason", "red_zone", "min_distance_m", "error_m", "nearest_reachable_m",
-                            "reachable_from_rest_m", "rest_search_self_distance_m" })
+                            "reachable" })
     ASSERT_TRUE(column.count(name)) << "CSV has no column " << name;
   int rows = 0;
   while (std::getline(in, line))
@@ -116,16 +112,19 @@ TEST(RandomTargets, NoRedZoneNoFailureEveryReachableTargetReached)
     EXPECT_EQ(f[column["red_zone"]], "0") << name << " entered the red zone";
     if (outcome == "out_of_reach")
     {
-      // The proof that it is out of reach, as the CSV reports it.
+      // The proof that it is out of reach, as the CSV reports it: the whole-body search gets no
+      // closer (and so the target is not reachable).
       const double error = std::stod(f[column["error_m"]]);
       const double nearest = std::stod(f[column["nearest_reachable_m"]]);
       EXPECT_LT(error - nearest, reach_tolerance)
           << name << ": out of reach " << 1e3 * (error - nearest) << " mm short of the nearest reachable point";
-      const double from_rest = std::stod(f[column["reachable_from_rest_m"]]);
-      const double rest_distance = std::stod(f[column["rest_search_self_distance_m"]]);
-      EXPECT_FALSE(error - from_rest >= reach_tolerance && rest_distance >= yellow_zone)
-          << name << ": a local minimum: from the rest posture the hand gets " << 1e3 * (error - from_rest)
-          << " mm closer, " << 1e3 * rest_distance << " mm from the body";
+      EXPECT_GE(nearest, reach_tolerance) << name << ": the search reaches it";
+      EXPECT_EQ(f[column["reachable"]], "0") << name;
+    }
+    // Every target the whole-body search can reach is reached (the paper's Section V).
+    if (f[column["reachable"]] == "1")
+    {
+      EXPECT_TRUE(outcome == "reached" || outcome == "walked") << name << ": reachable but " << outcome;
     }
   }
   EXPECT_EQ(rows, g_n);

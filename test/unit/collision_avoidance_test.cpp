@@ -354,8 +354,9 @@ TEST_F(AvoidanceTest, FiltersBoundThePerCycleChange)
     const Eigen::Vector3d raw_disp = raw_out.intervals[e].displacement;
     EXPECT_LE((out.intervals[e].displacement - previous.displacement).cwiseAbs().maxCoeff(),
               interval_gain * (raw_disp - previous.displacement).cwiseAbs().maxCoeff() + 1e-12);
-    EXPECT_LE((out.intervals[e].upper - previous.upper).cwiseAbs().maxCoeff(),
-              interval_gain * (raw_disp.cwiseMax(0.0) - previous.upper).cwiseAbs().maxCoeff() + 1e-12);
+    // The box is the one the filtered displacement spans (Fig. 3).
+    EXPECT_EQ(out.intervals[e].lower, out.intervals[e].displacement.cwiseMin(0.0));
+    EXPECT_EQ(out.intervals[e].upper, out.intervals[e].displacement.cwiseMax(0.0));
     previous_center = out.joint_center;
     previous = out.intervals[e];
   }
@@ -780,6 +781,54 @@ TEST_F(AvoidanceTest, StepDoesNotAllocate)
 // Inside the yellow zone the target may pull the effector by at most approach_distance: in every
 // direction (`all`) or against eq. 10's displacement only (`against`); in recovery the target is
 // ignored.
+// The activation band (beyond the paper): across the yellow zone's boundary the commanded target
+// and the joint center change continuously (the paper's step makes both jump: the approach limit
+// and q + dq switch on at once), and deeper than the band the avoidance acts as without it.
+TEST_F(AvoidanceTest, ActivationBandMakesTheZoneBoundaryContinuous)
+{
+  const Eigen::VectorXd q = robot.rest_posture + 0.3 * (model.upperLimits() - robot.rest_posture).cwiseMin(1.0);
+  evaluate(q);
+  const int e = effector("left_arm");
+  targets[e].active = true;
+  targets[e].position = state.link_poses[robot.effectors[e].link_index].translation() + Eigen::Vector3d(0.3, -0.2, 0.0);
+  const double d_yz = params.zones.yellow_zone;
+  ASSERT_GT(params.activation_band, 0.0);
+  // Commanded target and joint center of one unfiltered cycle at distance d.
+  auto at = [&](double d, double band, Eigen::Vector3d& commanded, Eigen::VectorXd& center) {
+    sca::CollisionAvoidanceParams p = params;
+    p.interval_time_constant = 0.0;
+    p.joint_center_time_constant = 0.0;
+    p.activation_band = band;
+    sca::CollisionAvoidance avoidance(model, robot, p);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    syntheticPair(d, Eigen::Vector3d(0.2, 1.0, 0.1));
+    avoidance.step(state, result, targets, dt, out);
+    commanded = out.commanded_targets[e];
+    center = out.joint_center;
+  };
+  Eigen::Vector3d c_out, c_in, c_deep, c_deep_paper, c_out_paper, c_in_paper;
+  Eigen::VectorXd j_out, j_in, j_deep, j_deep_paper, j_out_paper, j_in_paper;
+  const double eps = 1e-6;
+  at(d_yz + eps, params.activation_band, c_out, j_out);
+  at(d_yz - eps, params.activation_band, c_in, j_in);
+  at(d_yz + eps, 0.0, c_out_paper, j_out_paper);
+  at(d_yz - eps, 0.0, c_in_paper, j_in_paper);
+  std::printf("[ activation band ] commanded target step at the boundary: %.3g m with the band, %.3g m without; "
+              "joint center step %.3g / %.3g rad\n",
+              (c_in - c_out).norm(), (c_in_paper - c_out_paper).norm(), (j_in - j_out).cwiseAbs().maxCoeff(),
+              (j_in_paper - j_out_paper).cwiseAbs().maxCoeff());
+  EXPECT_LT((c_in - c_out).norm(), 1e-4);
+  EXPECT_LT((j_in - j_out).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_GT((c_in_paper - c_out_paper).norm(), 0.1);  // the step the band removes
+  EXPECT_GT((j_in_paper - j_out_paper).cwiseAbs().maxCoeff(), 0.1);
+  // Deeper than the band: the same as the paper's step.
+  const double deep = d_yz - params.activation_band - 0.001;
+  at(deep, params.activation_band, c_deep, j_deep);
+  at(deep, 0.0, c_deep_paper, j_deep_paper);
+  EXPECT_LT((c_deep - c_deep_paper).norm(), 1e-12);
+  EXPECT_LT((j_deep - j_deep_paper).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
 {
   const std::vector<Eigen::VectorXd> postures = yellowPostures(10);
@@ -792,6 +841,7 @@ TEST_F(AvoidanceTest, ApproachDistanceAndRecoveryBoundTheCommandedTarget)
   sca::CollisionAvoidanceParams unfiltered = params;
   unfiltered.interval_time_constant = 0.0;
   unfiltered.approach_limit = mode;
+  unfiltered.activation_band = 0.0;  // the limit itself (its fade-in: ActivationBand... below)
   const double reach = params.approach_distance;
   ASSERT_GT(reach, 0.0);
   int limited = 0, free = 0;
@@ -893,16 +943,19 @@ protected:
     double commanded_error = 0.0;    // |commanded target - wrist| at the end
     double reach_time = -1.0;        // s, from the target switch, error < 1 mm from then on
     bool stopped = false;
+    double walked = 0.0;  // m, the base's final distance from where it started
     Eigen::VectorXd q;
     sca::TaskInterval interval;
   };
 
   // Left wrist: to `start` (if given) for 3 s, then to `target` for `seconds`.
+  // walking: false for the equilibria of a standing robot (paper Fig. 5).
   Run run(const Eigen::Vector3d* start, const Eigen::Vector3d& target, double seconds,
-          const sca::CollisionAvoidanceParams& p)
+          const sca::CollisionAvoidanceParams& p, bool walking = true)
   {
-    const sca::MotionControlConfig mc_config =
+    sca::MotionControlConfig mc_config =
         sca::parseMotionControlConfig(yaml["motion_control"], model, "motion_control");
+    mc_config.walking.enabled = walking;
     sca::ClosedLoop loop(std::make_shared<const sca::KinematicModel>(model), robot, mc_config, p,
                          sca::parseKinematicSimConfig(yaml["simulation"], "simulation"));
     EXPECT_DOUBLE_EQ(loop.period(), dt);
@@ -936,17 +989,18 @@ protected:
     r.commanded_error = (loop.avoidance().commanded_targets[e] - wrist.back()).norm();
     r.q = loop.positions();
     r.interval = loop.avoidance().intervals[e];
+    r.walked = std::hypot(r.q[model.dofIndex("walk_x")], r.q[model.dofIndex("walk_y")]);
     return r;
   }
 };
 
-// Fig. 5(b): a wrist target inside the thigh/pelvis. The hand settles at the edge of its task
-// interval (where the commanded target is), inside the yellow zone, far from the red zone; with
-// the avoidance off the same target is reached through the body.
+// Fig. 5(b), a standing robot: a wrist target inside the thigh/pelvis. The hand settles at the
+// edge of its task interval (where the commanded target is), inside the yellow zone, far from the
+// red zone; with the avoidance off the same target is reached through the body.
 TEST_F(ClosedLoopTest, TargetInsideTheBodySettlesAtTheIntervalEdge)
 {
   const Eigen::Vector3d target(0.0, 0.12, 0.55);
-  const Run on = run(nullptr, target, 40.0, params);
+  const Run on = run(nullptr, target, 40.0, params, false);
   sca::CollisionAvoidanceParams off_params = params;
   off_params.enabled = false;
   const Run off = run(nullptr, target, 10.0, off_params);
@@ -957,12 +1011,25 @@ TEST_F(ClosedLoopTest, TargetInsideTheBodySettlesAtTheIntervalEdge)
   EXPECT_GT(on.min_distance, 0.5 * params.zones.yellow_zone);  // the documented margin
   EXPECT_LT(on.final_distance, params.zones.yellow_zone);        // held inside the yellow zone
   EXPECT_GT(on.final_error, 0.005);                              // the interval is in use
-  EXPECT_LT(on.commanded_error, 1e-3);                           // at the commanded target ...
-  const Eigen::Vector3d d = on.interval.displacement;            // ... which is a box corner
-  for (int axis = 0; axis < 3; ++axis)
-    EXPECT_TRUE(std::abs(d[axis] - on.interval.lower[axis]) < 1e-6 || std::abs(d[axis] - on.interval.upper[axis]) < 1e-6);
+  EXPECT_LT(on.commanded_error, 1e-3);                           // at the commanded target
   EXPECT_LT(on.final_speed, 1e-4);
   EXPECT_LT(off.min_distance, params.zones.red_zone);  // what the avoidance prevents
+}
+
+// Fig. 7: the same target with walking. The avoidance holds the hand back, the hand stalls, the
+// robot walks (the body moves away from between the hand and its target) and reaches it; never
+// near the red zone.
+TEST_F(ClosedLoopTest, TargetInsideTheBodyIsReachedByWalking)
+{
+  const Eigen::Vector3d target(0.0, 0.12, 0.55);
+  const Run on = run(nullptr, target, 30.0, params);
+  std::printf("[ closed loop ] Fig. 7: min %.4f m, reached after %.2f s, error %.5f m, walked %.3f m\n",
+              on.min_distance, on.reach_time, on.final_error, on.walked);
+  EXPECT_FALSE(on.stopped);
+  EXPECT_GT(on.min_distance, 0.5 * params.zones.yellow_zone);
+  EXPECT_LT(on.final_error, 1e-3);
+  EXPECT_GE(on.reach_time, 0.0);
+  EXPECT_GT(on.walked, 0.02);
 }
 
 // The forearm against the body on the way to a target that some posture reaches outside the

@@ -386,8 +386,9 @@ TEST_F(MotionControlTest, HighTargetBesideTheShoulderIsReachedNotLeftAtTheShould
               "with it %.2g m off (r_shoulder_roll %.3f)\n",
               without, roll_without, with, roll_with);
   const Dof& roll = h_.model->dofs()[dof("r_shoulder_roll")];
-  EXPECT_GT(without, 0.05) << "the case this test is about: a local minimum without the term";
-  EXPECT_LT(roll_without, roll.lower + 1e-6);
+  // Without the term the arm used to stop at the roll limit, a local minimum; the walk's one
+  // re-reach from the anchor (header, Walking) now gets out of it too, so only the term's own
+  // result is asserted.
   EXPECT_LT(with, judge.reach_tolerance);
   EXPECT_GT(roll_with, roll.lower + 1e-3);
 }
@@ -437,15 +438,17 @@ TEST_F(MotionControlTest, JointLimitTermStepsBackWhereTheAvoidanceHoldsTheHand)
 
 TEST_F(MotionControlTest, TaskIntervalMovesTheCommandedTarget)
 {
+  // A fixed displacement holds the hand short of its target: on a standing robot (walking would
+  // take the stalled hand elsewhere).
+  h_.config.walking.enabled = false;
+  makeController();
   const Eigen::Vector3d target = reachablePoint(left_, -0.9, -1.0);
   setTarget(left_, target);
   TaskInterval& interval = input_.effectors[left_].interval;
-  interval.lower = Eigen::Vector3d(-0.02, -0.01, 0.0);
-  interval.upper = Eigen::Vector3d(0.02, 0.01, 0.03);
-  interval.displacement = Eigen::Vector3d(0.05, -0.005, 0.01);  // clipped in x to 0.02
+  interval = spannedBox(Eigen::Vector3d(0.02, -0.005, 0.01));
   run(4.0);
   const MotionControlOutput& out = cycle();
-  const Eigen::Vector3d expected = target + Eigen::Vector3d(0.02, -0.005, 0.01);
+  const Eigen::Vector3d expected = target + Eigen::Vector3d(0.02, -0.005, 0.01);  // x_task + x_disp
   EXPECT_LT((out.effectors[left_].commanded_target - expected).norm(), 1e-12);
   EXPECT_LT((effectorPosition(input_.q, left_) - expected).norm(), 1e-6);
   EXPECT_LT((out.effectors[left_].target - target).norm(), 1e-12);
@@ -586,9 +589,17 @@ TEST_F(MotionControlTest, NonFiniteInputsAreRefusedAndNeverPropagated)
   EXPECT_NE(held.refused & kRefusedJointState, 0u);
   EXPECT_EQ(held.q_cmd, last);
   EXPECT_TRUE(held.qdot_cmd.isZero(0.0));
-  // A bad interval is refused.
+  // A bad interval is refused: a box that does not hold 0, a displacement outside its box, and
+  // a displacement that would command the hand further than a target may be.
   input_.effectors[left_].interval.upper = Eigen::Vector3d(-0.01, 0.0, 0.0);
   EXPECT_NE(cycle().refused & kRefusedInterval, 0u);
+  input_.effectors[left_].interval = spannedBox(Eigen::Vector3d(0.02, 0.0, 0.0));
+  input_.effectors[left_].interval.displacement.x() = 0.03;
+  EXPECT_NE(cycle().refused & kRefusedInterval, 0u);
+  input_.effectors[left_].interval = spannedBox(Eigen::Vector3d(100.0, 0.0, 0.0));
+  EXPECT_NE(cycle().refused & kRefusedInterval, 0u);
+  input_.effectors[left_].interval = spannedBox(Eigen::Vector3d(0.02, 0.0, 0.0));
+  EXPECT_EQ(cycle().refused & kRefusedInterval, 0u);
 }
 
 TEST_F(MotionControlTest, TargetFarFromTheEffectorIsRefusedAndTheCommandNeverJumps)
@@ -721,6 +732,7 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
     double previous = (effectorPosition(input_.q, left_) - target).norm();
     const double initial = previous;
     double max_increase = 0.0;
+    double closest = initial;  // the nearest the hand came
     Eigen::Vector3d x_prev = effectorPosition(input_.q, left_);
     double speed = 0.0;
     bool walked = false;
@@ -736,6 +748,7 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
       const Eigen::Vector3d x = effectorPosition(input_.q, left_);
       const double distance = (x - target).norm();
       max_increase = std::max(max_increase, distance - previous);
+      closest = std::min(closest, distance);
       previous = distance;
       speed = (x - x_prev).norm() / input_.dt;
       x_prev = x;
@@ -746,8 +759,8 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
                 std::hypot(input_.q[dof("walk_x")], input_.q[dof("walk_y")]));
     if (c.walking)
     {
-      // The paper's rule may walk on the way (a horizontal deviation above the threshold for the
-      // delay); walking must then have ended, with the hand closer horizontally than the threshold.
+      // The hand stalls below the target and walks under it; walking must then have ended, with
+      // the hand closer horizontally than the threshold.
       EXPECT_FALSE(walking);
       EXPECT_LT((target - effectorPosition(input_.q, left_)).head<2>().norm(), h_.config.walking.threshold)
           << "walking would have brought it closer";
@@ -757,7 +770,16 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
       EXPECT_FALSE(walked);
       EXPECT_EQ(input_.q[dof("walk_x")], 0.0);
     }
-    EXPECT_LT(max_increase, 1e-9) << "the distance to the target never grows";
+    if (walked)
+    {
+      // A walk that does not help releases the hand once to reach again from elsewhere (header,
+      // Walking): the distance may grow meanwhile, but it ends at the nearest it has been.
+      EXPECT_LT(previous, closest + 1e-6) << "it ended further than it had been";
+    }
+    else
+    {
+      EXPECT_LT(max_increase, 1e-9) << "the distance to the target never grows";
+    }
     EXPECT_LT(speed, judge.settle_speed) << "not settled within the experiment's time limit";
     // Also in joint space: a period-2 chatter of the joints moves the wrist very little.
     EXPECT_LT(joint_speed, 1e-3) << "joints still moving (rad/s, m/s)";
@@ -792,6 +814,9 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
 // 2.5 rad/s in the last second). The IK releases such DOFs (step 4), and the arm settles.
 TEST_F(MotionControlTest, ArmStretchedAgainstItsJointLimitsSettles)
 {
+  // A standing robot: with walking the target is reached and no joint stays at its limit.
+  h_.config.walking.enabled = false;
+  makeController();
   const TargetRunConfig judge = experimentJudge();
   const int cycles = static_cast<int>(std::lround(judge.time_limit / input_.dt));
   const int last_second = cycles - static_cast<int>(std::lround(1.0 / input_.dt));
@@ -867,17 +892,19 @@ TEST_F(MotionControlTest, WalksToATargetBeyondReachThenReachesIt)
               first_walk, stopped_walking, input_.q[dof("walk_x")], input_.q[dof("walk_y")],
               input_.q[dof("walk_yaw")], error, input_.q[dof("l_elbow")]);
   ASSERT_GT(first_walk, 0.0) << "never walked";
-  EXPECT_GE(first_walk, w.delay);
+  EXPECT_GE(first_walk, w.stall_time);
   EXPECT_GT(stopped_walking, first_walk) << "never stopped walking";
   EXPECT_GT(input_.q[dof("walk_x")], 0.2);
   EXPECT_LE(max_walk_speed, w.max_speed * (1 + 1e-12));
   EXPECT_LT(error, 1e-4);
 }
 
-// The stall trigger closes the paper's dead band: a target a little (less than walking.threshold)
-// beyond the farthest point the hand reaches without walking. The farthest point is found by the
-// controller itself, with walking off, reaching for a point 1 m ahead.
-class StallTriggerTest : public MotionControlTest
+// The walk trigger (Section IV, "the target cannot be reached and the position error exceeds a
+// threshold") is a stalled hand. With the paper's 50 mm as the threshold a target a little beyond
+// the farthest point the hand reaches without walking stays short (the dead band); with the
+// shipped threshold it is reached by walking. The farthest point is found by the controller
+// itself, with walking off, reaching for a point 1 m ahead.
+class WalkTriggerTest : public MotionControlTest
 {
 protected:
   // The point 30 mm (horizontally) beyond the farthest point the left hand reaches forward
@@ -900,7 +927,7 @@ protected:
     return farthest + kBeyond * direction.normalized();
   }
 
-  // Runs until the effector has settled or `seconds` passed; whether it walked.
+  // Runs `seconds`; whether it walked.
   bool runAndWatchWalking(double seconds)
   {
     bool walked = false;
@@ -910,12 +937,14 @@ protected:
     return walked;
   }
 
-  static constexpr double kBeyond = 0.03;  // m, inside the paper's dead band (walking.threshold)
+  static constexpr double kBeyond = 0.03;          // m, inside the paper's dead band
+  static constexpr double kPaperThreshold = 0.05;  // m, Section IV
 };
 
-TEST_F(StallTriggerTest, TargetInTheDeadBandIsReachedByWalking)
+TEST_F(WalkTriggerTest, TargetInThePapersDeadBandIsReachedByWalking)
 {
-  ASSERT_LT(kBeyond, h_.config.walking.threshold) << "the case must lie in the dead band";
+  ASSERT_LT(kBeyond, kPaperThreshold) << "the case must lie in the dead band";
+  ASSERT_LT(h_.config.walking.threshold, kBeyond);
   const Eigen::Vector3d target = justBeyondReach();
   setTarget(left_, target);
   const bool walked = runAndWatchWalking(30.0);
@@ -925,29 +954,58 @@ TEST_F(StallTriggerTest, TargetInTheDeadBandIsReachedByWalking)
   EXPECT_LT(error, 1e-4);
 }
 
-TEST_F(StallTriggerTest, PaperRuleAloneLeavesTheDeadBandShort)
+TEST_F(WalkTriggerTest, ThePapersThresholdLeavesTheDeadBandShort)
 {
-  // The same target with the stall trigger made unreachable (stall_time beyond the run): the
-  // hand stays short, which is what the trigger is for.
-  h_.config.walking.stall_time = 1e6;
+  // The departure's measurement: with the paper's 50 mm the hand stalls 30 mm short and stays.
+  h_.config.walking.threshold = kPaperThreshold;
   const Eigen::Vector3d target = justBeyondReach();
   setTarget(left_, target);
   EXPECT_FALSE(runAndWatchWalking(10.0));
   EXPECT_GT((effectorPosition(input_.q, left_) - target).norm(), 0.5 * kBeyond);
 }
 
-TEST_F(StallTriggerTest, NoStallWalkWhileTheAvoidanceHoldsTheHand)
+TEST_F(WalkTriggerTest, AHandHeldBackWalksAndAWalkThatCannotHelpEnds)
 {
-  // A task interval displacing the commanded target (Section III.C) by more than
-  // stall_threshold: the hand stalls short of it, but walking would undo the avoidance.
-  const Eigen::Vector3d target = justBeyondReach();
+  // Fig. 7's start: the avoidance holds the hand back (a task interval displacing the commanded
+  // target, Section III.C) from a target it could reach: the hand stalls short of it and walks.
+  // Here the displacement is fixed, so walking cannot bring the hand closer: the walk ends, the
+  // hand is released once to reach again from the anchor, walks once more and ends for good (no
+  // run-away).
+  const Eigen::Vector3d target = reachablePoint(left_, -1.2, -0.6);
   TaskInterval& interval = input_.effectors[left_].interval;
-  interval.lower = Eigen::Vector3d(-0.02, -0.02, -0.02);
-  interval.upper = Eigen::Vector3d(0.02, 0.02, 0.02);
-  interval.displacement = Eigen::Vector3d(0.0, 0.0, -0.01);
-  ASSERT_GT(interval.displacement.norm(), h_.config.walking.stall_threshold);
+  interval.lower = Eigen::Vector3d(-0.03, 0.0, 0.0);
+  interval.upper = Eigen::Vector3d::Zero();
+  interval.displacement = Eigen::Vector3d(-0.03, 0.0, 0.0);
   setTarget(left_, target);
-  EXPECT_FALSE(runAndWatchWalking(10.0));
+  const WalkingConfig& w = h_.config.walking;
+  double first_walk = -1.0, last_walk = -1.0, t = 0.0;
+  int walks = 0;  // walking switched on
+  bool was_walking = false;
+  const int steps = static_cast<int>(std::lround(20.0 / input_.dt));
+  for (int k = 0; k < steps; ++k)
+  {
+    t += input_.dt;
+    const bool walking = cycle().walking;
+    walks += walking && !was_walking ? 1 : 0;
+    was_walking = walking;
+    if (walking)
+    {
+      last_walk = t;
+      if (first_walk < 0.0)
+        first_walk = t;
+    }
+  }
+  const double walked = std::hypot(input_.q[dof("walk_x")], input_.q[dof("walk_y")]);
+  std::printf("held back by a fixed interval: %d walks from %.3f s to %.3f s, %.4f m\n", walks, first_walk, last_walk,
+              walked);
+  EXPECT_GT(first_walk, 0.0) << "a hand held back from its target never walked";
+  EXPECT_GT(first_walk, w.stall_time);
+  // The walk, the release with its walk to the anchor, and the walk of the reach again: the
+  // release walks without a pause, so one or two switch-ons, never more.
+  EXPECT_GE(walks, 1);
+  EXPECT_LE(walks, 2);
+  EXPECT_LT(walked, 0.3);
+  EXPECT_LT(last_walk, 12.0) << "the walk went on: it must end once it cannot help";
 }
 
 TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
@@ -956,23 +1014,17 @@ TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
   const Eigen::Vector3d target = reachablePoint(left_, -1.6, -0.2);
   ASSERT_GT((target - start).norm(), 0.3);
   setTarget(left_, target);
-  double max_deviation = 0.0;
   for (int k = 0; k < 4000; ++k)
-  {
-    const MotionControlOutput& out = cycle();
-    ASSERT_FALSE(out.walking);
-    max_deviation = std::max(max_deviation, out.effectors[left_].walk_deviation);
-  }
-  std::printf("reachable 0.%.0f m move: max walk deviation %.4f m\n", 1000 * (target - start).norm(), max_deviation);
-  EXPECT_LT(max_deviation, h_.config.walking.threshold);
+    ASSERT_FALSE(cycle().walking) << "at " << k * input_.dt << " s";
+  EXPECT_LT((effectorPosition(input_.q, left_) - target).norm(), 1e-4);
 }
 
 // A loop with latency: each joint state reports the command of two cycles before (the servo had
 // not yet received the last one). Stepping from that measurement sends a position already sent,
-// again: the hand moves at half speed, far behind its trajectory, and the lag starts walking.
-// Starting from the last command within command_lead steps of the measurement (header, step 1)
-// tracks as the perfect plant does, and no command is more than 1 + command_lead velocity steps
-// from the measurement it was computed from.
+// again: the hand moves at half speed, far behind its trajectory. Starting from the last command
+// within command_lead steps of the measurement (header, step 1) tracks as the perfect plant
+// does, and no command is more than 1 + command_lead velocity steps from the measurement it was
+// computed from. Neither walks: a hand that lags but closes in has not stalled.
 TEST_F(MotionControlTest, LoopLatencyDoesNotSlowTheHandOrStartWalking)
 {
   const Eigen::Vector3d target = reachablePoint(left_, -1.6, -0.2);
@@ -985,7 +1037,7 @@ TEST_F(MotionControlTest, LoopLatencyDoesNotSlowTheHandOrStartWalking)
     input.effectors[static_cast<std::size_t>(left_)].has_target = true;
     input.effectors[static_cast<std::size_t>(left_)].target = target;
     Eigen::VectorXd sent_before = input.q, sent_last = input.q;
-    double max_deviation = 0.0;
+    double max_lag = 0.0;  // m, trajectory - position
     walked = false;
     max_lead = 0.0;  // in velocity steps
     for (int k = 0; k < 4000; ++k)
@@ -993,25 +1045,26 @@ TEST_F(MotionControlTest, LoopLatencyDoesNotSlowTheHandOrStartWalking)
       input.q = sent_before;  // two cycles behind
       const MotionControlOutput& out = controller.step(input);
       walked = walked || out.walking;
-      max_deviation = std::max(max_deviation, out.effectors[static_cast<std::size_t>(left_)].walk_deviation);
+      const EffectorOutput& e = out.effectors[static_cast<std::size_t>(left_)];
+      max_lag = std::max(max_lag, (e.trajectory - e.position).norm());
       for (int i = 0; i < vmax.size(); ++i)
         max_lead = std::max(max_lead, std::abs(out.q_cmd[i] - input.q[i]) / (vmax[i] * input.dt));
       sent_before = sent_last;
       sent_last = out.q_cmd;
     }
-    return max_deviation;
+    return max_lag;
   };
   bool walked_measured = false, walked_lead = false;
   double lead_measured = 0.0, lead_lead = 0.0;
   const double from_measurement = run_with_latency(0.0, walked_measured, lead_measured);
   const double from_command = run_with_latency(h_.config.command_lead, walked_lead, lead_lead);
-  std::printf("two-cycle latency: max walk deviation %.4f m stepping from the measurement, %.4f m with "
+  std::printf("two-cycle latency: max lag behind the trajectory %.4f m stepping from the measurement, %.4f m with "
               "command_lead %.1f (command at most %.2f / %.2f velocity steps from the measurement)\n",
               from_measurement, from_command, h_.config.command_lead, lead_measured, lead_lead);
   EXPECT_GE(h_.config.command_lead, 2.0);  // covers the two cycles of this loop
-  EXPECT_TRUE(walked_measured);             // what the lead is for
+  EXPECT_GT(from_measurement, 4.0 * from_command);  // what the lead is for
+  EXPECT_FALSE(walked_measured);
   EXPECT_FALSE(walked_lead);
-  EXPECT_LT(from_command, 0.5 * h_.config.walking.threshold);
   EXPECT_LE(lead_measured, 1.0 + 1e-9);
   EXPECT_LE(lead_lead, 1.0 + h_.config.command_lead + 1e-9);
 }
@@ -1021,25 +1074,35 @@ TEST_F(MotionControlTest, ControlCycleDoesNotAllocate)
 #if !SCA_COUNT_ALLOCATIONS
   GTEST_SKIP() << "malloc counting is off under the address sanitizer";
 #else
+  // Every branch of a cycle: the left hand held back by a fixed interval (it stalls, walks, is
+  // released and reaches again), the right one out of reach (it walks), a refused joint state
+  // and an emergency stop.
   setTarget(left_, reachablePoint(left_, -1.0, -0.7));
+  input_.effectors[left_].interval = spannedBox(Eigen::Vector3d(-0.03, 0.0, 0.0));
   setTarget(right_, effectorPosition(input_.q, right_) + Eigen::Vector3d(1.0, -0.5, 0.5));  // out of reach: walks
   run(0.1);
   MotionControlInput stale = input_;
   stale.q[0] = kNan;
+  bool walked = false;
+  double released = 0.0;  // the largest distance the left hand got from its commanded target
   sca_test::startCountingAllocations();
-  for (int k = 0; k < 3000; ++k)
+  for (int k = 0; k < 12000; ++k)
   {
     const MotionControlOutput& out = controller_->step(input_);
     input_.q = out.q_cmd;
+    walked = walked || out.walking;
+    released = std::max(released, (out.effectors[left_].position - out.effectors[left_].commanded_target).norm());
     if (k == 1000)
       controller_->step(stale);
-    if (k == 2000)
+    if (k == 11000)
       input_.emergency_stop = true;
-    if (k == 2100)
+    if (k == 11100)
       input_.emergency_stop = false;
   }
   sca_test::stopCountingAllocations();
   EXPECT_EQ(sca_test::g_allocations.load(), 0);
+  EXPECT_TRUE(walked);
+  EXPECT_GT(released, 0.05) << "the release was not reached";
 #endif
 }
 

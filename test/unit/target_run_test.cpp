@@ -3,6 +3,7 @@
 #include <self_collision_avoidance/experiment/target_run.h>
 
 #include <self_collision_avoidance/config_util.h>
+#include <self_collision_avoidance/robot_config.h>
 
 #include <gtest/gtest.h>
 
@@ -26,6 +27,8 @@ TargetRunConfig config()
   c.settle_window = 0.2;
   c.walk_distance = 0.01;
   c.time_limit = 10.0;
+  c.observe_time = 0.5;
+  c.interval_distance = 0.05;
   return c;
 }
 
@@ -141,7 +144,7 @@ TEST(TargetRun, SettlingAwayShortOfTheNearestReachablePointFails)
                                     nearest);
   ASSERT_TRUE(r.finished());
   EXPECT_EQ(r.outcome(), TargetOutcome::Failed);
-  EXPECT_NE(r.reason().find("further than the nearest reachable point"), std::string::npos) << r.reason();
+  EXPECT_NE(r.reason().find("further than the whole-body search reaches"), std::string::npos) << r.reason();
 }
 
 TEST(TargetRun, SettlingAwayWithoutASearchFails)
@@ -153,22 +156,69 @@ TEST(TargetRun, SettlingAwayWithoutASearchFails)
   EXPECT_TRUE(std::isnan(r.nearestReachable()));
 }
 
-TEST(TargetRun, TheSearchIsNotAskedForReachedOrIntervalTargets)
+namespace
+{
+// A hand the avoidance holds `short_by` (m) from the target, at the edge of an open interval.
+std::function<void(double, TargetRunSample&)> heldBack(double short_by)
+{
+  const Eigen::Vector3d edge = kTarget + Eigen::Vector3d(0.0, short_by, 0.0);
+  return [edge](double t, TargetRunSample& s) {
+    s.effector = approach(edge, t);
+    s.avoidance_active = true;
+    s.interval_active = true;
+  };
+}
+}  // namespace
+
+TEST(TargetRun, TheSearchIsAskedOnceForEveryTargetNotReached)
 {
   NearestStub nearest{0.0};
   const TargetRun reached = runWithSearch([](double t, TargetRunSample& s) { s.effector = approach(kTarget, t); },
                                           nearest);
   EXPECT_EQ(reached.outcome(), TargetOutcome::Reached);
-  const Eigen::Vector3d edge = kTarget + Eigen::Vector3d(0.0, 0.04, 0.0);
-  const TargetRun interval = runWithSearch(
-      [&edge](double t, TargetRunSample& s) {
-        s.effector = approach(edge, t);
-        s.avoidance_active = true;
-        s.interval_active = true;
-      },
-      nearest);
-  EXPECT_EQ(interval.outcome(), TargetOutcome::Interval);
   EXPECT_EQ(nearest.calls, 0);
+  EXPECT_TRUE(std::isnan(reached.nearestReachable()));
+  // An interval outcome is reported with the search's answer: was the target reachable?
+  const TargetRun interval = runWithSearch(heldBack(0.04), nearest);
+  EXPECT_EQ(interval.outcome(), TargetOutcome::Interval);
+  EXPECT_EQ(nearest.calls, 1);
+  EXPECT_DOUBLE_EQ(interval.nearestReachable(), 0.0);
+}
+
+// Fig. 5(b)'s equilibrium is within the walking threshold of the target: a hand the avoidance
+// holds back further than that from a target the whole body reaches has failed.
+TEST(TargetRun, HeldBackBeyondTheWalkingThresholdFails)
+{
+  NearestStub nearest{0.0};
+  const TargetRun r = runWithSearch(heldBack(0.06), nearest);
+  ASSERT_TRUE(r.finished());
+  EXPECT_EQ(r.outcome(), TargetOutcome::Failed);
+  EXPECT_NE(r.reason().find("avoidance active"), std::string::npos) << r.reason();
+}
+
+// A robot that moves on after it seemed settled (a walk that starts late) had not settled: the
+// run goes on and is classified when it settles for good; the joint speed while observed after
+// that, and the yellow-zone entries of the whole run, are reported.
+TEST(TargetRun, MovingOnAfterSettlingIsNotSettledAndObservationIsReported)
+{
+  const TargetRunConfig c = config();
+  const Eigen::Vector3d short_of = kTarget + Eigen::Vector3d(0.0, 0.02, 0.0);
+  const TargetRun r = run(
+      [&](double t, TargetRunSample& s) {
+        // Short of the target until 2.1 s (it seems settled from about 1.9 s), then walks to it;
+        // in and out of the yellow zone twice.
+        s.effector = t < 2.1 ? approach(short_of, t) : approach(kTarget, t - 2.1);
+        s.base = Eigen::Vector3d(t < 2.1 ? 0.0 : 0.1 * (1.0 - std::exp(-(t - 2.1) / 0.2)), 0.0, 0.0);
+        const bool yellow = (t > 0.5 && t < 0.6) || (t > 2.2 && t < 2.3);
+        s.zone = yellow ? Zone::Yellow : Zone::Warning;
+        s.joint_speed = t > 2.1 ? 0.004 : 0.0;
+      },
+      20.0, c);
+  ASSERT_TRUE(r.finished());
+  EXPECT_EQ(r.outcome(), TargetOutcome::Walked);
+  EXPECT_GT(r.settleTime(), 2.1);
+  EXPECT_EQ(r.yellowEntries(), 2);
+  EXPECT_DOUBLE_EQ(r.settledJointSpeed(), 0.004);
 }
 
 TEST(TargetRun, DofsAtLimit)
@@ -398,4 +448,30 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// The shipped section parses; a missing or bad entry is refused, naming it.
+TEST(TargetRunConfigTest, ShippedParsesAndBadEntriesAreNamed)
+{
+  const YAML::Node shipped = loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/experiment.yaml")["target_run"];
+  const TargetRunConfig c = parseTargetRunConfig(shipped, "target_run");
+  EXPECT_GT(c.interval_distance, c.reach_tolerance);
+  EXPECT_GT(c.time_limit, c.settle_window);
+  for (const char* key : {"interval_distance", "observe_time", "reach_tolerance"})
+  {
+    YAML::Node missing = YAML::Clone(shipped);
+    missing.remove(key);
+    try
+    {
+      parseTargetRunConfig(missing, "target_run");
+      ADD_FAILURE() << key << " missing was accepted";
+    }
+    catch (const ConfigError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  YAML::Node negative = YAML::Clone(shipped);
+  negative["observe_time"] = -1.0;
+  EXPECT_THROW(parseTargetRunConfig(negative, "target_run"), ConfigError);
 }

@@ -30,7 +30,6 @@ public:
   void startCase(const ExperimentCase& c) override;
   bool goTo(int effector, const Eigen::Vector3d& base_target, TargetRun* scored) override;
   std::vector<int> finalLimits() const override { return final_limits_; }
-  Eigen::VectorXd finalPosture() const override { return final_q_; }
   void endCase(const ExperimentCase&) override {}  ///< the next case starts from rest (startCase)
 
 private:
@@ -45,7 +44,6 @@ private:
   std::string trace_name_;  // the case being traced
   long trace_every_ = 1;    // control periods between rows of the trace (trace_period rounded)
   std::vector<int> final_limits_;  // of the sample that finished the last run
-  Eigen::VectorXd final_q_;        // of the sample that finished the last run
 };
 
 }  // namespace self_collision_avoidance

@@ -21,11 +21,10 @@ struct ExperimentResult
   bool red_zone;
   bool as_expected;
   std::string limits;  ///< the DOFs of the effector's arm at a position limit when it settled ("" none)
-  double nearest_reachable;    ///< m: the proof of out_of_reach, from the settled posture (NaN: not asked)
-  /// out_of_reach only (else NaN, false): a search from the rest posture, the base as settled ...
-  double reachable_from_rest;  ///< m: ... ends this far from the target,
-  double rest_search_distance; ///< m: ... at a posture this far from self-collision (self distance),
-  bool closer_from_rest;       ///< ... more than reach_tolerance closer, outside the yellow zone
+  double nearest_reachable;  ///< m: the whole-body search's nearest point (NaN: reached, not asked)
+  bool reachable;            ///< reached or walked, or the search reaches it (within reach_tolerance)
+  int yellow_entries;        ///< how often the robot entered the yellow zone during the run
+  double settled_joint_speed;  ///< rad/s or m/s, the fastest joint while observed after settling
 };
 
 /// The line of case `index` of `count`: the target, its outcome and measures; "walked" when the
@@ -33,8 +32,9 @@ struct ExperimentResult
 void printExperimentResult(const ExperimentResult& r, const std::string& effector_name, int index, int count,
                            double walk_distance);
 
-/// The table by class; the CSV (writeExperimentCsv) unless `csv` is empty; how many out_of_reach
-/// targets the search from the rest posture gets closer to; last the line "targets: N reached: A
+/// The table by class; the CSV (writeExperimentCsv) unless `csv` is empty; the share of the
+/// reachable targets that were reached, settle-time percentiles, yellow-zone entries and joint
+/// speeds after settling; last the line "targets: N reached: A
 /// walked: B interval: C out_of_reach: O failed: F red_zone_entries: R min_distance_mm: D".
 void printExperimentSummary(const std::vector<ExperimentResult>& results, const std::string& csv,
                             const std::string& label);

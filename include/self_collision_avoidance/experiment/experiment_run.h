@@ -28,10 +28,8 @@ public:
   /// finishes: `scored`, which becomes a run toward the root-frame target, or, null, a run of its
   /// own. True if the target was reached or walked to.
   virtual bool goTo(int effector, const Eigen::Vector3d& base_target, TargetRun* scored) = 0;
-  /// Of the sample that finished the last run: the DOFs of the arm at a position limit, and the
-  /// configuration.
+  /// Of the sample that finished the last run: the DOFs of the arm at a position limit.
   virtual std::vector<int> finalLimits() const = 0;
-  virtual Eigen::VectorXd finalPosture() const = 0;
   /// After the case is scored (e.g. the arm back to rest, not scored).
   virtual void endCase(const ExperimentCase& c) = 0;
 };

@@ -69,11 +69,14 @@ public:
   /// The names of `dofs`, separated by '+' (a CSV field).
   std::string dofNames(const std::vector<int>& dofs) const;
 
-  /// The nearest the effector can come to `target` without walking (target_run.h,
-  /// nearestReachable): searched from q (the proof of out_of_reach), or, from_rest, from the rest
-  /// posture with the base where q has it.
-  ReachSearchResult nearestReachable(int effector, const Eigen::VectorXd& q, const Eigen::Vector3d& target,
-                                     bool from_rest = false) const;
+  /// The nearest the effector can come to `target` (target_run.h, nearestReachable), by the whole
+  /// body, walking included: every DOF that moves the effector, within its limits. The best of
+  /// three starts: q; the rest posture with q's base; the rest posture with the base moved so
+  /// that the effector is horizontally at the target. The proof of out_of_reach, and whether a
+  /// target is reachable at all.
+  ReachSearchResult nearestReachable(int effector, const Eigen::VectorXd& q, const Eigen::Vector3d& target) const;
+  /// The largest |q_i - previous_i| / dt over the DOFs that are not walking DOFs (rad/s, m/s).
+  double jointSpeed(const Eigen::VectorXd& q, const Eigen::VectorXd& previous, double dt) const;
   /// m, the smallest distance between the robot's segments at q (the self distance's).
   double selfDistance(const Eigen::VectorXd& q);
 

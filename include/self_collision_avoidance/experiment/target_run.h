@@ -3,18 +3,23 @@
 /// samples of the robot's motion while it goes for one effector target, and the class of the
 /// outcome once the motion has settled or the time limit has passed.
 ///
-/// Classes:
+/// Classes, decided when the motion has settled (or the time limit has passed):
 ///   reached      the effector settled within reach_tolerance of the target, without walking
 ///   walked       the same, after the walking DOFs moved the robot
-///   interval     settled away from the target with the avoidance active and a non-zero task
-///                interval (the target lies inside the yellow zone, paper Fig. 5b)
-///   out_of_reach settled away from the target with the avoidance inactive, at the nearest
-///                reachable point: a search over the DOFs that move the effector (walking DOFs
-///                held), within their position limits, gets it no more than reach_tolerance
-///                closer to the target (nearestReachable); settling further away than that is a
-///                failure (the controller stopped short for no reason)
-///   failed       anything else: no settling within the time limit, an emergency stop, a
-///                non-finite value
+///   interval     the paper's Fig. 5(b) equilibrium: settled with the avoidance active and a
+///                non-zero task interval, within interval_distance (the walking threshold) of
+///                the target
+///   out_of_reach settled at the nearest point the whole body can reach: a search over every DOF
+///                that moves the effector, walking included, within the position limits
+///                (nearestReachable, ExperimentRobot), gets it no more than reach_tolerance
+///                closer to the target
+///   failed       anything else: settled further from the target than both allow (held back by
+///                more than the walking threshold, or short of a point the search reaches), no
+///                settling within the time limit, an emergency stop, a non-finite value
+/// After settling the run is observed for observe_time more: an emergency stop then still fails
+/// it, a robot that moves on (a late walk) had not settled and the run goes on, and the largest
+/// joint speed (settledJointSpeed) tells an arm that hovers or chatters from one at rest. yellowEntries counts how often the robot entered the yellow zone, settling and
+/// observation included.
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
@@ -58,6 +63,8 @@ struct TargetRunConfig
   double settle_window;    ///< s: ... over this long, and the base stopped walking
   double walk_distance;    ///< m: the base moved more than this: the robot walked
   double time_limit;       ///< s: no settling by then: failed
+  double observe_time;     ///< s: observed after settling (joint speed, yellow-zone entries, stop)
+  double interval_distance;  ///< m: an `interval` outcome ends within this of the target (the paper's walking threshold)
 };
 
 /// What the robot did at one instant of a run.
@@ -71,6 +78,7 @@ struct TargetRunSample
   bool emergency_stop;
   bool avoidance_active;        ///< a virtual force acted this cycle (yellow zone)
   bool interval_active;         ///< the effector's task interval is non-zero
+  double joint_speed = 0.0;     ///< rad/s or m/s, the fastest DOF but the walking DOFs
 };
 
 /// The two avoidance flags of a sample, from what the avoidance reports (AvoidanceOutput or
@@ -87,9 +95,9 @@ inline bool intervalNonZero(const Eigen::Vector3d& lower, const Eigen::Vector3d&
   return (upper - lower).norm() > epsilon;
 }
 
-/// The smallest distance (m) from the effector to the target that the robot can reach from the
-/// configuration of the last sample without walking (nearestReachable), asked once, when a run
-/// settles away from the target with the avoidance inactive.
+/// The smallest distance (m) from the effector to the target that the whole robot can reach from
+/// the configuration of the last sample (ExperimentRobot::nearestReachable), asked once, when a
+/// run ends away from the target.
 using NearestReachableDistance = std::function<double()>;
 
 /// Follows one target run cycle by cycle and gives its class (reached, walked, interval, out_of_reach,
@@ -97,8 +105,8 @@ using NearestReachableDistance = std::function<double()>;
 class TargetRun
 {
 public:
-  /// Without `nearest_reachable` nothing is proven out of reach: settling away without the
-  /// avoidance fails.
+  /// Without `nearest_reachable` nothing is proven out of reach: settling away from the target
+  /// outside an interval fails.
   TargetRun(const TargetRunConfig& config, const Eigen::Vector3d& target,
             NearestReachableDistance nearest_reachable = NearestReachableDistance());
 
@@ -116,12 +124,20 @@ public:
   bool redZoneEntered() const { return red_zone_entered_; }
   double settleTime() const { return settle_time_; }    ///< s from the first sample (NaN if not settled)
   double walkedDistance() const { return walked_distance_; }  ///< m, planar, start to end
-  /// m, what nearest_reachable answered when the run settled away without the avoidance (NaN if
-  /// it was not asked).
+  /// m, what nearest_reachable answered when the run ended away from the target (NaN if it was
+  /// not asked: reached, or no search given).
   double nearestReachable() const { return nearest_reachable_distance_; }
+  /// How often the robot entered the yellow zone (from outside it) during the run.
+  int yellowEntries() const { return yellow_entries_; }
+  /// rad/s or m/s, the largest joint speed while observed after settling (NaN: never settled).
+  double settledJointSpeed() const { return settled_joint_speed_; }
 
 private:
   void finish(TargetOutcome outcome, const std::string& reason);
+  // The class of a run that settled, from its last sample (the rules at the top of the file).
+  void classify(const TargetRunSample& s);
+  // NaN without a search.
+  double askNearestReachable();
 
   TargetRunConfig config_;
   Eigen::Vector3d target_;
@@ -139,10 +155,16 @@ private:
   double settle_time_ = std::numeric_limits<double>::quiet_NaN();
   double walked_distance_ = 0.0;
   double nearest_reachable_distance_ = std::numeric_limits<double>::quiet_NaN();
+  bool settled_ = false;  // the class is known; observed until settled_until_
+  TargetRunSample settled_at_{};
+  double settled_until_ = 0.0;
+  bool in_yellow_ = false;
+  int yellow_entries_ = 0;
+  double settled_joint_speed_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// YAML (config/experiment.yaml, section `target_run`): reach_tolerance, settle_speed,
-/// settle_window, walk_distance, time_limit; errors name the entry.
+/// settle_window, walk_distance, time_limit, observe_time, interval_distance; errors name the entry.
 TargetRunConfig parseTargetRunConfig(const YAML::Node& node, const std::string& path);
 
 /// The DOFs of `dofs` within `tolerance` (rad or m) of a position limit at q.
@@ -159,8 +181,7 @@ struct ReachSearchConfig
 /// YAML: iterations, damping; errors name the entry.
 ReachSearchConfig parseReachSearchConfig(const YAML::Node& node, const std::string& path);
 
-/// The nearest posture a search from rest found for a target: its error (m) and whether it stays outside the
-/// yellow zone.
+/// The nearest posture a reach search found for a target, and its error (m).
 struct ReachSearchResult
 {
   double distance;    ///< m, |x(q) - target| at the best q found

@@ -107,12 +107,6 @@ std::vector<int> PipelineTargetDriver::finalLimits() const
   return final_limits_;
 }
 
-Eigen::VectorXd PipelineTargetDriver::finalPosture() const
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  return final_q_;
-}
-
 bool PipelineTargetDriver::goTo(int effector, const Eigen::Vector3d& base_target, TargetRun* scored)
 {
   Eigen::Isometry3d base_pose;
@@ -271,6 +265,7 @@ TargetRunSample PipelineTargetDriver::sample(const ros::Time& stamp) const
 void PipelineTargetDriver::onJointState(const sensor_msgs::JointState& msg)
 {
   std::string error;
+  previous_q_ = q_;
   if (!names_.read(msg.name, msg.position, q_, error))
   {
     SCA_WALL_THROTTLE(ROS_ERROR, kRepeatedLogPeriod, "sca_experiment: joint_states refused: %s", error.c_str());
@@ -283,16 +278,18 @@ void PipelineTargetDriver::onJointState(const sensor_msgs::JointState& msg)
   ++samples_;
   if (!last_stamp_.isZero() && (msg.header.stamp - last_stamp_).toSec() > 1.5 * period_)
     ++missed_;
+  const double dt = last_stamp_.isZero() ? 0.0 : (msg.header.stamp - last_stamp_).toSec();
   last_stamp_ = msg.header.stamp;
   TargetRun* run = active_;
   if (!run || gate_pending_ || msg.header.stamp < gate_stamp_)
     return;
   const bool was_finished = run->finished();
-  run->add(sample(msg.header.stamp));
+  TargetRunSample s = sample(msg.header.stamp);
+  s.joint_speed = robot_.jointSpeed(q_, previous_q_, dt);
+  run->add(s);
   if (run->finished() && !was_finished)
   {
     final_limits_ = dofsAtLimit(model_, q_, robot_.armDofs(active_effector_), config_.joint_limit_tolerance);
-    final_q_ = q_;
   }
 }
 

@@ -34,7 +34,6 @@ public:
   // Publishes the target and feeds `scored` (or a run of its own) until it finishes.
   bool goTo(int effector, const Eigen::Vector3d& base_target, TargetRun* scored) override;
   std::vector<int> finalLimits() const override;
-  Eigen::VectorXd finalPosture() const override;
   // Back to rest for the next target (not scored).
   void endCase(const ExperimentCase& c) override;
 
@@ -58,8 +57,8 @@ private:
   JointNameMap names_;
   KinematicState state_;
   Eigen::VectorXd q_;
+  Eigen::VectorXd previous_q_;     // of the joint state before (the joint speed of a sample)
   std::vector<int> final_limits_;  // of the sample that finished the last run
-  Eigen::VectorXd final_q_;        // of the sample that finished the last run
   double period_ = 0.0;  // s, of the joint states (simulation.rate)
   ros::Time last_stamp_;
   bool gate_pending_ = false;  // armGate() .. onTaskIntervals()

@@ -241,6 +241,7 @@ collision_avoidance:
   recovery_tolerance: 0.002
   approach_distance: 0.02
   approach_limit: separate
+  activation_band: 0.005
   marker_rate: 10.0
 
 motion_control:
@@ -276,16 +277,15 @@ motion_control:
   walking:
     enabled: true
     dofs: {x: walk_x, y: walk_y, yaw: walk_yaw}
-    threshold: 0.05
-    delay: 0.5
-    gain: 1.0
+    threshold: 0.0005
+    stall_progress: 0.001
+    stall_time: 0.3
+    re_reach: true
+    gain: 2.0
     max_speed: 0.3
     max_yaw_rate: 0.3
     stop_speed: 0.005
     stop_yaw_rate: 0.02
-    stall_threshold: 0.002
-    stall_progress: 0.001
-    stall_time: 1.0
   commanded_joints: [walk_x, walk_y, walk_yaw, torso_joint, left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint, left_elbow_joint, right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint, right_elbow_joint]
 
 simulation:
