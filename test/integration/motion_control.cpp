@@ -619,8 +619,9 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   }
 }
 
-// Paper Fig. 7: a target 0.5 m in front of what the arm reaches: the robot walks, stops walking
-// and reaches it within 1 mm.
+// Section IV, walking beyond reach (the paper's Fig. 7, a target inside the body, is
+// avoidance_fig7.test): a target 0.5 m in front of what the arm reaches: the robot walks, stops
+// walking and reaches it within 1 mm.
 TEST(MotionControl, WalksToATargetBeyondReachAndReachesIt)
 {
   Harness& h = *harness;

@@ -859,7 +859,7 @@ TEST_F(MotionControlTest, DoesNotWalkWhenDisabled)
   EXPECT_EQ(input_.q[dof("walk_yaw")], 0.0);
 }
 
-// Fig. 7 / Section IV: a target in front beyond reach makes the robot walk, stop walking and
+// Section IV: a target in front beyond reach makes the robot walk, stop walking and
 // reach it.
 TEST_F(MotionControlTest, WalksToATargetBeyondReachThenReachesIt)
 {
