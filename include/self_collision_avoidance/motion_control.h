@@ -403,6 +403,8 @@ private:
       stalled = false;
       repositioning = false;
     }
+    // It drives the walk: stalled, or released while the base walks to its anchor.
+    bool walks() const { return stalled || repositioning; }
     void newTarget()
     {
       resetWalkTriggers();
@@ -436,6 +438,9 @@ private:
   void writeCommand(double dt);
   void stopWalkingWhenSettled();
   bool isWalkingDof(int dof) const;
+  // Walking, and the base (the last command's walk velocity) still faster than stop_speed: a
+  // walk's progress is judged once the base has arrived.
+  bool baseOnItsWay() const;
   // A walking DOF while not walking: outside the IK.
   bool excludedFromIk(int dof) const;
   // q - center, the short way round for continuous joints.

@@ -39,6 +39,11 @@ double jointLimitAvoidanceGradient(double q, double center, double lower, double
 
 bool MotionController::isWalkingDof(int dof) const { return walking_dof_[static_cast<std::size_t>(dof)]; }
 
+bool MotionController::baseOnItsWay() const
+{
+  return walking_ && out_.walk_velocity.head<2>().norm() >= config_.walking.stop_speed;
+}
+
 bool MotionController::excludedFromIk(int dof) const
 {
   return !config_.commanded[static_cast<std::size_t>(dof)] || (isWalkingDof(dof) && !walking_);
@@ -90,7 +95,7 @@ bool MotionController::trackTrajectories(double dt)
       o.walk_demand = true;
       any_demand = true;
       s.stall_time += dt;
-      const bool arrived = walking_ && out_.walk_velocity.head<2>().norm() < w.stop_speed;
+      const bool arrived = walking_ && !baseOnItsWay();
       if ((s.stall_time >= w.stall_time && arrived) || s.stall_time >= kArrivalStallTimes * w.stall_time)
         s.trajectory_valid = false;  // arrived: reach again (resetWalkTriggers below ends the release)
       else
@@ -149,22 +154,20 @@ bool MotionController::updateWalkTriggers(EffectorState& s, EffectorOutput& o, d
     s.stall_time = 0.0;
     s.arrival_time = 0.0;
   }
-  else if (s.stalled && walking_ && out_.walk_velocity.head<2>().norm() >= w.stop_speed &&
-           s.arrival_time < kArrivalStallTimes * w.stall_time)
+  else if (s.stalled && baseOnItsWay() && s.arrival_time < kArrivalStallTimes * w.stall_time)
   {
     // The base is still on its way: the walk's progress is judged once it has arrived.
     s.stall_time = 0.0;
     s.arrival_time += dt;
   }
-  else
+  else if ((s.stall_time += dt) >= w.stall_time)
   {
-    s.stall_time += dt;
-    if (s.stall_time >= w.stall_time && !s.stalled && !s.walk_failed)
+    if (!s.stalled && !s.walk_failed)
     {
       s.stalled = true;  // walks; the clock now times the walk's progress
       s.stall_time = 0.0;
     }
-    else if (s.stall_time >= w.stall_time && s.stalled)
+    else if (s.stalled)
     {
       // The base has arrived and the hand has come no closer for stall_time: walking cannot
       // help (the hand is held at a fixed offset, or the rest of the error is vertical). This
@@ -238,7 +241,7 @@ void MotionController::addWalkingBias()
   int count = 0;
   for (std::size_t e = 0; e < state_.size(); ++e)
   {
-    if (!state_[e].has_target || !(state_[e].stalled || state_[e].repositioning))
+    if (!state_[e].has_target || !state_[e].walks())
       continue;
     // Toward the base position from which the effector's rest position lies below or above the
     // target: the arm ends near its joint center, reaching from where it reaches best (a target
@@ -482,7 +485,7 @@ void MotionController::stopWalkingWhenSettled()
   const WalkingConfig& w = config_.walking;
   bool below = true;
   for (std::size_t e = 0; e < state_.size(); ++e)
-    if (state_[e].has_target && (state_[e].stalled || state_[e].repositioning))
+    if (state_[e].has_target && state_[e].walks())
       below = false;
   if (below && out_.walk_velocity.head<2>().norm() < w.stop_speed &&
       std::abs(out_.walk_velocity[2]) < w.stop_yaw_rate)

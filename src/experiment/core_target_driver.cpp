@@ -80,7 +80,7 @@ bool CoreTargetDriver::goTo(int effector, const Eigen::Vector3d& base_target, Ta
                                                 config_.joint_limit_tolerance)));
     ++cycle;
   }
-  return run.outcome() == TargetOutcome::Reached || run.outcome() == TargetOutcome::Walked;
+  return reachedTarget(run.outcome());
 }
 
 }  // namespace self_collision_avoidance

@@ -1,5 +1,7 @@
 #include <self_collision_avoidance/experiment/experiment_results.h>
 
+#include <self_collision_avoidance/experiment/latency_stats.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,16 +34,6 @@ void printClass(TargetOutcome o, const std::vector<const ExperimentResult*>& lis
     std::printf("%-13s %6zu %14.2f %14.1f %16.1f\n", targetOutcomeName(o), list.size(),
                 settled ? settle / settled : std::nan(""), 1000.0 * error, 1000.0 * dmin);
 }
-// The p-th percentile (0..100) of `values` (nearest rank), NaN if empty.
-double percentile(std::vector<double> values, double p)
-{
-  if (values.empty())
-    return std::nan("");
-  std::sort(values.begin(), values.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(values.size())));
-  return values[std::min(values.size() - 1, rank > 0 ? rank - 1 : 0)];
-}
-
 // The figures of the paper's claim (every reachable target reached) and of a smooth, settled
 // motion.
 void printReachAndSmoothness(const std::vector<ExperimentResult>& results)
@@ -51,9 +43,8 @@ void printReachAndSmoothness(const std::vector<ExperimentResult>& results)
   std::vector<double> settle, speed;
   for (const ExperimentResult& r : results)
   {
-    const bool got = r.outcome == TargetOutcome::Reached || r.outcome == TargetOutcome::Walked;
     reachable += r.reachable ? 1 : 0;
-    reached += r.reachable && got ? 1 : 0;
+    reached += r.reachable && reachedTarget(r.outcome) ? 1 : 0;
     entries += r.yellow_entries;
     entries_max = std::max(entries_max, r.yellow_entries);
     if (std::isfinite(r.settle_time))
@@ -64,12 +55,14 @@ void printReachAndSmoothness(const std::vector<ExperimentResult>& results)
   std::printf("[experiment] reachable by the whole-body search (walking included): %d of %zu; reached or walked: %d "
               "(%.1f %%)\n",
               reachable, results.size(), reached, reachable ? 100.0 * reached / reachable : 100.0);
-  std::printf("[experiment] settle time s: p50 %.2f p99 %.2f max %.2f (%zu of %zu settled)\n", percentile(settle, 50),
-              percentile(settle, 99), percentile(settle, 100), settle.size(), results.size());
+  const LatencySummary settled = summarizeLatencies(settle);  // (nearest-rank percentiles of any samples)
+  const LatencySummary speeds = summarizeLatencies(speed);
+  std::printf("[experiment] settle time s: p50 %.2f p99 %.2f max %.2f (%zu of %zu settled)\n", settled.p50, settled.p99,
+              settled.max, settled.count, results.size());
   std::printf("[experiment] yellow-zone entries per target: mean %.2f max %d; joint speed after settling rad/s: p99 "
               "%.2e max %.2e\n",
               results.empty() ? 0.0 : static_cast<double>(entries) / static_cast<double>(results.size()), entries_max,
-              percentile(speed, 99), percentile(speed, 100));
+              speeds.p99, speeds.max);
 }
 }  // namespace
 

@@ -13,7 +13,6 @@ ExperimentResult runExperimentCase(TargetDriver& driver, ExperimentRobot& robot,
     std::printf("[experiment] %s: the via point was not reached; scoring from where the arm is\n", c.name.c_str());
   TargetRun run(config.target_run, Eigen::Vector3d::Zero());
   driver.goTo(c.effector, c.target, &run);
-  const bool reached = run.outcome() == TargetOutcome::Reached || run.outcome() == TargetOutcome::Walked;
   ExperimentResult r{c,
                      run.outcome(),
                      run.reason(),
@@ -25,7 +24,7 @@ ExperimentResult runExperimentCase(TargetDriver& driver, ExperimentRobot& robot,
                      false,
                      robot.dofNames(driver.finalLimits()),
                      run.nearestReachable(),
-                     reached || run.nearestReachable() < config.target_run.reach_tolerance,
+                     reachedTarget(run.outcome()) || run.nearestReachable() < config.target_run.reach_tolerance,
                      run.yellowEntries(),
                      run.settledJointSpeed()};
   r.as_expected = c.expect.empty() ? r.outcome != TargetOutcome::Failed

@@ -34,8 +34,6 @@ ExperimentRobot::ExperimentRobot(std::shared_ptr<const KinematicModel> model, co
   , config_(config)
   , yaml_(robot_yaml)
   , reach_search_(reach_search)
-  , distance_(*model_, config.capsules, config.zones)
-  , distance_result_(distance_.makeResult())
 {
   const KinematicModel& m = *model_;
   const MotionControlConfig control = parseMotionControlConfig(robot_yaml["motion_control"], m, "motion_control");
@@ -145,14 +143,6 @@ double ExperimentRobot::jointSpeed(const Eigen::VectorXd& q, const Eigen::Vector
     if (std::find(walking_dofs_.begin(), walking_dofs_.end(), static_cast<int>(d)) == walking_dofs_.end())
       speed = std::max(speed, std::abs(q[d] - previous[d]) / dt);
   return speed;
-}
-
-double ExperimentRobot::selfDistance(const Eigen::VectorXd& q)
-{
-  KinematicState state = model_->makeState();
-  model_->forwardKinematics(q, state);
-  distance_.compute(state, distance_result_);
-  return distance_result_.minimum.distance;
 }
 
 }  // namespace self_collision_avoidance

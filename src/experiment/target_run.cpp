@@ -96,7 +96,7 @@ void TargetRun::add(const TargetRunSample& s)
     if (!moved_on)
     {
       settled_joint_speed_ = std::max(settled_joint_speed_, s.joint_speed);
-      if (s.time >= settled_until_)
+      if (s.time >= settled_at_.time + config_.observe_time)
         finished_ = true;
       return;
     }
@@ -128,7 +128,6 @@ void TargetRun::add(const TargetRunSample& s)
       classify(s);
       settled_ = true;
       settled_at_ = s;
-      settled_until_ = s.time + config_.observe_time;
       settled_joint_speed_ = s.joint_speed;
       finished_ = config_.observe_time <= 0.0;
       return;

@@ -7,7 +7,6 @@
 #include <self_collision_avoidance/experiment/target_run.h>
 #include <self_collision_avoidance/kinematics.h>
 #include <self_collision_avoidance/robot_config.h>
-#include <self_collision_avoidance/self_distance.h>
 
 #include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
@@ -77,8 +76,6 @@ public:
   ReachSearchResult nearestReachable(int effector, const Eigen::VectorXd& q, const Eigen::Vector3d& target) const;
   /// The largest |q_i - previous_i| / dt over the DOFs that are not walking DOFs (rad/s, m/s).
   double jointSpeed(const Eigen::VectorXd& q, const Eigen::VectorXd& previous, double dt) const;
-  /// m, the smallest distance between the robot's segments at q (the self distance's).
-  double selfDistance(const Eigen::VectorXd& q);
 
 private:
   bool isAncestor(int ancestor, int link) const;
@@ -93,8 +90,6 @@ private:
   std::vector<std::vector<int>> effector_dofs_;
   std::vector<std::vector<int>> reach_dofs_;  // per effector: the DOFs nearestReachable moves
   Eigen::Isometry3d base_at_rest_ = Eigen::Isometry3d::Identity();
-  SelfDistanceCalculator distance_;  // selfDistance: the postures that search finds
-  SelfDistanceResult distance_result_;
 };
 
 }  // namespace self_collision_avoidance

@@ -52,6 +52,11 @@ inline constexpr TargetOutcome kTargetOutcomes[] = {TargetOutcome::Reached, Targ
                                                     TargetOutcome::Failed};
 
 const char* targetOutcomeName(TargetOutcome outcome);
+/// Reached or walked: the effector ended at its target.
+inline bool reachedTarget(TargetOutcome outcome)
+{
+  return outcome == TargetOutcome::Reached || outcome == TargetOutcome::Walked;
+}
 /// The outcome targetOutcomeName gives `name`; throws ConfigError naming `path` for another name.
 TargetOutcome targetOutcomeFromName(const std::string& name, const std::string& path);
 
@@ -155,9 +160,8 @@ private:
   double settle_time_ = std::numeric_limits<double>::quiet_NaN();
   double walked_distance_ = 0.0;
   double nearest_reachable_distance_ = std::numeric_limits<double>::quiet_NaN();
-  bool settled_ = false;  // the class is known; observed until settled_until_
+  bool settled_ = false;  // the class is known; observed for observe_time after settled_at_
   TargetRunSample settled_at_{};
-  double settled_until_ = 0.0;
   bool in_yellow_ = false;
   int yellow_entries_ = 0;
   double settled_joint_speed_ = std::numeric_limits<double>::quiet_NaN();

@@ -135,7 +135,7 @@ bool PipelineTargetDriver::goTo(int effector, const Eigen::Vector3d& base_target
   armGate(effector, true, target);
   target_pubs_[effector].publish(msg);
   waitFor(run, effector, [&] { target_pubs_[effector].publish(msg); });
-  return run.outcome() == TargetOutcome::Reached || run.outcome() == TargetOutcome::Walked;
+  return reachedTarget(run.outcome());
 }
 
 void PipelineTargetDriver::endCase(const ExperimentCase& c)
