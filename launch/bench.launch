@@ -11,10 +11,12 @@
   <arg name="warmup" default="5.0" doc="s before the measurement starts"/>
   <arg name="report_file" default="" doc="where the probe writes its report (YAML)"/>
   <arg name="manager" default="sca_manager"/>
-  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager (on one CPU more threads only add hand-offs; two, so that a callback that blocks does not hold up the control cycle)"/>
+  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager, for what is not the control cycle (markers, diagnostics, services, the stop topic; two, so that one callback that blocks does not hold up the others)"/>
   <arg name="realtime_priority" default="$(optenv SCA_REALTIME_PRIORITY 50)" doc="as bringup.launch"/>
   <arg name="cpu_affinity" default="$(optenv SCA_CPU_AFFINITY auto)" doc="as bringup.launch"/>
   <arg name="cycle_on_joint_state" default="auto" doc="auto, true or false: as bringup.launch"/>
+  <arg name="cycle_thread" default="true" doc="as bringup.launch"/>
+  <arg name="probe_cycle_thread" default="$(arg cycle_thread)" doc="the probe's subscriptions on the cycle queue (launch/include/latency_probe.launch)"/>
   <arg name="stage_topics" default="false" doc="the probe also measures joint_states and self_distance (more load)"/>
 
   <include file="$(find self_collision_avoidance)/launch/bringup.launch">
@@ -26,9 +28,11 @@
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
+    <arg name="cycle_thread" value="$(arg cycle_thread)"/>
   </include>
   <include file="$(find self_collision_avoidance)/launch/include/latency_probe.launch">
     <arg name="stage_topics" value="$(arg stage_topics)"/>
+    <arg name="cycle_thread" value="$(arg probe_cycle_thread)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="duration" value="$(arg duration)"/>

@@ -19,9 +19,10 @@
   <arg name="lockstep" default="false" doc="true (with sim): simulated time on /clock, advanced one control period per computed command (as fast as the pipeline computes)"/>
 
   <arg name="bond" default="true" doc="false: the loaders keep no bond with the manager, so a nodelet unloaded (and loaded again) through the manager's unload_nodelet / load_nodelet services does not end the launch (test/integration/faults.test)"/>
-  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager (on one CPU more threads only add hand-offs; two, so that a callback that blocks does not hold up the control cycle)"/>
+  <arg name="num_worker_threads" default="2" doc="worker threads of the nodelet manager, for what is not the control cycle (markers, diagnostics, services, the stop topic; two, so that one callback that blocks does not hold up the others)"/>
   <arg name="realtime_priority" default="$(optenv SCA_REALTIME_PRIORITY 50)" doc="0: normal scheduling; 1-99: the manager runs SCHED_FIFO at this priority (needs root or an rtprio limit; where refused: one warning saying what to set, and normal scheduling); lockstep: always normal scheduling"/>
   <arg name="cpu_affinity" default="$(optenv SCA_CPU_AFFINITY auto)" doc="auto: every thread of the manager on the last CPU (when there are several) if it runs at SCHED_FIFO, else any CPU; empty: any CPU; a CPU list (taskset -c, e.g. 1): those CPUs only"/>
+  <arg name="cycle_thread" default="true" doc="true: the control cycle's subscriptions of the four nodelets (joint states, self distance, task intervals and joint center, joint commands) on one thread of their own, where each message is taken without a thread hand-off; false: on the manager's worker threads"/>
   <arg name="cycle_on_joint_state" default="auto" doc="auto: the motion control cycles on each joint state while they come at the control rate, on its timer otherwise; true: always on each joint state; false: always on its timer"/>
 
   <param if="$(arg lockstep)" name="/use_sim_time" value="true"/>
@@ -49,23 +50,27 @@
   <node pkg="nodelet" type="nodelet" name="self_distance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/SelfDistanceNodelet $(arg into)">
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="cycle_thread" value="$(arg cycle_thread)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="collision_avoidance" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/CollisionAvoidanceNodelet $(arg into)">
     <param name="enabled" value="$(arg avoidance)"/>
     <param if="$(eval red_zone_stop != '')" name="red_zone_stop" type="bool" value="$(arg red_zone_stop)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="cycle_thread" value="$(arg cycle_thread)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="motion_control" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/MotionControlNodelet $(arg into)">
     <param if="$(eval control_rate != '')" name="control_rate" type="double" value="$(arg control_rate)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="cycle_thread" value="$(arg cycle_thread)"/>
     <param name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
   </node>
   <node if="$(arg sim)" pkg="nodelet" type="nodelet" name="kinematic_sim" output="screen" required="true"
         args="$(arg mode) self_collision_avoidance/KinematicSimNodelet $(arg into)">
     <param if="$(eval control_rate != '')" name="control_rate" type="double" value="$(arg control_rate)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="cycle_thread" value="$(arg cycle_thread)"/>
     <param name="display_rate" type="double" value="$(arg display_rate)"/>
   </node>
 

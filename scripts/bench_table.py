@@ -88,7 +88,8 @@ def main(out):
 
     # The pipeline runs of scripts/bench, in its order: (report name, column heading).
     modes = (("default", "**bringup.launch as it ships**"),
-             ("normal_scheduling", "**the same, normal scheduling, pinned**"),
+             ("manager_queues", "**the same, the cycle on the manager's threads**"),
+             ("normal_scheduling", "**run 1 at normal scheduling, pinned**"),
              ("unpinned", "**normal scheduling, not pinned**"),
              ("timer", "**normal scheduling, not pinned, on the timer**"),
              ("standalone", "**separate processes (TCPROS)**"))

@@ -11,6 +11,7 @@
   <arg name="cpu_nodes" default="[$(arg manager)]" doc="nodes whose processes' CPU is measured"/>
   <arg name="move_targets" default="true" doc="cycle the targets of config/demo_cases.yaml"/>
   <arg name="stage_topics" default="false" doc="also measure joint_states and self_distance (more load)"/>
+  <arg name="cycle_thread" default="true" doc="true: the probe's subscriptions on the pipeline's cycle queue, beside the simulator's (it takes each message on the simulator's thread, next to it); false: on the manager's worker threads"/>
 
   <arg name="mode" value="$(eval 'standalone' if standalone else 'load')"/>
   <arg name="into" value="$(eval '' if standalone else manager)"/>
@@ -22,6 +23,7 @@
     <param name="repeat" value="$(arg repeat)"/>
     <param name="report_file" value="$(arg report_file)"/>
     <param name="stage_topics" value="$(arg stage_topics)"/>
+    <param name="cycle_thread" value="$(arg cycle_thread)"/>
     <param if="$(arg move_targets)" name="targets_file"
            value="$(find self_collision_avoidance)/config/demo_cases.yaml"/>
     <rosparam param="cpu_nodes" subst_value="true">$(arg cpu_nodes)</rosparam>

@@ -39,6 +39,7 @@
 #include <self_collision_avoidance/experiment/latency_stats.h>
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/benchmark/publish_registry.h>
+#include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/SelfDistance.h>
 
@@ -168,7 +169,14 @@ private:
   void onInit() override;
 
 public:
-  ~LatencyProbeNodelet() override { publish_registry::uninstall(); }
+  ~LatencyProbeNodelet() override
+  {
+    // Every callback source first: each shutdown waits for its callback in flight.
+    timer_.stop();
+    for (ros::Subscriber& s : subscribers_)
+      s.shutdown();
+    publish_registry::uninstall();
+  }
 
 private:
   void readParameters();
@@ -202,6 +210,7 @@ private:
   std::size_t next_target_ = 0;
   std::map<std::string, ros::Publisher> target_pubs_;
 
+  std::shared_ptr<CycleQueue> cycle_queue_;  // before the subscriptions on it: destroyed after them
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher report_pub_;
   ros::WallTimer timer_;
@@ -285,6 +294,7 @@ void LatencyProbeNodelet::readParameters()
     throw ConfigError(pnh.resolveName("cpu_nodes") + ": missing or empty (list of node names)");
   pnh.param<std::string>("report_file", report_file_, "");
   pnh.param<std::string>("target_frame", target_frame_, "");
+  cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");  // used by subscribe()
 }
 
 // ~targets_file, if set: the cases to move the targets through, and a publisher per effector.
@@ -317,8 +327,11 @@ void LatencyProbeNodelet::loadTargets()
 
 void LatencyProbeNodelet::subscribe()
 {
-  // The multi-threaded queue: a message is taken by the first free worker thread of the manager.
-  ros::NodeHandle& mt = getMTNodeHandle();
+  // ~cycle_thread (default true): on the pipeline's cycle queue, beside the simulator's command
+  // subscription, so the probe takes each message on the simulator's thread and adds no thread
+  // hand-off of its own (ros/cycle_queue.h). false: the manager's multi-threaded queue, where a
+  // message is taken by the first free worker thread.
+  ros::NodeHandle mt = cycle_queue_ ? cycleHandle(getNodeHandle(), cycle_queue_) : getMTNodeHandle();
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   // Every subscription of the probe is load on the process it measures (two more callbacks per
   // cycle each): joint_states and self_distance only with ~stage_topics.

@@ -12,6 +12,7 @@
 #include <self_collision_avoidance/ros/avoidance_messages.h>
 #include <self_collision_avoidance/ros/avoidance_parameters.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/message_checks.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
@@ -64,6 +65,8 @@ private:
   void restoreLatchedStop(const ros::NodeHandle& pnh);
   void recordLatchedStop();  // with mutex_ held
 
+  // First: destroyed last, after every subscription on it is shut down.
+  std::shared_ptr<CycleQueue> cycle_queue_;
   std::shared_ptr<const KinematicModel> model_;
   RobotConfig robot_;
   std::string root_frame_;
@@ -129,6 +132,7 @@ void CollisionAvoidanceNodelet::onInit()
     params = parseCollisionAvoidanceParams(robot.yaml, *model_, robot_, motion);
     readAvoidanceOverrides(pnh, params);
     pnh.param("lockstep", lockstep_, false);
+    cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");
     validateCollisionAvoidanceParams(params, *model_, pnh.getNamespace());
     avoidance_ = std::make_unique<CollisionAvoidance>(*model_, robot_, params);
   }
@@ -173,8 +177,9 @@ void CollisionAvoidanceNodelet::onInit()
       [this](CollisionAvoidanceConfig& config, uint32_t level) { reconfigureCallback(config, level); });
 
   // --- Subscribe. ------------------------------------------------------------------------------
-  subscribers_.push_back(nh.subscribe(names::kSelfDistance, 1, &CollisionAvoidanceNodelet::selfDistanceCallback,
-                                       this, ros::TransportHints().tcpNoDelay()));
+  subscribers_.push_back(cycleHandle(nh, cycle_queue_)
+                             .subscribe(names::kSelfDistance, 1, &CollisionAvoidanceNodelet::selfDistanceCallback,
+                                        this, ros::TransportHints().tcpNoDelay()));
   // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
   // holds up the self-distance callbacks (include/self_collision_avoidance/ros/target_listener.h).
   std::vector<std::string> effectors;
@@ -255,11 +260,9 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
           names::kSelfDistance, out_.reason.c_str());
     const bool stopped = out_.emergency_stop;
     const bool stop_changed = stopped != was_stopped;
-    if (stopped && !was_stopped)
-    {
+    const bool latched = stopped && !was_stopped;
+    if (latched)
       NODELET_ERROR("%s", out_.reason.c_str());
-      recordLatchedStop();
-    }
     if (!avoidance_->params().red_zone_stop && out_.zone == Zone::Red && !out_.hold)
       SCA_WALL_THROTTLE(NODELET_WARN, kRepeatedLogPeriod, "red_zone_stop false: red zone entered (%.4f m), no stop",
           out_.min_distance);
@@ -267,6 +270,9 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     if (stop_changed)
       publishEmergencyStop(stopped);
     publishOutputs(msg->header.stamp);
+    // After the outputs: a round trip to the parameter server (~latched_stop).
+    if (latched)
+      recordLatchedStop();
   }
   diagnostics_->update();
 }

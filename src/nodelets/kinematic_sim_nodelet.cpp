@@ -7,6 +7,7 @@
 #include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
@@ -55,6 +56,8 @@ private:
   // three hand-offs between threads per step: timer, callback queue manager, worker).
   void realtimeLoop(double rate);
 
+  // First: destroyed last, after every subscription on it is shut down.
+  std::shared_ptr<CycleQueue> cycle_queue_;
   std::shared_ptr<const KinematicModel> model_;
   ros::Publisher joint_states_pub_;
   ros::Publisher display_pub_;  // ~display_rate > 0 only
@@ -114,6 +117,7 @@ void KinematicSimNodelet::onInit()
     const YAML::Node& root = robot.yaml;
     config = parseKinematicSimConfig(root["simulation"], names::kConfigParam + std::string(".simulation"));
     readRateOverride(pnh, names::kControlRateParam, config.rate);
+    cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");
     Eigen::VectorXd initial = robot.config.rest_posture;
     XmlRpc::XmlRpcValue posture;
     if (pnh.getParam("initial_posture", posture))
@@ -153,9 +157,6 @@ void KinematicSimNodelet::onInit()
   }
   if (display_period_ > 0.0)
     display_pub_ = nh.advertise<sensor_msgs::JointState>(names::kDisplayJointStates, names::kLatestOnlyQueueSize);
-  command_sub_ = nh.subscribe(names::kJointCommand, 1, &KinematicSimNodelet::commandCallback, this,
-                              ros::TransportHints().tcpNoDelay());
-  emergency_stop_sub_ = nh.subscribe(names::kEmergencyStop, 1, &KinematicSimNodelet::emergencyStopCallback, this);
   if (lockstep_)
   {
     // One period in whole nanoseconds; the clock starts one period after zero (a zero time
@@ -178,6 +179,11 @@ void KinematicSimNodelet::onInit()
     const double rate = config.rate;
     realtime_thread_ = std::thread([this, rate] { realtimeLoop(rate); });
   }
+  // Last: the command callback uses the lockstep clock.
+  command_sub_ = cycleHandle(nh, cycle_queue_)
+                     .subscribe(names::kJointCommand, 1, &KinematicSimNodelet::commandCallback, this,
+                                ros::TransportHints().tcpNoDelay());
+  emergency_stop_sub_ = nh.subscribe(names::kEmergencyStop, 1, &KinematicSimNodelet::emergencyStopCallback, this);
   NODELET_INFO("KinematicSimNodelet: %d DOF at %.0f Hz, command timeout %.3f s, %s", model_->dofCount(), config.rate,
                config.command_timeout,
                lockstep_ ? "lockstep (simulated time on /clock, one period per command)"

@@ -12,11 +12,13 @@
 #include <self_collision_avoidance/lockstep.h>
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/message_checks.h>
 #include <self_collision_avoidance/ros/motion_control_messages.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/target_listener.h>
+#include <self_collision_avoidance/ros/subscribed_timer.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
 
@@ -64,10 +66,12 @@ private:
   void lockstepAction(LockstepTrigger::Action action);
   // The timer's period for the current cycle source (mutex_ held).
   double timerPeriod() const;
-  void markerCallback(const ros::TimerEvent& event);
+  void publishMarkers(const ros::Publisher& publisher);
   void log(const LogLine& line);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
+  // First: destroyed last, after every subscription on it is shut down.
+  std::shared_ptr<CycleQueue> cycle_queue_;
   std::shared_ptr<const KinematicModel> model_;
   std::string root_frame_;
   MotionControlConfig config_;
@@ -77,10 +81,9 @@ private:
 
   ros::Publisher joint_command_pub_;
   ros::Publisher walk_request_pub_;
-  ros::Publisher marker_pub_;
   std::vector<ros::Subscriber> subscribers_;
   ros::Timer control_timer_;
-  ros::Timer marker_timer_;
+  SubscribedTimer marker_timer_;  // sca/markers, while subscribed
   ros::Timer diagnostic_timer_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
 
@@ -119,7 +122,7 @@ MotionControlNodelet::~MotionControlNodelet()
   for (ros::Subscriber& s : subscribers_)
     s.shutdown();  // before the timers: the joint state callback sets the control timer's period
   control_timer_.stop();
-  marker_timer_.stop();
+  marker_timer_.shutdown();
   diagnostic_timer_.stop();
 }
 
@@ -161,6 +164,7 @@ void MotionControlNodelet::onInit()
     cycle.control_period = 1.0 / config_.control_rate;
     cycle.mode = readCycleSourceMode(pnh, "cycle_on_joint_state", CycleSourceConfig::Mode::Auto);
     cycle_source_ = std::make_unique<CycleSourceSelector>(cycle);
+    cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");
   }
   catch (const std::exception& e)
   {
@@ -178,15 +182,18 @@ void MotionControlNodelet::onInit()
   // --- Advertise. ------------------------------------------------------------------------------
   joint_command_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCommand, names::kRecordedQueueSize);
   walk_request_pub_ = nh.advertise<geometry_msgs::TwistStamped>(names::kWalkRequest, names::kRecordedQueueSize);
-  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
 
   // --- Subscribe (the callbacks read effector_names_). ------------------------------------------
   for (int e = 0; e < controller_->effectorCount(); ++e)
     effector_names_.push_back(controller_->effector(e).name);
-  subscribers_.push_back(nh.subscribe(names::kJointStates, 1, &MotionControlNodelet::jointStateCallback, this,
-                                       ros::TransportHints().tcpNoDelay()));
-  subscribers_.push_back(nh.subscribe(names::kJointCenter, 1, &MotionControlNodelet::jointCenterCallback, this));
-  subscribers_.push_back(nh.subscribe(names::kTaskIntervals, 1, &MotionControlNodelet::taskIntervalsCallback, this));
+  // The cycle: joint states and the avoidance's outputs on one queue (the cycle queue, or the
+  // nodelet's own single-threaded one), so they never run at the same time.
+  ros::NodeHandle cycle_nh = cycleHandle(nh, cycle_queue_);
+  subscribers_.push_back(cycle_nh.subscribe(names::kJointStates, 1, &MotionControlNodelet::jointStateCallback, this,
+                                            ros::TransportHints().tcpNoDelay()));
+  subscribers_.push_back(cycle_nh.subscribe(names::kJointCenter, 1, &MotionControlNodelet::jointCenterCallback, this));
+  subscribers_.push_back(
+      cycle_nh.subscribe(names::kTaskIntervals, 1, &MotionControlNodelet::taskIntervalsCallback, this));
   subscribers_.push_back(nh.subscribe(names::kEmergencyStop, 1, &MotionControlNodelet::emergencyStopCallback, this));
   // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
   // holds up the control cycle (include/self_collision_avoidance/ros/target_listener.h).
@@ -200,16 +207,20 @@ void MotionControlNodelet::onInit()
       [this](int e) { clearTarget(e); });
 
   // ros::Timer (not WallTimer): runs on simulated time too. Lockstep: no timer, the trigger.
+  // On the nodelet's own queue, not the cycle queue: a cycle that hangs stops the joint states
+  // reaching this nodelet, and the timer still holds (controlCycle takes mutex_).
   if (!lockstep_)
     control_timer_ = nh.createTimer(ros::Duration(timerPeriod()),
                                     [this](const ros::TimerEvent& ev) { controlCallback(ev); });
-  marker_timer_ = nh.createTimer(ros::Duration(1.0 / config_.marker_rate),
-                                 [this](const ros::TimerEvent& ev) { markerCallback(ev); });
+  marker_timer_.advertise<visualization_msgs::MarkerArray>(
+      nh, names::kMarkers, names::kLatestOnlyQueueSize, 1.0 / config_.marker_rate,
+      [this](const ros::Publisher& publisher) { publishMarkers(publisher); });
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   diagnostics_->setHardwareID(root_frame_);
   diagnostics_->add("motion control", this, &MotionControlNodelet::diagnose);
   // ros::Timer: follows simulated time (the updater itself limits to its ~diagnostic_period).
-  diagnostic_timer_ = nh.createTimer(ros::Duration(diagnostics_->getPeriod()),
+  // Twice per period: the updater skips a call that comes before its period is up.
+  diagnostic_timer_ = nh.createTimer(ros::Duration(0.5 * diagnostics_->getPeriod()),
                                      [this](const ros::TimerEvent&) { diagnostics_->update(); });
   if (!require_guard)
     NODELET_WARN("MotionControlNodelet: ~require_guard false: moving without the self-collision guard (for testing "
@@ -265,7 +276,7 @@ void MotionControlNodelet::jointStateCallback(const sensor_msgs::JointState::Con
 }
 
 // trigger_ is used by the joint state, joint center and task interval callbacks only, which
-// share the nodelet's single-threaded queue.
+// share one single-threaded queue (the cycle queue or the nodelet's own).
 void MotionControlNodelet::lockstepAction(LockstepTrigger::Action action)
 {
   if (action != LockstepTrigger::Action::Step)
@@ -429,29 +440,29 @@ void MotionControlNodelet::controlCycle(const ros::Time& now, bool on_joint_stat
     toJointCommandMsg(*model_, controller_->config().commanded, out.q_cmd, out.qdot_cmd, *command);
     command->header.stamp = stamp;
     walk = toWalkRequestMsg(out.walk_velocity, root_frame_, stamp);
+    if (lockstep_)
+    {
+      last_command_ = command;
+      last_walk_ = walk;
+    }
+    // Published with mutex_ held: the joint-state callback (cycle queue) and the timer (the
+    // nodelet's queue) may both run a cycle, and a command must never go out after a newer one
+    // (a move after the timer's hold). Publishing only queues the message.
+    const sensor_msgs::JointStateConstPtr published(command);
+    publish_hook::published(names::kJointCommand, published);  // zero-copy evidence, when scripts/bench is on
+    joint_command_pub_.publish(published);
+    walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
   }
-  if (lockstep_)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_command_ = command;
-    last_walk_ = walk;
-  }
-  const sensor_msgs::JointStateConstPtr published(command);
-  publish_hook::published(names::kJointCommand, published);  // zero-copy evidence, when scripts/bench is on
-  joint_command_pub_.publish(published);
-  walk_request_pub_.publish(geometry_msgs::TwistStampedConstPtr(walk));
 }
 
-void MotionControlNodelet::markerCallback(const ros::TimerEvent&)
+void MotionControlNodelet::publishMarkers(const ros::Publisher& publisher)
 {
-  if (marker_pub_.getNumSubscribers() == 0)
-    return;
   visualization_msgs::MarkerArrayPtr markers;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     markers = targetMarkers(input_, controller_->output(), config_.marker_scale, root_frame_, ros::Time::now());
   }
-  marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
+  publisher.publish(visualization_msgs::MarkerArrayConstPtr(markers));
 }
 
 }  // namespace self_collision_avoidance

@@ -6,11 +6,13 @@
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/joint_name_map.h>
 #include <self_collision_avoidance/ros/conversions.h>
+#include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/message_checks.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/self_distance_markers.h>
+#include <self_collision_avoidance/ros/subscribed_timer.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
 #include <self_collision_avoidance/self_distance.h>
@@ -40,19 +42,21 @@ private:
   void onInit() override;
   void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
   bool checkConfiguration(CheckConfiguration::Request& request, CheckConfiguration::Response& response);
-  void timerCallback(const ros::TimerEvent& event);
+  void publishMarkers(const ros::Publisher& publisher);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
+  // First: destroyed last, after every subscription on it is shut down.
+  std::shared_ptr<CycleQueue> cycle_queue_;
   std::shared_ptr<const KinematicModel> model_;
   RobotConfig config_;
   SelfDistanceDisplay params_;
   std::string root_frame_;
 
   ros::Publisher distance_pub_;
-  ros::Publisher marker_pub_;
+  SubscribedTimer marker_timer_;  // sca/markers, while subscribed
   ros::Subscriber joint_state_sub_;
   ros::ServiceServer check_service_;
-  ros::Timer timer_;
+  ros::Timer diagnostic_timer_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
 
   std::mutex mutex_;  // guards everything below (the calculator has per-cycle scratch)
@@ -83,7 +87,8 @@ SelfDistanceNodelet::~SelfDistanceNodelet()
   // Unloaded from a running manager (unload_nodelet): stop every callback source first.
   // Each shutdown waits for its callback in flight, so none runs while the members it uses are
   // destroyed (members go in reverse order of declaration, the state before the handles).
-  timer_.stop();
+  diagnostic_timer_.stop();
+  marker_timer_.shutdown();
   joint_state_sub_.shutdown();
   check_service_.shutdown();
 }
@@ -102,6 +107,7 @@ void SelfDistanceNodelet::onInit()
     double marker_rate_override = 0.0;
     readRateOverride(pnh, "marker_rate", marker_rate_override);
     pnh.param("lockstep", lockstep_, false);
+    cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");
     params_ = parseSelfDistanceDisplay(robot.yaml, marker_rate_override);
     calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones);
   }
@@ -126,15 +132,20 @@ void SelfDistanceNodelet::onInit()
 
   // --- Advertise. ------------------------------------------------------------------------------
   distance_pub_ = nh.advertise<SelfDistance>(names::kSelfDistance, names::kRecordedQueueSize);
-  marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>(names::kMarkers, names::kLatestOnlyQueueSize);
   check_service_ = nh.advertiseService(names::kCheckConfiguration, &SelfDistanceNodelet::checkConfiguration, this);
 
   // --- Subscribe. ------------------------------------------------------------------------------
-  joint_state_sub_ = nh.subscribe(names::kJointStates, 1, &SelfDistanceNodelet::jointStateCallback, this,
-                                  ros::TransportHints().tcpNoDelay());
-  // Markers and diagnostics; ros::Timer so that it follows simulated time too.
-  timer_ = nh.createTimer(ros::Duration(1.0 / params_.marker_rate),
-                          [this](const ros::TimerEvent& ev) { timerCallback(ev); });
+  joint_state_sub_ = cycleHandle(nh, cycle_queue_)
+                         .subscribe(names::kJointStates, 1, &SelfDistanceNodelet::jointStateCallback, this,
+                                    ros::TransportHints().tcpNoDelay());
+  // Markers while subscribed, diagnostics at the updater's period; ros::Timer so that both
+  // follow simulated time too.
+  marker_timer_.advertise<visualization_msgs::MarkerArray>(
+      nh, names::kMarkers, names::kLatestOnlyQueueSize, 1.0 / params_.marker_rate,
+      [this](const ros::Publisher& publisher) { publishMarkers(publisher); });
+  // Twice per period: the updater skips a call that comes before its period is up.
+  diagnostic_timer_ = nh.createTimer(ros::Duration(0.5 * diagnostics_->getPeriod()),
+                                     [this](const ros::TimerEvent&) { diagnostics_->update(); });
   NODELET_INFO("SelfDistanceNodelet: %zu segments, %zu checked pairs, zones warning %.3f yellow %.3f red %.3f m, "
                "markers <= %.1f Hz",
                config_.capsules.segments.size(), config_.capsules.pairs.size(), config_.zones.warning_zone,
@@ -208,11 +219,8 @@ bool SelfDistanceNodelet::checkConfiguration(CheckConfiguration::Request& reques
   return true;
 }
 
-void SelfDistanceNodelet::timerCallback(const ros::TimerEvent&)
+void SelfDistanceNodelet::publishMarkers(const ros::Publisher& publisher)
 {
-  diagnostics_->update();
-  if (marker_pub_.getNumSubscribers() == 0)
-    return;
   visualization_msgs::MarkerArrayPtr markers(new visualization_msgs::MarkerArray);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -222,7 +230,7 @@ void SelfDistanceNodelet::timerCallback(const ros::TimerEvent&)
     last_marker_time_ = result_stamp_;
     markers_->build(result_, calculator_->zones(), result_stamp_, *markers);
   }
-  marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
+  publisher.publish(visualization_msgs::MarkerArrayConstPtr(markers));
 }
 
 void SelfDistanceNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)

@@ -104,6 +104,11 @@ class BadConfigTest(unittest.TestCase):
         config["input_checks"]["max_target_distance"] = -1.0
         self.refused_everywhere("bad_input_checks", self.humanoid_urdf, config, "input_checks.max_target_distance")
 
+    def test_cycle_thread_not_a_bool(self):
+        for nodelet in NODELETS:
+            rospy.set_param("/bad_cycle_thread/%s/cycle_thread" % nodelet, "yes")
+        self.refused_everywhere("bad_cycle_thread", self.humanoid_urdf, self.humanoid_yaml, "cycle_thread")
+
 
 if __name__ == "__main__":
     rospy.init_node("bad_config_test")

@@ -6,18 +6,26 @@
 // - cycle_source_slow.test (auto, joint states at a quarter of the control rate): it cycles on
 //   its timer, several commands per joint state.
 // ~expected_source: the diagnostics value expected; ~check_commands: compare the commands with
-// the joint states. RealtimeExec: the manager's launch prefix (scripts/realtime_exec) pins and
+// the joint states. CycleThread: the cycle on the cycle queue's thread, or (cycle_thread_off.test)
+// no such thread. RealtimeExec: the manager's launch prefix (scripts/realtime_exec) pins and
 // raises the scheduling where allowed, and where refused warns once and runs the command anyway.
+#include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <dirent.h>
+#include <ros/topic.h>
 #include <sched.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <cstdio>
 #include <mutex>
 #include <thread>
@@ -200,6 +208,83 @@ TEST(RealtimeExec, RefusedSchedulingWarnsOnceWithWhatToSetAndStillRuns)
   EXPECT_EQ(r.output.find("WARNING", first + 1), std::string::npos) << "one message: " << r.output;
   EXPECT_NE(r.output.find("rtprio"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("realtime_priority:=0"), std::string::npos) << r.output;
+}
+
+// The manager's thread of the given name: its tid, or 0 when it has none (/proc of this host:
+// rostest starts the manager here).
+long managerThread(const std::string& manager, const std::string& name)
+{
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr)
+    return 0;
+  long found = 0;
+  while (dirent* entry = readdir(proc))
+  {
+    const std::string pid = entry->d_name;
+    if (pid.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    std::ifstream cmdline_file("/proc/" + pid + "/cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(cmdline_file)), std::istreambuf_iterator<char>());
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    cmdline += ' ';
+    if (cmdline.find("nodelet manager") == std::string::npos ||
+        cmdline.find("__name:=" + manager + " ") == std::string::npos)
+      continue;
+    DIR* tasks = opendir(("/proc/" + pid + "/task").c_str());
+    while (tasks != nullptr && found == 0)
+    {
+      dirent* task = readdir(tasks);
+      if (task == nullptr)
+        break;
+      std::ifstream comm("/proc/" + pid + "/task/" + task->d_name + "/comm");
+      std::string value;
+      if (std::getline(comm, value) && value == name)
+        found = std::atol(task->d_name);
+    }
+    if (tasks != nullptr)
+      closedir(tasks);
+    if (found != 0)
+      break;
+  }
+  closedir(proc);
+  return found;
+}
+
+// Voluntary context switches of a thread so far (-1: gone).
+long voluntarySwitches(long tid)
+{
+  std::ifstream status("/proc/" + std::to_string(tid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("voluntary_ctxt_switches:", 0) == 0)
+      return std::atol(line.substr(line.find(':') + 1).c_str());
+  return -1;
+}
+
+// ~expect_cycle_thread (default true): the manager has the cycle queue's thread
+// (ros/cycle_queue.h) and the cycle runs on it: it wakes for the joint states, at the control
+// rate, where nothing else on it would (a lower bound of a tenth, for a slow sanitizer build).
+// false (cycle_thread:=false): the manager has no such thread.
+TEST(CycleThread, TheCycleRunsOnItsOwnThreadAsConfigured)
+{
+  bool expected = true;
+  ros::NodeHandle("~").param("expect_cycle_thread", expected, true);
+  ros::NodeHandle nh;
+  ASSERT_TRUE(ros::topic::waitForMessage<sensor_msgs::JointState>(names::kJointCommand, nh,
+                                                                 ros::Duration(kStartupTimeout)))
+      << "no joint_command: the pipeline is not up";
+  const long tid = managerThread("sca_manager", self_collision_avoidance::kCycleThreadName);
+  if (!expected)
+  {
+    EXPECT_EQ(tid, 0) << "a thread named " << self_collision_avoidance::kCycleThreadName << " with cycle_thread false";
+    return;
+  }
+  ASSERT_NE(tid, 0) << "no thread named " << self_collision_avoidance::kCycleThreadName << " in sca_manager";
+  const long before = voluntarySwitches(tid);
+  ros::WallDuration(1.0).sleep();
+  const long after = voluntarySwitches(tid);
+  ASSERT_GE(before, 0);
+  EXPECT_GE(after - before, 100) << "the cycle thread hardly runs: the cycle is elsewhere";
 }
 
 TEST(RealtimeExec, BadArgumentsAreRefused)

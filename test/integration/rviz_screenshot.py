@@ -10,8 +10,11 @@ display must show the scene, not an empty or uniform view:
     grey, seen through the zone capsules);
   - the zone markers: the green of the free zone (self distance, namespace fine) and the warm
     colours of the warning/yellow zone and the targets.
-Screenshots are taken until they show all of it (rviz starts slowly on a loaded machine) or the
-time is up; the last one stays as ROS_HOME/test_artifacts/rviz/sca_rviz.png (path printed)."""
+The robot is checked at its rest posture, before the target moves (the view is then the same in
+every run; the hand reaching the target may make the robot walk and turn), the warm markers once
+the hand is at the target. Screenshots are taken until they show what is checked (rviz starts
+slowly on a loaded machine) or the time is up; the last of each stays in
+ROS_HOME/test_artifacts/rviz/ as sca_rviz_rest.png and sca_rviz.png (paths printed)."""
 import os
 import sys
 import time
@@ -90,48 +93,62 @@ def analyse(rgb, background):
             "green": green.sum() / area, "warm": warm.sum() / area}
 
 
-def complete(stats):
-    return (bool(stats) and MIN_BACKGROUND <= stats["background"] <= MAX_BACKGROUND and stats["robot"] >= MIN_ROBOT
-            and stats["green"] >= MIN_GREEN and stats["warm"] >= MIN_WARM)
+def complete(stats, robot, warm):
+    """The view is there with its green markers, and the robot and the warm markers if asked for."""
+    return (bool(stats) and MIN_BACKGROUND <= stats["background"] <= MAX_BACKGROUND
+            and stats["green"] >= MIN_GREEN and (not robot or stats["robot"] >= MIN_ROBOT)
+            and (not warm or stats["warm"] >= MIN_WARM))
 
 
 class RvizScreenshotTest(unittest.TestCase):
-    def test_rviz_shows_robot_and_zone_markers(self):
-        helpers.wait_for_pipeline(STARTUP_TIMEOUT)
-        out = helpers.artifact_dir("rviz")
-        png = os.path.join(out, "sca_rviz.png")
-        if os.path.exists(png):
-            os.remove(png)
-        xvfb, display = helpers.start_xvfb(*SCREEN)
-        env = dict(os.environ, DISPLAY=display, LIBGL_ALWAYS_SOFTWARE="1", QT_X11_NO_MITSHM="1")
-        rviz = helpers.roslaunch_include("rviz", env=env, log=os.path.join(out, "rviz.log"))
-        try:
-            targets = helpers.Targets()
-            final = helpers.run_case(targets, "fig5b_inside_yellow", REACH_TOLERANCE, REACH_TIMEOUT)
-            print(f"[ rviz ] the hand moved to the Fig. 5b target: {final:.4f} m from it")
-            background = background_colour()
-            stats = {}
-            end = time.monotonic() + RENDER_TIMEOUT
-            while time.monotonic() < end and not rospy.is_shutdown():
-                self.assertTrue(rviz.alive(), "rviz.launch stopped: see " + os.path.join(out, "rviz.log"))
-                shot = ImageGrab.grab(xdisplay=display).convert("RGB")
-                stats = analyse(np.asarray(shot), background)
-                shot.save(png)
-                if complete(stats):
-                    break
-                time.sleep(2.0)
-        finally:
-            rviz.stop()
-            xvfb.stop()
+    def screenshot(self, rviz, display, background, png, done):
+        """Screenshots into png until done(stats) or RENDER_TIMEOUT; the last stats."""
+        stats = {}
+        end = time.monotonic() + RENDER_TIMEOUT
+        while time.monotonic() < end and not rospy.is_shutdown():
+            self.assertTrue(rviz.alive(), "rviz.launch stopped: see its log beside " + png)
+            shot = ImageGrab.grab(xdisplay=display).convert("RGB")
+            stats = analyse(np.asarray(shot), background)
+            shot.save(png)
+            if done(stats):
+                break
+            time.sleep(2.0)
         print(f"[ rviz ] screenshot {png}: {stats}")
         self.assertTrue(stats, f"no 3D view (background {background}) in the screenshot {png}")
         self.assertGreaterEqual(stats["background"], MIN_BACKGROUND, f"3D view too small: {png}")
         self.assertLessEqual(stats["background"], MAX_BACKGROUND, f"empty scene: {png}")
-        self.assertGreaterEqual(stats["robot"], MIN_ROBOT, f"no robot model: {png}")
         self.assertGreaterEqual(stats["green"], MIN_GREEN, f"no free-zone (green) markers: {png}")
-        self.assertGreaterEqual(stats["warm"], MIN_WARM, f"no warning/yellow zone or target markers: {png}")
         with Image.open(png) as image:
             self.assertEqual(image.size, SCREEN)
+        return stats
+
+    def test_rviz_shows_robot_and_zone_markers(self):
+        helpers.wait_for_pipeline(STARTUP_TIMEOUT)
+        out = helpers.artifact_dir("rviz")
+        rest_png = os.path.join(out, "sca_rviz_rest.png")
+        png = os.path.join(out, "sca_rviz.png")
+        for p in (rest_png, png):
+            if os.path.exists(p):
+                os.remove(p)
+        xvfb, display = helpers.start_xvfb(*SCREEN)
+        env = dict(os.environ, DISPLAY=display, LIBGL_ALWAYS_SOFTWARE="1", QT_X11_NO_MITSHM="1")
+        rviz = helpers.roslaunch_include("rviz", env=env, log=os.path.join(out, "rviz.log"))
+        background = background_colour()
+        try:
+            # The robot at its rest posture, where it starts: the view of the shipped config is
+            # the same in every run (after a case the robot may have walked and turned).
+            stats = self.screenshot(rviz, display, background, rest_png,
+                                    lambda s: complete(s, robot=True, warm=False))
+            self.assertGreaterEqual(stats["robot"], MIN_ROBOT, f"no robot model: {rest_png}")
+            # A hand inside the yellow zone: its markers.
+            targets = helpers.Targets()
+            final = helpers.run_case(targets, "fig5b_inside_yellow", REACH_TOLERANCE, REACH_TIMEOUT)
+            print(f"[ rviz ] the hand moved to the Fig. 5b target: {final:.4f} m from it")
+            stats = self.screenshot(rviz, display, background, png, lambda s: complete(s, robot=False, warm=True))
+            self.assertGreaterEqual(stats["warm"], MIN_WARM, f"no warning/yellow zone or target markers: {png}")
+        finally:
+            rviz.stop()
+            xvfb.stop()
 
 
 if __name__ == "__main__":
