@@ -40,8 +40,11 @@ MAX_BACKGROUND = 0.995  # ... and something is drawn on it
 MIN_ROBOT = 0.002  # solid grey region of the robot model
 MIN_GREEN = 0.002  # free-zone markers
 MIN_WARM = 0.0005  # warning / yellow zone markers and the target spheres
-PALE_MIN_CHANNEL = 100  # 0-255: the darkest channel of a pixel of the robot seen through a capsule
-PALE_MAX_SATURATION = 0.45
+# A pixel of the robot seen through a capsule: its darkest channel at least this (0-255) and its
+# saturation at most this. Set from renders of sca.rviz with the Robot display on and off: with it
+# off no pixel of the view passes; the capsules' own highlights alone would not reach MIN_ROBOT.
+PALE_MIN_CHANNEL = 60
+PALE_MAX_SATURATION = 0.5
 
 
 def background_colour():
