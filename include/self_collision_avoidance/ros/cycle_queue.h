@@ -3,8 +3,8 @@
 /// thread of its own. The cycle is a chain of in-process messages (joint_states → self_distance →
 /// task_intervals and joint_center → joint_command); on the nodelet manager's queues each link of
 /// it wakes two threads, the manager's queue thread and then a worker. On this queue the message a
-/// callback publishes is taken by the same thread as soon as that callback returns, without a
-/// wake-up (docs/performance.md). Each nodelet still guards its own state with its own mutex, so
+/// callback publishes to another nodelet is taken by the same thread, after the callbacks queued
+/// before it, without a wake-up (docs/performance.md). Each nodelet still guards its own state with its own mutex, so
 /// its other callbacks (timers, services, targets) may stay on the manager's threads.
 #pragma once
 

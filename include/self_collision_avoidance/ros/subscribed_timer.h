@@ -45,8 +45,6 @@ public:
     timer_.stop();
   }
 
-  const ros::Publisher& publisher() const { return publisher_; }
-
 private:
   void onTimer()
   {
