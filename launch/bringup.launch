@@ -6,7 +6,7 @@
   <arg name="urdf" default="$(find self_collision_avoidance)/urdf/$(arg robot).urdf" doc="URDF path (overrides robot)"/>
   <arg name="config" default="$(find self_collision_avoidance)/config/$(arg robot).yaml" doc="robot YAML path (overrides robot)"/>
   <arg name="sim" default="true" doc="start the kinematic simulator"/>
-  <arg name="display_rate" default="100.0" doc="Hz (sim): the simulator's joint states again on sca/display_joint_states, which robot_state_publisher reads (the pipeline reads joint_states at the control rate)"/>
+  <arg name="display_rate" default="50.0" doc="Hz (sim): the simulator's joint states again on sca/display_joint_states, which robot_state_publisher reads (the pipeline reads joint_states at the control rate); robot_state_publisher publishes /tf at most at its publish_frequency (50 Hz, launch/include/robot.launch)"/>
   <arg name="rviz" default="false" doc="open rviz with the shipped config and the hand-target interactive markers"/>
   <arg name="record" default="false" doc="record a bag of every pipeline topic into record_dir"/>
   <arg name="record_dir" default="$(env HOME)/.ros" doc="folder for the bag (record:=true)"/>

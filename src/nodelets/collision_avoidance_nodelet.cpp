@@ -13,6 +13,7 @@
 #include <self_collision_avoidance/ros/avoidance_parameters.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/cycle_queue.h>
+#include <self_collision_avoidance/ros/shared_tf.h>
 #include <self_collision_avoidance/ros/message_checks.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
@@ -29,8 +30,6 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
-#include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
@@ -70,8 +69,7 @@ private:
   std::shared_ptr<const KinematicModel> model_;
   RobotConfig robot_;
   std::string root_frame_;
-  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::shared_ptr<SharedTfBuffer> tf_;  // the process's; before target_listener_, which reads it
   double tf_timeout_ = 0.05;
 
   ros::Publisher joint_center_pub_, task_intervals_pub_, emergency_stop_pub_, state_pub_, marker_pub_;
@@ -148,8 +146,7 @@ void CollisionAvoidanceNodelet::onInit()
   out_ = avoidance_->makeOutput();
   targets_.assign(robot_.effectors.size(), EffectorTarget());
   q_ = robot_.rest_posture;
-  tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  tf_ = SharedTfBuffer::acquire(nh);
 
   // --- Advertise. ------------------------------------------------------------------------------
   joint_center_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCenter, names::kRecordedQueueSize);
@@ -186,7 +183,7 @@ void CollisionAvoidanceNodelet::onInit()
   for (const Effector& effector : robot_.effectors)
     effectors.push_back(effector.name);
   target_listener_ = std::make_unique<TargetListener>(
-      nh, effectors, root_frame_, *tf_buffer_, tf_timeout_, robot_.input_checks,
+      nh, effectors, root_frame_, tf_->buffer(), tf_timeout_, robot_.input_checks,
       [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
       [this](const std::string& topic, const std::string& reason) {
         SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid target",

@@ -13,6 +13,7 @@
 #include <self_collision_avoidance/motion_control.h>
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/cycle_queue.h>
+#include <self_collision_avoidance/ros/shared_tf.h>
 #include <self_collision_avoidance/ros/message_checks.h>
 #include <self_collision_avoidance/ros/motion_control_messages.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
@@ -29,8 +30,6 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
-#include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
@@ -76,8 +75,7 @@ private:
   std::string root_frame_;
   MotionControlConfig config_;
   InputChecks checks_;
-  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::shared_ptr<SharedTfBuffer> tf_;  // the process's; before target_listener_, which reads it
 
   ros::Publisher joint_command_pub_;
   ros::Publisher walk_request_pub_;
@@ -176,8 +174,7 @@ void MotionControlNodelet::onInit()
   joint_center_map_ = std::make_unique<JointNameMap>(*model_);
   joint_state_q_ = input_.q;
   joint_center_q_ = input_.joint_center;
-  tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  tf_ = SharedTfBuffer::acquire(nh);
 
   // --- Advertise. ------------------------------------------------------------------------------
   joint_command_pub_ = nh.advertise<sensor_msgs::JointState>(names::kJointCommand, names::kRecordedQueueSize);
@@ -198,7 +195,7 @@ void MotionControlNodelet::onInit()
   // Targets, on a thread of their own: one waiting up to tf_timeout for its transform never
   // holds up the control cycle (include/self_collision_avoidance/ros/target_listener.h).
   target_listener_ = std::make_unique<TargetListener>(
-      nh, effector_names_, root_frame_, *tf_buffer_, config_.tf_timeout, checks_,
+      nh, effector_names_, root_frame_, tf_->buffer(), config_.tf_timeout, checks_,
       [this](int e, const Eigen::Vector3d& target) { acceptTarget(e, target); },
       [this](const std::string& topic, const std::string& reason) {
         SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; keeping the last valid target",

@@ -1,12 +1,11 @@
 #include <self_collision_avoidance/ros/cycle_queue.h>
 
 #include <self_collision_avoidance/config_util.h>
+#include <self_collision_avoidance/ros/process_shared.h>
 
 #include <boost/make_shared.hpp>
 #include <pthread.h>
 #include <xmlrpcpp/XmlRpcValue.h>
-
-#include <mutex>
 
 namespace self_collision_avoidance
 {
@@ -35,16 +34,7 @@ CycleQueue::~CycleQueue()
 
 std::shared_ptr<CycleQueue> CycleQueue::acquire()
 {
-  static std::mutex mutex;
-  static std::weak_ptr<CycleQueue> current;
-  std::lock_guard<std::mutex> lock(mutex);
-  std::shared_ptr<CycleQueue> queue = current.lock();
-  if (!queue)
-  {
-    queue.reset(new CycleQueue);
-    current = queue;
-  }
-  return queue;
+  return processShared<CycleQueue>([] { return std::shared_ptr<CycleQueue>(new CycleQueue); });
 }
 
 std::shared_ptr<CycleQueue> acquireCycleQueue(const ros::NodeHandle& pnh, const std::string& name)

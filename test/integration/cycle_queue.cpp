@@ -3,13 +3,16 @@
 // messages on it (as joint_states → self_distance → joint_command) runs on that one thread; the
 // private parameter that chooses it is validated. The pipeline runs on it in every pipeline
 // rostest (the default) and off it in cycle_thread_off.test; cycle_source.cpp's CycleThread test
-// checks which thread the cycle runs on.
+// checks which thread the cycle runs on. The process's shared tf buffer
+// (include/self_collision_avoidance/ros/shared_tf.h) is held the same way.
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/ros/cycle_queue.h>
+#include <self_collision_avoidance/ros/shared_tf.h>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_msgs/Int32.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -112,6 +115,43 @@ TEST(CycleQueue, ItsParameterIsABoolNamedInTheError)
   }
   pnh.setParam("cycle_thread", 1);
   EXPECT_THROW(sca::acquireCycleQueue(pnh, "cycle_thread"), sca::ConfigError);
+}
+
+TEST(SharedTfBuffer, HoldersShareOneBufferThatListens)
+{
+  ros::NodeHandle nh;
+  std::shared_ptr<sca::SharedTfBuffer> a = sca::SharedTfBuffer::acquire(nh);
+  std::shared_ptr<sca::SharedTfBuffer> b = sca::SharedTfBuffer::acquire(nh);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(&a->buffer(), &b->buffer());
+
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  geometry_msgs::TransformStamped transform;
+  transform.header.stamp = ros::Time::now();
+  transform.header.frame_id = "shared_tf_parent";
+  transform.child_frame_id = "shared_tf_child";
+  transform.transform.translation.x = 0.25;
+  transform.transform.rotation.w = 1.0;
+  broadcaster.sendTransform(transform);
+  std::string error;
+  ASSERT_TRUE(b->buffer().canTransform("shared_tf_parent", "shared_tf_child", ros::Time(0),
+                                       ros::Duration(kTimeout), &error))
+      << error;
+  EXPECT_DOUBLE_EQ(a->buffer().lookupTransform("shared_tf_parent", "shared_tf_child", ros::Time(0))
+                       .transform.translation.x,
+                   0.25);
+
+  std::weak_ptr<sca::SharedTfBuffer> gone = a;
+  a.reset();
+  EXPECT_FALSE(gone.expired()) << "released while a holder is left";
+  b.reset();
+  EXPECT_TRUE(gone.expired()) << "kept after the last holder let go";
+  std::shared_ptr<sca::SharedTfBuffer> again = sca::SharedTfBuffer::acquire(nh);
+  ASSERT_TRUE(again) << "a new one after the last let go";
+  EXPECT_TRUE(again->buffer().canTransform("shared_tf_parent", "shared_tf_child", ros::Time(0),
+                                           ros::Duration(kTimeout), &error))
+      << "the new buffer does not listen: " << error;
 }
 
 }  // namespace
