@@ -26,10 +26,14 @@
 ///     actual position"): per effector with a target, a trajectory point x_traj follows the
 ///     commanded target x_c = commandedTarget(target, interval) (Section III.C) through a first-
 ///     order low pass, x_traj += (x_c - x_traj)(1 - exp(-dt/tau)), each step at most
-///     max_effector_speed * dt long. x_traj starts at the actual position when a target appears,
-///     so nothing jumps. The task velocity is the trajectory's own velocity plus a feedback of the
-///     tracking error, xdot = xdot_traj + tracking_gain (x_traj - x), bounded to
-///     max_effector_speed.
+///     max_effector_speed * dt long. x_traj starts at the actual position when a target appears
+///     (x: the effector at q_ref of step 1), and it is then kept within
+///     max_effector_speed / tracking_gain of x, the lead at which the feedback alone asks for
+///     the full speed: a hand held back does not leave its trajectory running ahead (the paper
+///     filters the difference to the actual position; docs/method.md, departure 13). The task
+///     velocity is the low pass's step per period plus a feedback of the tracking error,
+///     xdot = step / dt + tracking_gain (x_traj - x), bounded to max_effector_speed, so the
+///     commanded motion never jumps.
 ///  3. Whole-body inverse kinematics (eqs. 1-4). J stacks the 3 x n position Jacobians of all
 ///     configured effectors at their frame origins (rows of an effector without a target are
 ///     zero: no task, Fig. 5a). Columns of DOFs outside the IK are zero: the walking DOFs except
@@ -107,9 +111,12 @@
 /// frame) lies above or below the target (walking.gain times the mean horizontal offset of the
 /// stalled effectors' targets from their anchors). The arm then ends near its joint center, and
 /// as the base carries the body away from between the hand and its target, the avoidance lets go
-/// and the hand reaches the target. A stalled effector walks until it is within the threshold;
-/// walking stops when none is stalled and the base has settled (speed below stop_speed, yaw rate
-/// below stop_yaw_rate). The walking DOFs' velocities are the walk request (zero when not
+/// and the hand reaches the target. A stalled effector walks until it is within the threshold.
+/// Once none walks, the base decelerates to a stand within stall_time (from its top speed), and
+/// walking stops when it is slower than stop_speed and stop_yaw_rate: a hand the avoidance holds
+/// in the yellow zone of a body part that walks with it (a leg that is not commanded) keeps a
+/// task velocity that moving the whole body never removes, which the base would otherwise track
+/// on and on. The walking DOFs' velocities are the walk request (zero when not
 /// walking); a kinematic simulator executes them as ordinary joints.
 ///
 /// A walk that cannot help: once the base has arrived (slower than stop_speed, or after a bounded
@@ -441,6 +448,8 @@ private:
   // Walking, and the base (the last command's walk velocity) still faster than stop_speed: a
   // walk's progress is judged once the base has arrived.
   bool baseOnItsWay() const;
+  // An effector with a target is stalled or released: walking goes on.
+  bool anyEffectorWalks() const;
   // A walking DOF while not walking: outside the IK.
   bool excludedFromIk(int dof) const;
   // q - center, the short way round for continuous joints.

@@ -14,17 +14,35 @@ namespace
 // stops closing in) before the walk is judged: walking and a release never go on unbounded.
 constexpr double kArrivalStallTimes = 30.0;
 
+// Scales `v` down to length max_length if it is longer; returns whether it did.
+bool limitLength(Eigen::Vector3d& v, double max_length)
+{
+  const double length = v.norm();
+  if (length > max_length)
+  {
+    v *= max_length / length;
+    return true;
+  }
+  return false;
+}
+
 // Moves `point` toward `goal` by the first-order low pass of time constant tau over dt, at
 // most max_step; returns the step taken.
 Eigen::Vector3d lowPassStep(Eigen::Vector3d& point, const Eigen::Vector3d& goal, double dt, double tau,
                             double max_step)
 {
   Eigen::Vector3d step = (goal - point) * (1.0 - std::exp(-dt / tau));
-  const double length = step.norm();
-  if (length > max_step)
-    step *= max_step / length;
+  limitLength(step, max_step);
   point += step;
   return step;
+}
+
+// Moves `point` onto the ball of radius max_lead around `anchor` when it lies outside it.
+void limitLead(Eigen::Vector3d& point, const Eigen::Vector3d& anchor, double max_lead)
+{
+  Eigen::Vector3d lead = point - anchor;
+  if (limitLength(lead, max_lead))
+    point = anchor + lead;
 }
 }  // namespace
 
@@ -108,10 +126,14 @@ bool MotionController::trackTrajectories(double dt)
       s.resetWalkTriggers();
     }
     const Eigen::Vector3d step = lowPassStep(s.trajectory, o.commanded_target, dt, tau, vmax * dt);
+    // Section IV filters the difference between the target and the actual position. Kept
+    // within the lead at which the feedback alone asks for the full speed, the trajectory does
+    // not run on ahead of a hand held back (a joint limit, the avoidance) and then pull the hand
+    // on after the commanded target has turned back (docs/method.md, departure 13). The
+    // feedforward stays the low pass's own step: the bound moves the point, not the target.
+    limitLead(s.trajectory, o.position, vmax / config_.tracking_gain);
     Eigen::Vector3d xdot = step / dt + config_.tracking_gain * (s.trajectory - o.position);
-    const double speed = xdot.norm();
-    if (speed > vmax)
-      xdot *= vmax / speed;
+    limitLength(xdot, vmax);
     xdot_.segment<3>(row) = xdot;
     o.trajectory = s.trajectory;
 
@@ -265,6 +287,12 @@ void MotionController::addWalkingBias()
 // Step 4: the admissible velocity interval of each DOF (position and velocity limits).
 void MotionController::computeVelocityBounds(double dt)
 {
+  // No effector walks any more (each within the threshold, or its walk has ended): the base
+  // decelerates to a stand within stall_time from its top speed instead of tracking the task
+  // on. A hand the avoidance holds in the yellow zone of a body part that walks with it (a leg
+  // the controller does not command) keeps a task velocity, since eq. 10's displacement moves
+  // with the body, which walking never removes: the base would run away.
+  const bool stopping = walking_ && !anyEffectorWalks();
   for (int i = 0; i < n_; ++i)
   {
     if (excludedFromIk(i))
@@ -277,9 +305,23 @@ void MotionController::computeVelocityBounds(double dt)
     // it slows down smoothly instead of snapping onto the limit within one cycle. q_ref is
     // inside the limits, so 0 is always admissible.
     const double approach = std::min(config_.joint_limit_gain, 1.0 / dt);
-    vel_lo_[i] = std::min(0.0, std::max(-velocity_limit_[i], approach * (lower_[i] - q_ref_[i])));
-    vel_hi_[i] = std::max(0.0, std::min(velocity_limit_[i], approach * (upper_[i] - q_ref_[i])));
+    double limit = velocity_limit_[i];
+    if (stopping && isWalkingDof(i))
+    {
+      const double top = i == config_.walking.yaw_dof ? config_.walking.max_yaw_rate : config_.walking.max_speed;
+      limit = std::min(limit, std::max(0.0, std::abs(out_.qdot_cmd[i]) - top / config_.walking.stall_time * dt));
+    }
+    vel_lo_[i] = std::min(0.0, std::max(-limit, approach * (lower_[i] - q_ref_[i])));
+    vel_hi_[i] = std::max(0.0, std::min(limit, approach * (upper_[i] - q_ref_[i])));
   }
+}
+
+bool MotionController::anyEffectorWalks() const
+{
+  for (const EffectorState& s : state_)
+    if (s.has_target && s.walks())
+      return true;
+  return false;
 }
 
 // Step 4: eq. 3 solved, scaled for the velocity limits, DOFs locked at the bounds they leave
@@ -483,11 +525,7 @@ void MotionController::stopWalkingWhenSettled()
   if (!walking_)
     return;
   const WalkingConfig& w = config_.walking;
-  bool below = true;
-  for (std::size_t e = 0; e < state_.size(); ++e)
-    if (state_[e].has_target && state_[e].walks())
-      below = false;
-  if (below && out_.walk_velocity.head<2>().norm() < w.stop_speed &&
+  if (!anyEffectorWalks() && out_.walk_velocity.head<2>().norm() < w.stop_speed &&
       std::abs(out_.walk_velocity[2]) < w.stop_yaw_rate)
     walking_ = false;  // (a failed walk stays failed: the target walks no more)
 }

@@ -244,13 +244,15 @@ TEST(BringupHumanoidUrdf, FarTargetIsReachedByWalking)
   const KinematicModel& model = h.model();
   const int x = model.dofIndex(model.planarBase()->x);
   const double base_before = h.q()[x];
-  // 0.6 m in front of the hand: beyond the arm's reach, so the base has to walk.
-  const Eigen::Vector3d target = h.wrist(right) + Eigen::Vector3d(0.6, 0.0, 0.0);
+  // 1 m in front of the hand: beyond the arm's reach by more than the walk asserted below, on
+  // every robot tested (the arms of the G1 and the H1 add less than 0.5 m forward from rest).
+  const Eigen::Vector3d target = h.wrist(right) + Eigen::Vector3d(1.0, 0.0, 0.0);
   h.publishTarget(right, target);
   EXPECT_TRUE(h.waitFor([&] { return (h.wrist(right) - target).norm() < kReachTolerance; }, 2 * kTimeout))
       << "not reached: hand " << h.wrist(right).transpose() << ", target " << target.transpose();
   EXPECT_GT(walk.maxWalkSpeed(), 0.0) << "walk_request never asked to walk";
-  EXPECT_GT(h.q()[x] - base_before, 0.2) << "the base did not walk forward";
+  EXPECT_GT(h.q()[x] - base_before, 0.5) << "the base did not walk forward";
+  std::printf("[ INFO     ] the base walked %.3f m forward\n", h.q()[x] - base_before);
   const std::string root = model.linkName(model.urdfRootLink());
   ros::WallDuration(0.2).sleep();
   const geometry_msgs::TransformStamped tf = tfBuffer().lookupTransform(model.planarBase()->frame, root, ros::Time(0));

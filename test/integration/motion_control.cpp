@@ -601,15 +601,18 @@ TEST(MotionControl, OutOfReachTargetEndsAtTheNearestPointWithoutOscillation)
   Eigen::MatrixXd J(3, h.model().dofCount());
   h.model().pointJacobian(state, h.config().effectors[left].link_index, x, J);
   // A hand that stalls more than the threshold off horizontally walks under the target: then
-  // walking must have ended, with the wrist below the target within the threshold.
-  const bool walked = h.walkMaxSpeed() > 0.0;
+  // walking must have ended, and walking on (the base carrying the rest of the horizontal error
+  // h, the distance d becoming sqrt(d^2 - h^2)) brings it no closer than the experiment's
+  // reach_tolerance, its out_of_reach criterion (docs/method.md, departure 4).
   EXPECT_EQ(h.walkLastSpeed(), 0.0) << "still walking";
-  EXPECT_LT((target - x).head<2>().norm(), h.control().walking.threshold) << "the wrist is not below the target";
+  const double h_off = (target - x).head<2>().norm(), d_off = (target - x).norm();
+  EXPECT_LT(d_off - std::sqrt(d_off * d_off - h_off * h_off), judge.reach_tolerance)
+      << "the wrist is not below the target";
   for (int i = 0; i < J.cols(); ++i)
   {
     const Dof& d = h.model().dofs()[i];
-    if (d.name.rfind("walk_", 0) == 0 && !walked)
-      continue;  // walking starts only for a horizontal error above its threshold
+    if (d.name.rfind("walk_", 0) == 0)
+      continue;  // what walking on would gain is checked above
     const double rate = direction.dot(J.col(i));
     const bool blocked = (rate > 0 && q[i] >= d.upper - 1e-9) || (rate < 0 && q[i] <= d.lower + 1e-9);
     if (!blocked)

@@ -19,6 +19,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 
 namespace self_collision_avoidance
@@ -241,6 +242,51 @@ TEST_F(MotionControlTest, ReachesReachableTargetsExactlyWithoutWalking)
   EXPECT_LT((effectorPosition(input_.q, left_) - left).norm(), 1e-6);
   EXPECT_LT((effectorPosition(input_.q, right_) - right).norm(), 1e-6);
   EXPECT_EQ(input_.q[dof("walk_x")], 0.0);
+}
+
+// A hand held back (here: the plant does not move for 0.5 s, as an arm at a joint limit or pushed
+// by the avoidance) keeps its trajectory point within max_effector_speed / tracking_gain (header,
+// step 2). When the task interval then moves the commanded target behind the hand, the hand
+// turns back within that lead instead of being pulled on by a trajectory that ran ahead.
+// Several distances behind: the low pass's step and the feedback balance at one of them.
+TEST_F(MotionControlTest, AHandHeldBackDoesNotLeaveItsTrajectoryRunningAhead)
+{
+  h_.config.walking.enabled = false;
+  const double max_lead = h_.config.max_effector_speed / h_.config.tracking_gain;
+  for (const double behind : {0.02, 0.05, 0.1})
+  {
+    makeController();
+    const Eigen::Vector3d start = effectorPosition(input_.q, left_);
+    const Eigen::Vector3d target = reachablePoint(left_, -1.4, -0.3);
+    ASSERT_GT((target - start).norm(), 0.2);
+    setTarget(left_, target);
+    const Eigen::VectorXd held = input_.q;
+    double lead = 0.0;
+    for (int k = 0; k < 500; ++k)
+    {
+      input_.q = held;
+      const MotionControlOutput& out = controller_->step(input_);
+      lead = std::max(lead, (out.effectors[left_].trajectory - out.effectors[left_].position).norm());
+    }
+    EXPECT_LE(lead, max_lead * (1.0 + 1e-9));
+    EXPECT_GT(lead, 0.5 * max_lead);  // the bound is what limits it
+
+    // Released, with the commanded target `behind` the hand (toward where it started).
+    const Eigen::Vector3d released = effectorPosition(input_.q, left_);
+    const Eigen::Vector3d back = (start - target).normalized();
+    input_.effectors[left_].interval = spannedBox(released + behind * back - target);
+    double overshoot = 0.0;  // m, how far the hand went on away from the commanded target
+    for (int k = 0; k < 2000; ++k)
+    {
+      cycle();
+      overshoot = std::max(overshoot, -(effectorPosition(input_.q, left_) - released).dot(back));
+    }
+    // At most the lead it was released with (unbounded, the trajectory would have run on by up to
+    // max_effector_speed times the 0.5 s held).
+    EXPECT_LE(overshoot, max_lead) << behind << " m behind: pulled on away from the commanded target";
+    EXPECT_LT((effectorPosition(input_.q, left_) - (released + behind * back)).norm(), 1e-3)
+        << behind << " m behind: the commanded target is not reached";
+  }
 }
 
 TEST_F(MotionControlTest, EffectorSpeedStaysWithinTheTrajectoryBound)
@@ -759,11 +805,15 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
                 std::hypot(input_.q[dof("walk_x")], input_.q[dof("walk_y")]));
     if (c.walking)
     {
-      // The hand stalls below the target and walks under it; walking must then have ended, with
-      // the hand closer horizontally than the threshold.
+      // The hand stalls below the target and walks under it; walking must then have ended, and
+      // walking on (the base carried the rest of the horizontal error h, the distance d becoming
+      // sqrt(d^2 - h^2)) brings it no closer than the experiment's reach_tolerance: its
+      // out_of_reach criterion. The base stops once its walk has ended, not when it has settled
+      // exactly under the target (docs/method.md, departure 4).
       EXPECT_FALSE(walking);
-      EXPECT_LT((target - effectorPosition(input_.q, left_)).head<2>().norm(), h_.config.walking.threshold)
-          << "walking would have brought it closer";
+      const Eigen::Vector3d error = target - effectorPosition(input_.q, left_);
+      const double h = error.head<2>().norm(), d = error.norm();
+      EXPECT_LT(d - std::sqrt(d * d - h * h), judge.reach_tolerance) << "walking would have brought it closer";
     }
     else
     {
@@ -792,9 +842,8 @@ TEST_F(MotionControlTest, OutOfReachTargetSettlesAtTheNearestPointWithoutOscilla
     for (int i = 0; i < J.cols(); ++i)
     {
       const Dof& d = h_.model->dofs()[i];
-      // Walking DOFs only count when the robot walked (a horizontal deviation below the walking
-      // threshold is left to the arm, checked above).
-      if (d.name.rfind("walk_", 0) == 0 && !walked)
+      // Walking DOFs: what walking on would gain is checked above.
+      if (d.name.rfind("walk_", 0) == 0)
         continue;
       const double rate = direction.dot(J.col(i));  // distance decrease per unit q_i increase
       const bool blocked = (rate > 0 && input_.q[i] >= d.upper - 1e-9) || (rate < 0 && input_.q[i] <= d.lower + 1e-9);
@@ -1008,6 +1057,37 @@ TEST_F(WalkTriggerTest, AHandHeldBackWalksAndAWalkThatCannotHelpEnds)
   EXPECT_LT(last_walk, 12.0) << "the walk went on: it must end once it cannot help";
 }
 
+TEST_F(WalkTriggerTest, AHandPushedOnByTheBodyItWalksWithStopsTheBase)
+{
+  // A hand the avoidance holds in the yellow zone of a body part that walks with it (the thigh
+  // of a robot whose legs are not commanded): the commanded target stays displaced from the hand
+  // however far the whole body moves, so the task velocity never goes to zero. Once no walk is
+  // left (the walk, the release, the walk of the reach again), the base must come to a stand
+  // and walking must end, not carry on tracking that task.
+  const Eigen::Vector3d target = reachablePoint(left_, -1.2, -0.6);
+  const Eigen::Vector3d push(0.0, 0.03, 0.0);  // away from the target, relative to the hand
+  setTarget(left_, target);
+  const WalkingConfig& w = h_.config.walking;
+  double last_walk = -1.0, t = 0.0;
+  Eigen::Vector2d base_at_30s = Eigen::Vector2d::Zero();
+  const int steps = static_cast<int>(std::lround(40.0 / input_.dt));
+  for (int k = 0; k < steps; ++k)
+  {
+    t += input_.dt;
+    input_.effectors[left_].interval = spannedBox(effectorPosition(input_.q, left_) + push - target);
+    if (cycle().walking)
+      last_walk = t;
+    if (k + 1 == steps * 3 / 4)
+      base_at_30s = Eigen::Vector2d(input_.q[dof("walk_x")], input_.q[dof("walk_y")]);
+  }
+  const Eigen::Vector2d base(input_.q[dof("walk_x")], input_.q[dof("walk_y")]);
+  std::printf("pushed on while walking: last walk at %.3f s, base at (%.4f, %.4f) m\n", last_walk, base.x(), base.y());
+  ASSERT_GT(last_walk, w.stall_time) << "a hand held back from its target never walked";
+  EXPECT_LT(last_walk, 30.0) << "walking went on after every walk had ended";
+  EXPECT_EQ(cycle().walk_velocity.norm(), 0.0);
+  EXPECT_EQ((base - base_at_30s).norm(), 0.0) << "the base still moved in the last 10 s";
+}
+
 TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
 {
   const Eigen::Vector3d start = effectorPosition(input_.q, left_);
@@ -1021,48 +1101,61 @@ TEST_F(MotionControlTest, ReachableDistantTargetDoesNotTriggerWalking)
 
 // A loop with latency: each joint state reports the command of two cycles before (the servo had
 // not yet received the last one). Stepping from that measurement sends a position already sent,
-// again: the hand moves at half speed, far behind its trajectory. Starting from the last command
-// within command_lead steps of the measurement (header, step 1) tracks as the perfect plant
-// does, and no command is more than 1 + command_lead velocity steps from the measurement it was
-// computed from. Neither walks: a hand that lags but closes in has not stalled.
+// again: the hand moves at half speed, far behind where a loop without latency has it. Starting
+// from the last command within command_lead steps of the measurement (header, step 1) tracks as
+// the loop without latency does, and no command is more than 1 + command_lead velocity steps from
+// the measurement it was computed from. Neither walks: a hand that lags but closes in has not
+// stalled.
 TEST_F(MotionControlTest, LoopLatencyDoesNotSlowTheHandOrStartWalking)
 {
   const Eigen::Vector3d target = reachablePoint(left_, -1.6, -0.2);
   const Eigen::VectorXd vmax = h_.model->velocityLimits();
-  auto run_with_latency = [&](double lead, bool& walked, double& max_lead) {
+  constexpr int kSteps = 4000;
+  // The commanded hand position of every step; latency: cycles between a command and the joint
+  // state that reports it.
+  auto run = [&](double lead, int latency, bool& walked, double& max_lead) {
     MotionControlConfig config = h_.config;
     config.command_lead = lead;
     MotionController controller(h_.model, h_.robot, config);
     MotionControlInput input = controller.makeInput();
     input.effectors[static_cast<std::size_t>(left_)].has_target = true;
     input.effectors[static_cast<std::size_t>(left_)].target = target;
-    Eigen::VectorXd sent_before = input.q, sent_last = input.q;
-    double max_lag = 0.0;  // m, trajectory - position
+    std::vector<Eigen::VectorXd> sent(static_cast<std::size_t>(latency), input.q);
+    std::vector<Eigen::Vector3d> hand;
     walked = false;
     max_lead = 0.0;  // in velocity steps
-    for (int k = 0; k < 4000; ++k)
+    for (int k = 0; k < kSteps; ++k)
     {
-      input.q = sent_before;  // two cycles behind
+      input.q = sent.front();
       const MotionControlOutput& out = controller.step(input);
       walked = walked || out.walking;
-      const EffectorOutput& e = out.effectors[static_cast<std::size_t>(left_)];
-      max_lag = std::max(max_lag, (e.trajectory - e.position).norm());
       for (int i = 0; i < vmax.size(); ++i)
         max_lead = std::max(max_lead, std::abs(out.q_cmd[i] - input.q[i]) / (vmax[i] * input.dt));
-      sent_before = sent_last;
-      sent_last = out.q_cmd;
+      sent.erase(sent.begin());
+      sent.push_back(out.q_cmd);
+      hand.push_back(effectorPosition(out.q_cmd, left_));
     }
-    return max_lag;
+    return hand;
   };
-  bool walked_measured = false, walked_lead = false;
-  double lead_measured = 0.0, lead_lead = 0.0;
-  const double from_measurement = run_with_latency(0.0, walked_measured, lead_measured);
-  const double from_command = run_with_latency(h_.config.command_lead, walked_lead, lead_lead);
-  std::printf("two-cycle latency: max lag behind the trajectory %.4f m stepping from the measurement, %.4f m with "
-              "command_lead %.1f (command at most %.2f / %.2f velocity steps from the measurement)\n",
+  auto max_distance = [](const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      d = std::max(d, (a[k] - b[k]).norm());
+    return d;
+  };
+  bool walked_perfect = false, walked_measured = false, walked_lead = false;
+  double lead_perfect = 0.0, lead_measured = 0.0, lead_lead = 0.0;
+  const std::vector<Eigen::Vector3d> perfect = run(h_.config.command_lead, 1, walked_perfect, lead_perfect);
+  const double from_measurement = max_distance(run(0.0, 2, walked_measured, lead_measured), perfect);
+  const double from_command = max_distance(run(h_.config.command_lead, 2, walked_lead, lead_lead), perfect);
+  std::printf("two-cycle latency: the hand at most %.4f m from the loop without latency stepping from the "
+              "measurement, %.4f m with command_lead %.1f (command at most %.2f / %.2f velocity steps from the "
+              "measurement)\n",
               from_measurement, from_command, h_.config.command_lead, lead_measured, lead_lead);
+  EXPECT_LT((perfect.back() - target).norm(), 1e-6);
   EXPECT_GE(h_.config.command_lead, 2.0);  // covers the two cycles of this loop
   EXPECT_GT(from_measurement, 4.0 * from_command);  // what the lead is for
+  EXPECT_FALSE(walked_perfect);
   EXPECT_FALSE(walked_measured);
   EXPECT_FALSE(walked_lead);
   EXPECT_LE(lead_measured, 1.0 + 1e-9);
