@@ -25,7 +25,8 @@
 ///   Per effector with a target, J its 3 x n position Jacobian at q:
 ///   dH     = dH/dq = W (q - (q + dq)) = -W dq            (eq. 4 around the unfiltered center)
 ///   J#     = M J^T (J M J^T + lambda^2 I)^-1             (the motion control's: damped, metric
-///            M = W_ik^-1, columns of locked DOFs zero)
+///            M = W_ik^-1, columns of locked DOFs zero, and of the DOFs at a joint limit, which
+///            its IK locks there: docs/method.md, departure 14)
 ///   x_disp = -alpha J#^T dH = alpha (J M J^T + lambda^2 I)^-1 J M W dq    (eq. 10)
 ///            the sign is the one that lowers H: H(q + J# x_disp) < H(q) (unit-tested). It is
 ///            where the joint center wants the effector: the task-space part of dq.
@@ -322,6 +323,7 @@ private:
   // Per-cycle storage.
   Eigen::MatrixXd jacobian_a_, jacobian_b_, jacobian_p_, jacobian_e_;
   Eigen::VectorXd dq_, raw_center_, gradient_, tau_;
+  Eigen::VectorXd metric_now_;  // metric_, 0 for the DOFs at a joint limit (eq. 10's J#)
   Eigen::Vector3d dx_sum_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_sum_ = Eigen::Vector3d::Zero();
 

@@ -20,6 +20,7 @@ namespace
 {
 constexpr std::size_t kReasonCapacity = 512;  // reserved so step() never allocates
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kAtLimit = 1e-3;  // rad or m from a joint limit: at it (eq. 10's J#)
 constexpr double kUnitTolerance = 1e-6;  // |normal| - 1 of a self-distance normal
 constexpr double kMaxPointNorm = 1e6;    // m from the root: no closest point of a robot is further
 
@@ -78,6 +79,7 @@ CollisionAvoidance::CollisionAvoidance(const KinematicModel& model, const RobotC
   raw_center_ = Eigen::VectorXd::Zero(n);
   gradient_ = Eigen::VectorXd::Zero(n);
   tau_ = Eigen::VectorXd::Zero(n);
+  metric_now_ = Eigen::VectorXd::Zero(n);
   center_ = params_.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
   intervals_.assign(effectors_.size(), TaskInterval());
   stop_reason_.reserve(kReasonCapacity);
@@ -427,10 +429,15 @@ Eigen::Vector3d CollisionAvoidance::jointCenterDisplacement(const KinematicState
   model_.pointJacobian(state, effectors_[e].link_index, state.link_poses[effectors_[e].link_index].translation(),
                        jacobian_e_);
   // J# = M J^T (J M J^T + lambda^2 I)^-1, so J#^T grad = (J M J^T + lambda^2 I)^-1 J M grad.
+  // A DOF at a joint limit is left out of J#: the motion control locks it there and moves the
+  // effector with the others, so a displacement computed with it would be realized by a
+  // different motion of the arm, one that can close the pair it was meant to open.
+  for (Eigen::Index i = 0; i < metric_now_.size(); ++i)
+    metric_now_[i] = state.q[i] <= lower_[i] + kAtLimit || state.q[i] >= upper_[i] - kAtLimit ? 0.0 : metric_[i];
   Eigen::Matrix3d a = Eigen::Matrix3d::Identity() * (params_.damping * params_.damping);
   for (Eigen::Index i = 0; i < jacobian_e_.cols(); ++i)
-    a.noalias() += metric_[i] * jacobian_e_.col(i) * jacobian_e_.col(i).transpose();
-  tau_ = metric_.cwiseProduct(gradient_);
+    a.noalias() += metric_now_[i] * jacobian_e_.col(i) * jacobian_e_.col(i).transpose();
+  tau_ = metric_now_.cwiseProduct(gradient_);
   const Eigen::Vector3d jm_gradient = jacobian_e_ * tau_;
   // Eq. 10 with the sign that lowers H: x_disp = -alpha J#^T grad H.
   Eigen::Vector3d displacement = -params_.step_width * a.ldlt().solve(jm_gradient);

@@ -121,6 +121,23 @@ protected:
     result.zone = robot.zones.classify(d);
   }
 
+  // One step of a fresh avoidance without the interval filter at the evaluated posture, every
+  // target at its effector (no pull: the displacement is eq. 10's alone).
+  sca::AvoidanceOutput unfilteredStepAtTheEffectors()
+  {
+    sca::CollisionAvoidanceParams unfiltered = params;
+    unfiltered.interval_time_constant = 0.0;
+    sca::CollisionAvoidance avoidance(model, robot, unfiltered);
+    sca::AvoidanceOutput out = avoidance.makeOutput();
+    for (std::size_t e = 0; e < targets.size(); ++e)
+    {
+      targets[e].active = true;
+      targets[e].position = state.link_poses[robot.effectors[e].link_index].translation();
+    }
+    avoidance.step(state, result, targets, dt, out);
+    return out;
+  }
+
   double costH(const Eigen::VectorXd& q, const Eigen::VectorXd& center) const
   {
     const Eigen::VectorXd e = q - center;
@@ -268,16 +285,7 @@ TEST_F(AvoidanceTest, Eq10DisplacementLowersTheCost)
   for (const Eigen::VectorXd& q : postures)
   {
     evaluate(q);
-    sca::CollisionAvoidanceParams unfiltered = params;
-    unfiltered.interval_time_constant = 0.0;
-    sca::CollisionAvoidance avoidance(model, robot, unfiltered);
-    sca::AvoidanceOutput out = avoidance.makeOutput();
-    for (std::size_t e = 0; e < targets.size(); ++e)
-    {
-      targets[e].active = true;
-      targets[e].position = state.link_poses[robot.effectors[e].link_index].translation();
-    }
-    avoidance.step(state, result, targets, dt, out);
+    const sca::AvoidanceOutput out = unfilteredStepAtTheEffectors();
     const Eigen::VectorXd center = q + out.delta_q;  // the unclamped center H is taken around
     for (std::size_t e = 0; e < targets.size(); ++e)
     {
@@ -309,6 +317,63 @@ TEST_F(AvoidanceTest, Eq10DisplacementLowersTheCost)
     }
   }
   EXPECT_GE(checked, 10);
+}
+
+// Eq. 10's J# is the motion control's, which locks a DOF at its joint limit: a DOF at a limit
+// has no share in the displacement, which is then computed as if its column of J were zero.
+// Otherwise the displacement would count on a motion the arm cannot make, and the IK would
+// realize it with the other joints, another motion of the arm.
+TEST_F(AvoidanceTest, Eq10LeavesTheDofsAtAJointLimitOutOfItsInverse)
+{
+  const std::vector<Eigen::VectorXd> postures = yellowPostures(30);
+  ASSERT_GE(postures.size(), 10u);
+  const int n = model.dofCount();
+  const Eigen::VectorXd lower = model.lowerLimits();
+  const Eigen::VectorXd upper = model.upperLimits();
+  Eigen::MatrixXd j(3, n);
+  int checked = 0, differs = 0;
+  for (const Eigen::VectorXd& start : postures)
+    for (int i = 0; i < n; ++i)
+    {
+      if (params.locked[i] || !std::isfinite(lower[i]) || !std::isfinite(upper[i]))
+        continue;
+      Eigen::VectorXd q = start;
+      q[i] = q[i] - lower[i] < upper[i] - q[i] ? lower[i] : upper[i];
+      evaluate(q);
+      if (result.minimum.distance <= robot.zones.red_zone || result.minimum.distance >= robot.zones.yellow_zone)
+        continue;
+      const sca::AvoidanceOutput out = unfilteredStepAtTheEffectors();
+      for (std::size_t e = 0; e < targets.size(); ++e)
+      {
+        const Eigen::Vector3d dx = out.intervals[e].displacement;
+        const int l = robot.effectors[e].link_index;
+        model.pointJacobian(state, l, state.link_poses[l].translation(), j);
+        if (dx.norm() < 1e-6 || dx.cwiseAbs().maxCoeff() >= params.max_displacement || j.col(i).norm() < 1e-3)
+          continue;  // not this effector's DOF, no displacement, or the cap changed it
+        for (int k = 0; k < n; ++k)
+          if (params.locked[k])
+            j.col(k).setZero();
+        // x_disp = alpha J#^T W dq (eq. 10), J# = pinv: with and without DOF i's column.
+        const auto reference = [&](bool without_i) {
+          Eigen::MatrixXd jj = j;
+          if (without_i)
+            jj.col(i).setZero();
+          sca::WeightedPseudoInverse solver(3, n);
+          solver.compute(jj, params.ik_weights.cwiseInverse(), params.damping);
+          const Eigen::Vector3d x =
+              params.step_width * solver.pinv().transpose() * params.cost_weights.cwiseProduct(out.delta_q);
+          return x;
+        };
+        const Eigen::Vector3d without = reference(true), with = reference(false);
+        EXPECT_LT((dx - without).norm(), 1e-9 * std::max(1.0, without.norm()))
+            << robot.effectors[e].name << ", " << model.dofs()[i].name << " at its limit";
+        differs += (with - without).norm() > 1e-6 ? 1 : 0;
+        ++checked;
+      }
+    }
+  std::printf("eq. 10 with a DOF at its limit: %d displacements checked, %d depend on that DOF\n", checked, differs);
+  EXPECT_GE(checked, 10);
+  EXPECT_GE(differs, 10) << "the check must see DOFs whose column matters";
 }
 
 // The filters bound the change per cycle by the first-order gain 1 - exp(-dt / tau), also when
