@@ -130,13 +130,22 @@ class Targets:
         p = t.transform.translation
         return ((p.x - point[0]) ** 2 + (p.y - point[1]) ** 2 + (p.z - point[2]) ** 2) ** 0.5
 
-    def go(self, effector, point, tolerance, timeout):
-        """Publishes the target (frame FRAME, fixed in WORLD now) and waits until the effector is
+    def position(self, effector, frame=None, timeout=10.0):
+        """The effector's position in `frame` (default WORLD), as tf has it now."""
+        t = self._lookup(frame or self.WORLD, self._frames[effector], timeout)
+        if t is None:
+            raise AssertionError(f"no transform {frame or self.WORLD} -> {self._frames[effector]} within {timeout} s")
+        p = t.transform.translation
+        return (p.x, p.y, p.z)
+
+    def go(self, effector, point, tolerance, timeout, frame=None):
+        """Publishes the target (frame FRAME, fixed in WORLD now; or `frame` WORLD itself) and
+        waits until the effector is
         within `tolerance` (or `timeout` s passed); returns the last distance. The target is
         published again every REPUBLISH_PERIOD s, as an operator would: a target that arrives
         before the motion control's tf buffer has the frames is refused (untransformable) and not
         retried."""
-        world = self.to_world(point)
+        world = tuple(point) if frame == self.WORLD else self.to_world(point)
         self.publish(effector, world, self.WORLD)
         end = time.monotonic() + timeout
         next_publish = time.monotonic() + self.REPUBLISH_PERIOD

@@ -2,7 +2,9 @@
 """rostest: the shipped rviz config (rviz/sca.rviz, started by launch/include/rviz.launch
 with the hand-target interactive markers) rendered on a virtual display (Xvfb, software OpenGL)
 next to the running pipeline (rviz_screenshot.test) while a hand target moves (the paper's
-Fig. 5b case of config/demo_cases.yaml: a target inside the yellow zone). A screenshot of the
+Fig. 5b case of config/demo_cases.yaml: a target inside the yellow zone; with the private
+parameter `~case` set to `hands_together`, for a robot the demo cases were not written for
+(rviz_screenshot_g1.test): the first effector's target at the second effector). A screenshot of the
 display must show the scene, not an empty or uniform view:
   - the 3D view: the pixels of the rviz background colour (Global Options of sca.rviz) span the
     view, and neither fill it nor are missing;
@@ -145,8 +147,13 @@ class RvizScreenshotTest(unittest.TestCase):
             self.assertGreaterEqual(stats["robot"], MIN_ROBOT, f"no robot model: {rest_png}")
             # A hand inside the yellow zone: its markers.
             targets = helpers.Targets()
-            final = helpers.run_case(targets, "fig5b_inside_yellow", REACH_TOLERANCE, REACH_TIMEOUT)
-            print(f"[ rviz ] the hand moved to the Fig. 5b target: {final:.4f} m from it")
+            case = rospy.get_param("~case", "fig5b_inside_yellow")
+            if case == "hands_together":
+                first, second = list(helpers.effector_frames())[:2]
+                final = targets.go(first, targets.position(second), REACH_TOLERANCE, REACH_TIMEOUT, targets.WORLD)
+            else:
+                final = helpers.run_case(targets, case, REACH_TOLERANCE, REACH_TIMEOUT)
+            print(f"[ rviz ] the hand moved to the {case} target: {final:.4f} m from it")
             stats = self.screenshot(rviz, display, background, png, lambda s: complete(s, robot=False, warm=True))
             self.assertGreaterEqual(stats["warm"], MIN_WARM, f"no warning/yellow zone or target markers: {png}")
         finally:
