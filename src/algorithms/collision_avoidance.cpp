@@ -378,6 +378,13 @@ bool CollisionAvoidance::updateTaskIntervals(const KinematicState& state, const 
                                              bool pushing, double activation, double dt, AvoidanceOutput& out)
 {
   const double interval_gain = filterGain(dt, params_.interval_time_constant);
+  // Eq. 10's J# (jointCenterDisplacement) leaves out a DOF at a joint limit: the motion control
+  // locks it there and moves the effector with the others, so a displacement computed with it
+  // would be realized by a different motion of the arm, one that can close the pair it was meant
+  // to open. The same for every effector of this cycle.
+  if (pushing)
+    for (Eigen::Index i = 0; i < metric_now_.size(); ++i)
+      metric_now_[i] = state.q[i] <= lower_[i] + kAtLimit || state.q[i] >= upper_[i] - kAtLimit ? 0.0 : metric_[i];
   for (std::size_t e = 0; e < effectors_.size(); ++e)
   {
     TaskInterval& interval = intervals_[e];
@@ -429,11 +436,6 @@ Eigen::Vector3d CollisionAvoidance::jointCenterDisplacement(const KinematicState
   model_.pointJacobian(state, effectors_[e].link_index, state.link_poses[effectors_[e].link_index].translation(),
                        jacobian_e_);
   // J# = M J^T (J M J^T + lambda^2 I)^-1, so J#^T grad = (J M J^T + lambda^2 I)^-1 J M grad.
-  // A DOF at a joint limit is left out of J#: the motion control locks it there and moves the
-  // effector with the others, so a displacement computed with it would be realized by a
-  // different motion of the arm, one that can close the pair it was meant to open.
-  for (Eigen::Index i = 0; i < metric_now_.size(); ++i)
-    metric_now_[i] = state.q[i] <= lower_[i] + kAtLimit || state.q[i] >= upper_[i] - kAtLimit ? 0.0 : metric_[i];
   Eigen::Matrix3d a = Eigen::Matrix3d::Identity() * (params_.damping * params_.damping);
   for (Eigen::Index i = 0; i < jacobian_e_.cols(); ++i)
     a.noalias() += metric_now_[i] * jacobian_e_.col(i) * jacobian_e_.col(i).transpose();
