@@ -22,10 +22,11 @@ endif()
 set(SCA_CATKIN_COMPONENTS
   roscpp nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
   tf2 tf2_ros tf2_eigen tf2_geometry_msgs diagnostic_updater dynamic_reconfigure
-  interactive_markers message_generation)
+  interactive_markers message_generation shape_msgs)
 find_package(catkin REQUIRED COMPONENTS ${SCA_CATKIN_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(urdfdom_headers REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -33,7 +34,7 @@ find_package(yaml-cpp REQUIRED)
 # Messages and services: every file in msg/ and srv/.
 add_message_files(DIRECTORY msg)
 add_service_files(DIRECTORY srv)
-generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs shape_msgs)
 
 # Run-time reconfiguration: every cfg/*.cfg.
 file(GLOB SCA_CFG_FILES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
@@ -44,7 +45,7 @@ endif()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES sca_algorithms sca_simulation sca_experiments sca_fitting sca_ros sca_nodelets
-  CATKIN_DEPENDS roscpp nodelet std_msgs sensor_msgs geometry_msgs visualization_msgs message_runtime
+  CATKIN_DEPENDS roscpp nodelet std_msgs sensor_msgs geometry_msgs shape_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
@@ -60,8 +61,8 @@ function(sca_library name folder)
 endfunction()
 # The paper's algorithms: kinematics, capsule model, self distance, avoidance, motion control,
 # and the pipeline's input checks and hold decisions.
-sca_library(sca_algorithms algorithms fcl ${urdfdom_LIBRARIES} yaml-cpp)
-target_include_directories(sca_algorithms SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
+sca_library(sca_algorithms algorithms fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp)
+target_include_directories(sca_algorithms SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
   ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 # The kinematic simulation: the simulator and the closed loop of the cores.
 sca_library(sca_simulation simulation sca_algorithms)

@@ -24,6 +24,7 @@
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>shape_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
@@ -36,6 +37,7 @@
   <depend>liburdfdom-dev</depend>
   <depend>eigen</depend>
   <depend>fcl</depend>
+  <depend>octomap</depend>
   <depend>yaml-cpp</depend>
   <!-- fit_capsules: mesh files through assimp, package:// paths through roslib -->
   <depend>assimp-dev</depend>

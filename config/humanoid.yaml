@@ -341,3 +341,16 @@ self_distance:
   marker_alpha: 0.5            # opacity of the capsule/sphere markers (distances are opaque)
   arrow_diameter: 0.004        # m, shaft of the closest-point arrows (namespace distances)
   text_height: 0.025           # m, height of the distance labels in mm
+
+# External obstacles (the paper's outlook; topics obstacles and obstacle_cloud, docs/obstacles.md):
+# their zones (the self zones unless given), when their data is stale, the point cloud's octree.
+obstacles:
+  zones: {warning: 0.100, yellow: 0.050, red: 0.003}
+  timeout: 0.0               # s; 0: a set holds until replaced (a static scene published once)
+  transform_tolerance: 0.1   # s; the latest tf may stand in for the stamp's when at most this older
+  max_count: 128
+  cloud:
+    resolution: 0.02         # m, voxel edge
+    timeout: 0.5             # s; a cloud older than this at a joint state: the avoidance holds
+    self_filter_padding: 0.03  # m around each coarse primitive: the robot's own points
+    max_range: 5.0           # m from the root frame's origin

@@ -8,7 +8,7 @@ Header header
 float64 min_distance             # m
 uint8 zone                       # SelfDistance constants
 string link_a                    # the active (smallest) pair
-string link_b
+string link_b                    # or the id of an obstacle ("cloud": obstacle_cloud)
 geometry_msgs/Vector3 min_vector # p (m)
 geometry_msgs/Vector3 delta_x    # eq. 5 (m)
 geometry_msgs/Vector3 virtual_force  # eq. 6 (N)

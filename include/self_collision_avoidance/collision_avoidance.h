@@ -11,7 +11,8 @@
 /// ---------------------------------------------------------------------------------------------
 /// One cycle (step), for the joint vector q the self distance was computed at:
 ///
-///   p      the closest point vector of the smallest pair (A -> B, paper's p), d = |p|
+///   p      the closest point vector of the smallest pair (A -> B, paper's p), d = |p|; and of
+///            the smallest robot-obstacle pair, under its own zones (B the obstacle: J_B = 0)
 ///            (`pairs: all`: dx, f and dq below for every pair with d < d_yz, summed)
 ///   dx     = (d_yz / |p| - 1) p = (d_yz - d) n          (eq. 5; n the unit normal A -> B)
 ///            written with n it stays finite at contact (|p| -> 0) and under penetration
@@ -165,6 +166,8 @@ struct CollisionAvoidanceParams
   bool red_zone_stop = true;
   PairSelection pairs = PairSelection::Smallest;
   Zones zones{0.100, 0.050, 0.003};  ///< from the robot YAML's `zones:`, m
+  /// Of the robot-obstacle pairs: the robot YAML's `obstacles.zones`, default `zones`, m.
+  Zones obstacle_zones{0.100, 0.050, 0.003};
   double spring_constant = 0.0;      ///< k of eq. 6, N/m
   /// C of eqs. 8-9 (diagonal), N m/rad (revolute) or N (prismatic, N/m per m). Locked DOFs
   /// (e.g. walking) have C^-1 = 0: the joint center never moves them.
@@ -231,8 +234,9 @@ struct AvoidanceOutput
   AvoidanceMode mode = AvoidanceMode::Normal;
   Zone zone = Zone::Free;  ///< of min_distance under the avoidance's zones
   double min_distance = 0.0;
-  int link_a = -1;  ///< the smallest pair (model link indices), -1 if none
-  int link_b = -1;
+  int link_a = -1;  ///< the pair that sets `zone` (model link indices), -1 if none
+  int link_b = -1;  ///< -1 also for a robot-obstacle pair (then obstacle_b names it)
+  std::string obstacle_b;  ///< that pair's obstacle, empty for a self pair
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  ///< its closest point on B (root frame)
   Eigen::Vector3d min_vector = Eigen::Vector3d::Zero();  ///< p
   Eigen::Vector3d delta_x = Eigen::Vector3d::Zero();     ///< eq. 5 (sum over pairs for `all`)
@@ -294,10 +298,11 @@ private:
   bool checkInput(const KinematicState& state, const SelfDistanceResult& distances,
                   const std::vector<EffectorTarget>& targets, AvoidanceOutput& out) const;
   // The steps of step(), in their order (see the top of this file).
-  void latchRedZoneStop(const PairDistance& minimum, Zone zone);
+  void latchRedZoneStop(const PairDistance& pair, const SelfDistanceResult& distances, const Zones& zones);
   void addVirtualForces(const KinematicState& state, const SelfDistanceResult& distances, AvoidanceOutput& out);
-  // Adds the force of one pair inside the yellow zone to dq_, dx_sum_, f_sum_.
-  void addPair(const KinematicState& state, const PairDistance& pair);
+  // Adds the force of one pair inside the yellow zone d_yz to dq_, dx_sum_, f_sum_ (a
+  // robot-obstacle pair: the force on A alone, the obstacle does not move).
+  void addPair(const KinematicState& state, const PairDistance& pair, double d_yz);
   // activation: 0 at the yellow zone's boundary .. 1 activation_band inside it.
   void updateJointCenter(const Eigen::VectorXd& q, bool pushing, double activation, double dt);
   // False (the cycle refused) if a displacement is not finite.
@@ -305,7 +310,7 @@ private:
                            double activation, double dt, AvoidanceOutput& out);
   // The share of the avoidance's posture and reach terms at the smallest distance d (smoothstep
   // over activation_band; 1 without a band).
-  double activation(double d) const;
+  double activation(double d, const Zones& zones) const;
   Eigen::Vector3d jointCenterDisplacement(const KinematicState& state, std::size_t effector);
   // offset: target - effector.
   void limitTargetPull(const Eigen::Vector3d& offset, Eigen::Vector3d& displacement) const;
@@ -336,6 +341,7 @@ private:
   double recovery_reference_ = 0.0;  // distance at the reset that started the recovery
   double last_min_distance_ = 0.0;
   Zone last_zone_ = Zone::Free;
+  Zones last_zones_{0.100, 0.050, 0.003};  // of the pair last_min_distance_ is of
   std::string stop_reason_;
 };
 

@@ -125,21 +125,29 @@ AvoidanceOutput CollisionAvoidance::makeOutput() const
   out.commanded_targets.assign(effectors_.size(), Eigen::Vector3d::Zero());
   out.delta_q = Eigen::VectorXd::Zero(model_.dofCount());
   out.reason.reserve(kReasonCapacity);
+  out.obstacle_b.reserve(kReasonCapacity);
   return out;
 }
 
-void CollisionAvoidance::addPair(const KinematicState& state, const PairDistance& pair)
+void CollisionAvoidance::addPair(const KinematicState& state, const PairDistance& pair, double d_yz)
 {
-  const double d_yz = params_.zones.yellow_zone;
   // Eq. 5 as (d_yz - |p|) n: equal to (d_yz / |p| - 1) p for |p| > 0, and finite (|dx| = d_yz)
   // at contact or penetration, where the red zone has stopped the robot anyway.
   const double length = std::max(pair.distance, 0.0);
   const Eigen::Vector3d dx = (d_yz - length) * pair.normal;
   const Eigen::Vector3d f = params_.spring_constant * dx;  // eq. 6
   // J_p: d p / d q, p = point_b - point_a, both points fixed on their links.
-  model_.pointJacobian(state, pair.link_b, pair.point_b, jacobian_b_);
+  // An obstacle (B) does not move: J_p = -J_a, the force pushes the segment away from it.
   model_.pointJacobian(state, pair.link_a, pair.point_a, jacobian_a_);
-  jacobian_p_ = jacobian_b_ - jacobian_a_;
+  if (pair.isObstaclePair())
+  {
+    jacobian_p_ = -jacobian_a_;
+  }
+  else
+  {
+    model_.pointJacobian(state, pair.link_b, pair.point_b, jacobian_b_);
+    jacobian_p_ = jacobian_b_ - jacobian_a_;
+  }
   // Eqs. 7-9: tau = J_p^T f, dq = C^-1 tau. The force acts on B along +n and on A along -n
   // (J_p^T f = J_b^T f + J_a^T (-f)), which opens the gap.
   tau_.noalias() = jacobian_p_.transpose() * f;
@@ -186,7 +194,8 @@ bool CollisionAvoidance::checkInput(const KinematicState& state, const SelfDista
     return std::isfinite(pair.distance) && pair.normal.allFinite() &&
            std::abs(pair.normal.norm() - 1.0) <= kUnitTolerance && pair.point_a.allFinite() &&
            pair.point_b.allFinite() && pair.point_a.norm() <= kMaxPointNorm && pair.point_b.norm() <= kMaxPointNorm &&
-           pair.link_a >= 0 && pair.link_b >= 0 && pair.link_a < links && pair.link_b < links;
+           pair.link_a >= 0 && pair.link_a < links &&
+           (pair.isObstaclePair() ? pair.link_b == -1 : pair.link_b >= 0 && pair.link_b < links);
   };
   if (state.q.size() != model_.dofCount() || !state.q.allFinite())
     return refuse("joint_state.position", -1);
@@ -196,11 +205,20 @@ bool CollisionAvoidance::checkInput(const KinematicState& state, const SelfDista
   // No checked pair at all (+inf, no links) is valid only for a model without pairs.
   const bool no_pair =
       pair_count_ == 0 && minimum.link_a < 0 && minimum.link_b < 0 && minimum.distance == kInfinity;
-  if (!no_pair && !pair_ok(minimum))
+  if (!no_pair && (!pair_ok(minimum) || minimum.isObstaclePair()))
     return refuse("self_distance.min_distance", -1);
+  const PairDistance& obstacle_minimum = distances.obstacle_minimum;
+  const bool has_obstacle = obstacle_minimum.isObstaclePair();
+  if (has_obstacle && !pair_ok(obstacle_minimum))
+    return refuse("self_distance.obstacle_minimum", -1);
   for (std::size_t k = 0; k < distances.pairs.size(); ++k)
-    if (!pair_ok(distances.pairs[k]) || distances.pairs[k].distance < minimum.distance)
+  {
+    const PairDistance& pair = distances.pairs[k];
+    const double nearest = pair.isObstaclePair() ? (has_obstacle ? obstacle_minimum.distance : kInfinity)
+                                                 : minimum.distance;
+    if (!pair_ok(pair) || pair.distance < nearest)
       return refuse("self_distance.pairs", static_cast<long>(k));
+  }
   if (targets.size() != effectors_.size())
     return refuse("targets (one per effector)", -1);
   for (std::size_t e = 0; e < targets.size(); ++e)
@@ -227,9 +245,6 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
                               const std::vector<EffectorTarget>& targets, double dt,
                               AvoidanceOutput& out)
 {
-  const PairDistance& minimum = distances.minimum;
-  const double d = minimum.distance;
-
   if (!checkInput(state, distances, targets, out))
   {
     refuseCycle(nullptr, out);  // out.reason: set by checkInput
@@ -238,16 +253,23 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   out.input_valid = true;
   out.hold = false;
 
+  // The pair in the worse zone (self or obstacle, each under its own zones) is the one reported
+  // and the one the stop and the recovery are judged by.
+  const PairDistance& pair = zonePair(distances, params_.zones, params_.obstacle_zones);
+  const Zones& zones = pair.isObstaclePair() ? params_.obstacle_zones : params_.zones;
+  const double d = pair.distance;
   out.min_distance = d;
-  out.zone = params_.zones.classify(d);
-  out.link_a = minimum.link_a;
-  out.link_b = minimum.link_b;
-  out.point_b = minimum.point_b;
-  out.min_vector = minimum.p();
+  out.zone = zones.classify(d);
+  out.link_a = pair.link_a;
+  out.link_b = pair.link_b;
+  out.obstacle_b.assign(pair.isObstaclePair() ? pairNameB(model_, distances, pair) : std::string());
+  out.point_b = pair.point_b;
+  out.min_vector = pair.p();
   last_min_distance_ = d;
   last_zone_ = out.zone;
+  last_zones_ = zones;
 
-  latchRedZoneStop(minimum, out.zone);
+  latchRedZoneStop(pair, distances, zones);
   out.emergency_stop = stopped_;
   out.reason.assign(stopped_ ? stop_reason_.c_str() : "");
   dq_.setZero();
@@ -276,10 +298,14 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
     refuseCycle("virtual force: joint center shift not finite", out);
     return;
   }
-  if (recovery_ && d >= params_.zones.yellow_zone)
+  if (recovery_ && d >= zones.yellow_zone)
     recovery_ = false;  // out of the yellow zone: targets count again
 
-  const double share = activation(d);
+  const double share =
+      std::max(activation(distances.minimum.distance, params_.zones),
+               distances.obstacle_minimum.isObstaclePair()
+                   ? activation(distances.obstacle_minimum.distance, params_.obstacle_zones)
+                   : 0.0);
   updateJointCenter(state.q, pushing, share, dt);
   if (!updateTaskIntervals(state, targets, pushing, share, dt, out))
     return;
@@ -295,13 +321,13 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
 // Red zone (Section III: the robot freezes): stop in this very cycle, latched until
 // resetEmergencyStop(). In force also with the avoidance disabled (`enabled: false`); only the
 // start-up entry red_zone_stop removes it.
-void CollisionAvoidance::latchRedZoneStop(const PairDistance& minimum, Zone zone)
+void CollisionAvoidance::latchRedZoneStop(const PairDistance& minimum, const SelfDistanceResult& distances,
+                                          const Zones& zones)
 {
   if (!params_.red_zone_stop || stopped_)
     return;
-  const Zones& zones = params_.zones;
   const double d = minimum.distance;
-  bool red = zone == Zone::Red;
+  bool red = zones.classify(d) == Zone::Red;
   if (recovery_)  // pushing out after a reset inside the red zone: only a worsening stops
     red = red && d < std::min(zones.red_zone, recovery_reference_ - params_.recovery_tolerance);
   if (!red)
@@ -311,7 +337,8 @@ void CollisionAvoidance::latchRedZoneStop(const PairDistance& minimum, Zone zone
   char buffer[kReasonCapacity];
   std::snprintf(buffer, sizeof buffer, "emergency stop: red zone entered, %s - %s at %.4f m < red zone %.4f m",
                 minimum.link_a >= 0 ? model_.linkName(minimum.link_a).c_str() : "?",
-                minimum.link_b >= 0 ? model_.linkName(minimum.link_b).c_str() : "?", d, zones.red_zone);
+                minimum.link_b >= 0 || minimum.isObstaclePair() ? pairNameB(model_, distances, minimum).c_str() : "?", d,
+                zones.red_zone);
   stop_reason_.assign(buffer);
 }
 
@@ -320,34 +347,45 @@ void CollisionAvoidance::addVirtualForces(const KinematicState& state, const Sel
                                           AvoidanceOutput& out)
 {
   const double d_yz = params_.zones.yellow_zone;
+  const double obstacle_d_yz = params_.obstacle_zones.yellow_zone;
   if (params_.pairs == PairSelection::Smallest)
   {
+    // The smallest self pair and the smallest robot-obstacle pair, each in its own yellow zone.
     const PairDistance& minimum = distances.minimum;
     if (minimum.distance < d_yz && minimum.link_a >= 0 && minimum.link_b >= 0)
     {
-      addPair(state, minimum);
+      addPair(state, minimum, d_yz);
+      ++out.pushing_pairs;
+    }
+    const PairDistance& obstacle = distances.obstacle_minimum;
+    if (obstacle.isObstaclePair() && obstacle.distance < obstacle_d_yz)
+    {
+      addPair(state, obstacle, obstacle_d_yz);
       ++out.pushing_pairs;
     }
     return;
   }
   // (checkInput has refused any pair with an unknown link or a value that is not finite.)
   for (const PairDistance& pair : distances.pairs)
-    if (pair.distance < d_yz)
+  {
+    const double yellow = pair.isObstaclePair() ? obstacle_d_yz : d_yz;
+    if (pair.distance < yellow)
     {
-      addPair(state, pair);
+      addPair(state, pair, yellow);
       ++out.pushing_pairs;
     }
+  }
 }
 
 // Joint center q~ of eq. 4: q + dq (eq. 9) inside the yellow zone, the rest posture outside;
 // inside the joint limits; low-pass filtered so that zone changes and pair switches (Fig. 6, t3)
 // do not jump.
-double CollisionAvoidance::activation(double d) const
+double CollisionAvoidance::activation(double d, const Zones& zones) const
 {
   const double band = params_.activation_band;
   if (!(band > 0.0))
-    return 1.0;
-  const double r = std::min(std::max((params_.zones.yellow_zone - d) / band, 0.0), 1.0);
+    return d < zones.yellow_zone ? 1.0 : 0.0;
+  const double r = std::min(std::max((zones.yellow_zone - d) / band, 0.0), 1.0);
   return r * r * (3.0 - 2.0 * r);
 }
 
@@ -513,7 +551,7 @@ std::string CollisionAvoidance::persistentStopReason() const
 bool CollisionAvoidance::resetEmergencyStop(bool force, const std::string& reason,
                                             std::string& message)
 {
-  const Zones& zones = params_.zones;
+  const Zones& zones = last_zones_;
   const std::string why = reason.empty() ? std::string("(no reason given)") : reason;
   if (!stopped_)
   {

@@ -1,6 +1,8 @@
 // The collision avoidance's parameters (paper Section III.B-C, eqs. 5-10): the YAML section
 // collision_avoidance, parsed and checked against the model, and the names of its enums.
 #include <self_collision_avoidance/collision_avoidance.h>
+
+#include <self_collision_avoidance/obstacles.h>
 #include <self_collision_avoidance/config_util.h>
 #include <self_collision_avoidance/motion_control.h>
 
@@ -142,6 +144,7 @@ CollisionAvoidanceParams parseCollisionAvoidanceParams(const YAML::Node& root,
                     "red_zone_stop"});
   CollisionAvoidanceParams params;
   params.zones = robot.zones;
+  params.obstacle_zones = parseObstacleConfig(root, robot.zones).zones;
   params.rest_posture = robot.rest_posture;
   params.enabled = requireBool(section, "enabled", path);
   // Optional, true when absent: only a start-up entry can switch the stop off, never `enabled`.
@@ -202,6 +205,7 @@ void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
 {
   const auto n = static_cast<Eigen::Index>(model.dofCount());
   validateZones(params.zones, joinPath(path, "zones"));
+  validateZones(params.obstacle_zones, "obstacles.zones");
   auto positive = [&](double value, const char* name) {
     if (!(value > 0.0) || !std::isfinite(value))
       fail(joinPath(path, name), "must be > 0, got " + formatNumber(value));
@@ -223,6 +227,11 @@ void validateCollisionAvoidanceParams(const CollisionAvoidanceParams& params,
   if (!(params.activation_band < params.zones.yellow_zone - params.zones.red_zone))
     fail(joinPath(path, "activation_band"), "must be < yellow_zone - red_zone (" +
                                                 formatNumber(params.zones.yellow_zone - params.zones.red_zone) +
+                                                " m), got " + formatNumber(params.activation_band));
+  if (!(params.activation_band < params.obstacle_zones.yellow_zone - params.obstacle_zones.red_zone))
+    fail(joinPath(path, "activation_band"), "must be < the obstacle zones' yellow - red (" +
+                                                formatNumber(params.obstacle_zones.yellow_zone -
+                                                             params.obstacle_zones.red_zone) +
                                                 " m), got " + formatNumber(params.activation_band));
   non_negative(params.marker_rate, "marker_rate");
   auto per_dof = [&](const Eigen::VectorXd& v, const std::string& name, bool allow_zero) {

@@ -20,12 +20,26 @@
 //   the witness points.
 // - The witness points of all three routines are in the common (root) frame, not in the shapes'
 //   local frames (the tests check this against the closed form on rotated, translated shapes).
+// - Robot-obstacle pairs (the paper's outlook): FCL's own GJK (GJKSolver_indep, which takes the
+//   closed forms above for sphere and capsule pairs and sphere-box, sphere-cylinder) for boxes,
+//   cylinders and cones, with its witness points in the root frame too; and FCL's octree distance
+//   for the point cloud. In contact GJK gives -1 and no points: such a pair is reported at
+//   distance 0 (red), its normal from the segment's axis towards the obstacle's centre (sphere
+//   obstacles: the closed form, with the depth). Far obstacles are culled by their bounding
+//   sphere before any narrow phase.
 #include <self_collision_avoidance/self_distance.h>
 
 #include <self_collision_avoidance/segment_distance.h>
 
+#include "obstacle_cloud_impl.h"
+
+#include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cone.h>
+#include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
+#include <fcl/narrowphase/distance.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_capsule.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_sphere.h>
@@ -63,6 +77,16 @@ Eigen::Isometry3d shapeFrame(const Primitive& primitive)
   if (axis.norm() > 0.0)  // a zero-length capsule keeps the identity (any axis is its axis)
     frame.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
   return frame;
+}
+
+// The ordering of the minimum: a distance that is not a number comes first, so that it becomes
+// the minimum and its zone is red (Zones::classify): a failed narrow phase is never dropped as
+// "far", and the avoidance refuses the result (no motion on an unknown distance).
+bool nearer(double candidate, double best)
+{
+  if (std::isnan(candidate))
+    return !std::isnan(best);
+  return candidate < best;
 }
 
 Eigen::Vector3d toLinkFrame(const Eigen::Isometry3d& link_pose, const Eigen::Vector3d& point)
@@ -104,7 +128,24 @@ struct SelfDistanceCalculator::Impl
     int primitive_b;
   };
 
+  // One primitive obstacle: its FCL shape and root-frame pose.
+  struct ObstacleSlot
+  {
+    PrimitiveObstacle obstacle;
+    std::unique_ptr<fcl::Sphered> sphere;  // exactly one of these is set
+    std::unique_ptr<fcl::Boxd> box;
+    std::unique_ptr<fcl::Cylinderd> cylinder;
+    std::unique_ptr<fcl::Coned> cone;
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    double bound_radius = 0.0;  // of the sphere around the centre that holds the shape
+  };
+
   Zones zones;
+  ObstacleConfig obstacle_config;
+  std::vector<ObstacleSlot> obstacles;
+  std::vector<std::string> obstacle_names;
+  std::shared_ptr<const ObstacleCloud> cloud;
+  fcl::detail::GJKSolver_indep<double> gjk;
   int link_count = 0;
   std::vector<Slot> slots;
   std::vector<SegmentSlots> segments;
@@ -191,9 +232,211 @@ struct SelfDistanceCalculator::Impl
     out.has_normal = true;
   }
 
+  // The distance of a posed robot primitive to an obstacle's shape, by FCL (closed form where it
+  // has one, else GJK). False: in contact (FCL gives no distance or points).
+  template <typename Shape>
+  bool obstacleDistance(const Slot& a, const Shape& shape, const fcl::Transform3d& pose, double& distance,
+                        Eigen::Vector3d& point_a, Eigen::Vector3d& point_b) const
+  {
+    bool separate;
+    if (a.capsule)
+      separate = gjk.shapeDistance(*a.capsule, a.pose, shape, pose, &distance, &point_a, &point_b);
+    else
+      separate = gjk.shapeDistance(*a.sphere, a.pose, shape, pose, &distance, &point_a, &point_b);
+    return separate && distance > kWitnessDirectionGap;
+  }
+
+  // Contact geometry of a robot primitive with an obstacle centred at `centre` (root frame): the
+  // normal from the core segment's nearest point towards the centre, the points on the
+  // primitive's surface; distance as given.
+  static void contactWithCentre(const Slot& a, const KinematicState& state, const Eigen::Vector3d& centre,
+                                double distance, Candidate& out)
+  {
+    const Eigen::Isometry3d& pose_a = state.link_poses[a.link];
+    const Eigen::Vector3d a0 = pose_a * a.primitive.a;
+    const Eigen::Vector3d a1 = pose_a * a.primitive.b;
+    const SegmentClosestPoints core = closestPointsSegmentSegment(a0, a1, centre, centre);
+    out.normal = contactNormal(core.point_a, core.point_b, a1 - a0, Eigen::Vector3d::Zero());
+    out.point_a = core.point_a + a.primitive.radius * out.normal;
+    out.point_b = out.point_a + std::max(distance, 0.0) * out.normal;
+    out.distance = distance;
+    out.has_normal = true;
+  }
+
+  void evaluateObstacle(int slot_a, const ObstacleSlot& o, const KinematicState& state, Candidate& out) const
+  {
+    const Slot& a = slots[slot_a];
+    double distance = 0.0;
+    bool separate = false;
+    if (o.sphere)
+    {
+      // The closed form of a swept line and a point, which also gives the depth in contact.
+      const Eigen::Isometry3d& pose_a = state.link_poses[a.link];
+      const Eigen::Vector3d centre = o.pose.translation();
+      const SweptLineDistance d = sweptLineDistance(pose_a * a.primitive.a, pose_a * a.primitive.b, a.primitive.radius,
+                                                    centre, centre, o.obstacle.size.x());
+      out.distance = d.distance;
+      out.point_a = d.point_a;
+      out.point_b = d.point_b;
+      out.normal = d.normal;
+      out.has_normal = true;
+      return;
+    }
+    if (o.box)
+      separate = obstacleDistance(a, *o.box, o.pose, distance, out.point_a, out.point_b);
+    else if (o.cylinder)
+      separate = obstacleDistance(a, *o.cylinder, o.pose, distance, out.point_a, out.point_b);
+    else
+      separate = obstacleDistance(a, *o.cone, o.pose, distance, out.point_a, out.point_b);
+    if (separate)
+    {
+      out.distance = distance;
+      out.has_normal = false;
+      return;
+    }
+    contactWithCentre(a, state, o.pose.translation(), 0.0, out);
+  }
+
+  void evaluateCloud(int slot_a, const KinematicState& state, Candidate& out) const
+  {
+    const Slot& a = slots[slot_a];
+    fcl::DistanceRequestd request;
+    request.enable_nearest_points = true;
+    fcl::DistanceResultd result;
+    const fcl::Transform3d identity = fcl::Transform3d::Identity();
+    const fcl::CollisionGeometryd* shape = a.capsule ? static_cast<const fcl::CollisionGeometryd*>(a.capsule.get())
+                                                     : static_cast<const fcl::CollisionGeometryd*>(a.sphere.get());
+    fcl::distance(shape, a.pose, cloud->impl().tree.get(), identity, request, result);
+    if (result.min_distance > kWitnessDirectionGap)
+    {
+      out.distance = result.min_distance;
+      out.point_a = result.nearest_points[0];
+      out.point_b = result.nearest_points[1];
+      out.has_normal = false;
+      return;
+    }
+    // In contact with a voxel: the normal towards the voxel FCL names (its witness point), the
+    // distance 0 (red).
+    contactWithCentre(a, state, result.nearest_points[1], 0.0, out);
+  }
+
+  // A lower bound on the distance of segment slot `slot_a` (posed) to a sphere of `radius` at
+  // `centre`: the cull before the narrow phase.
+  double lowerBound(int slot_a, const KinematicState& state, const Eigen::Vector3d& centre, double radius) const
+  {
+    const Slot& a = slots[slot_a];
+    const Eigen::Isometry3d& pose_a = state.link_poses[a.link];
+    const SegmentClosestPoints core =
+        closestPointsSegmentSegment(pose_a * a.primitive.a, pose_a * a.primitive.b, centre, centre);
+    return core.distance - a.primitive.radius - radius;
+  }
+
+  void fillObstacle(const Candidate& candidate, int segment, int obstacle, Layer layer, const KinematicState& state,
+                    PairDistance& out) const
+  {
+    out.pair = -1;
+    out.segment_a = segment;
+    out.segment_b = -1;
+    out.link_a = segments[segment].link;
+    out.link_b = -1;
+    out.obstacle = obstacle;
+    out.primitive_a = candidate.primitive_a;
+    out.primitive_b = -1;
+    out.point_a = candidate.point_a;
+    out.point_b = candidate.point_b;
+    out.point_a_local = toLinkFrame(state.link_poses[out.link_a], candidate.point_a);
+    out.point_b_local = candidate.point_b;
+    out.normal = candidate.has_normal ? candidate.normal : (candidate.point_b - candidate.point_a).normalized();
+    out.distance = candidate.distance;
+    out.layer = layer;
+  }
+
+  // Every segment against every obstacle and the cloud (coarse, then fine inside the obstacle
+  // warning zone), as compute() does for the self pairs.
+  void computeObstacles(const KinematicState& state, SelfDistanceResult& result)
+  {
+    result.obstacle_minimum = PairDistance();
+    result.obstacle_evaluations = 0;
+    if (result.obstacle_names != obstacle_names)
+      result.obstacle_names = obstacle_names;  // only when the set changed: no allocation otherwise
+    const bool has_cloud = cloud && !cloud->impl().empty;
+    if (obstacles.empty() && !has_cloud)
+      return;
+    const double warning_zone = obstacle_config.zones.warning_zone;
+    Candidate best;
+    best.distance = std::numeric_limits<double>::infinity();
+    int best_segment = -1;
+    int best_obstacle = -1;
+    Layer best_layer = Layer::Coarse;
+    Candidate coarse;
+    Candidate fine;
+    Candidate fine_best;
+    const int obstacle_count = static_cast<int>(obstacles.size());
+    const int segment_count = static_cast<int>(segments.size());
+    for (int o = (has_cloud ? -1 : 0); o < obstacle_count; ++o)
+    {
+      const int obstacle_index = o < 0 ? kCloudObstacle : o;
+      for (int s = 0; s < segment_count; ++s)
+      {
+        const SegmentSlots& segment = segments[s];
+        const auto evaluate_slot = [&](int slot, Candidate& out) {
+          ++result.obstacle_evaluations;
+          if (o < 0)
+            evaluateCloud(slot, state, out);
+          else
+            evaluateObstacle(slot, obstacles[o], state, out);
+        };
+        if (o >= 0)
+        {
+          // Cull: no narrow phase for a segment whose bound is beyond both the warning zone and
+          // the nearest pair so far (its distance could change neither).
+          const double bound = lowerBound(segment.coarse, state, obstacles[o].pose.translation(), obstacles[o].bound_radius);
+          if (bound >= warning_zone && !nearer(bound, best.distance))
+            continue;
+        }
+        evaluate_slot(segment.coarse, coarse);
+        if (!(coarse.distance < warning_zone))
+        {
+          if (nearer(coarse.distance, best.distance))
+          {
+            best = coarse;
+            best.primitive_a = -1;
+            best_segment = s;
+            best_obstacle = obstacle_index;
+            best_layer = Layer::Coarse;
+          }
+          continue;
+        }
+        poseFine(s, state);
+        fine_best.distance = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < segment.fine_count; ++i)
+        {
+          evaluate_slot(segment.fine_begin + i, fine);
+          if (nearer(fine.distance, fine_best.distance))
+          {
+            fine_best = fine;
+            fine_best.primitive_a = i;
+          }
+        }
+        result.pairs.emplace_back();
+        fillObstacle(fine_best, s, obstacle_index, Layer::Fine, state, result.pairs.back());
+        if (nearer(fine_best.distance, best.distance))
+        {
+          best = fine_best;
+          best_segment = s;
+          best_obstacle = obstacle_index;
+          best_layer = Layer::Fine;
+        }
+      }
+    }
+    if (best_segment >= 0)
+      fillObstacle(best, best_segment, best_obstacle, best_layer, state, result.obstacle_minimum);
+  }
+
   void fill(const Candidate& candidate, int pair_index, Layer layer, const KinematicState& state,
             PairDistance& out) const
   {
+    out.obstacle = -1;
     const SegmentPair& pair = pairs[pair_index];
     out.pair = pair_index;
     out.segment_a = pair.a;
@@ -212,11 +455,29 @@ struct SelfDistanceCalculator::Impl
   }
 };
 
+namespace
+{
+ObstacleConfig defaultObstacleConfig(const Zones& zones)
+{
+  ObstacleConfig config;
+  config.zones = zones;
+  return config;
+}
+}  // namespace
+
 SelfDistanceCalculator::SelfDistanceCalculator(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones)
+  : SelfDistanceCalculator(model, capsules, zones, defaultObstacleConfig(zones))
+{
+}
+
+SelfDistanceCalculator::SelfDistanceCalculator(const KinematicModel& model, const CapsuleModel& capsules, const Zones& zones,
+                                               const ObstacleConfig& obstacles)
   : impl_(std::make_unique<Impl>())
 {
   validateZones(zones, "zones");
+  validateObstacleConfig(obstacles, "obstacles");
   impl_->zones = zones;
+  impl_->obstacle_config = obstacles;
   impl_->link_count = model.linkCount();
 
   const int segment_count = static_cast<int>(capsules.segments.size());
@@ -256,22 +517,73 @@ SelfDistanceCalculator& SelfDistanceCalculator::operator=(SelfDistanceCalculator
 SelfDistanceResult SelfDistanceCalculator::makeResult() const
 {
   SelfDistanceResult result;
-  result.pairs.reserve(impl_->pairs.size());
+  const std::size_t obstacle_pairs =
+      impl_->segments.size() * (static_cast<std::size_t>(impl_->obstacle_config.max_count) + 1);
+  result.pairs.reserve(impl_->pairs.size() + obstacle_pairs);
+  result.obstacle_names.reserve(static_cast<std::size_t>(impl_->obstacle_config.max_count) + 1);
   return result;
 }
 
-namespace
+void SelfDistanceCalculator::setObstacles(const std::vector<PrimitiveObstacle>& obstacles)
 {
-// The ordering of the minimum: a distance that is not a number comes first, so that it becomes
-// the minimum and its zone is red (Zones::classify): a failed narrow phase is never dropped as
-// "far", and the avoidance refuses the result (no motion on an unknown distance).
-bool nearer(double candidate, double best)
-{
-  if (std::isnan(candidate))
-    return !std::isnan(best);
-  return candidate < best;
+  if (static_cast<int>(obstacles.size()) > impl_->obstacle_config.max_count)
+    throw std::invalid_argument("obstacles: " + std::to_string(obstacles.size()) + " obstacles, more than max_count " +
+                                std::to_string(impl_->obstacle_config.max_count));
+  std::vector<Impl::ObstacleSlot> slots;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+  {
+    const PrimitiveObstacle& obstacle = obstacles[i];
+    const std::string error = checkObstacleSize(obstacle);
+    if (!error.empty())
+      throw std::invalid_argument("obstacles[" + std::to_string(i) + "]." + error);
+    Impl::ObstacleSlot slot;
+    slot.obstacle = obstacle;
+    slot.pose = obstacle.pose;
+    const Eigen::Vector3d& size = obstacle.size;
+    switch (obstacle.shape)
+    {
+      case ObstacleShape::Sphere:
+        slot.sphere = std::make_unique<fcl::Sphered>(size.x());
+        slot.bound_radius = size.x();
+        break;
+      case ObstacleShape::Box:
+        slot.box = std::make_unique<fcl::Boxd>(size.x(), size.y(), size.z());
+        slot.bound_radius = 0.5 * size.norm();
+        break;
+      case ObstacleShape::Cylinder:
+        slot.cylinder = std::make_unique<fcl::Cylinderd>(size.x(), size.y());
+        slot.bound_radius = std::hypot(size.x(), 0.5 * size.y());
+        break;
+      case ObstacleShape::Cone:
+        slot.cone = std::make_unique<fcl::Coned>(size.x(), size.y());
+        slot.bound_radius = std::hypot(size.x(), 0.5 * size.y());
+        break;
+    }
+    slots.push_back(std::move(slot));
+    names.push_back(obstacle.id);
+  }
+  impl_->obstacles = std::move(slots);
+  impl_->obstacle_names = std::move(names);
 }
-}  // namespace
+
+void SelfDistanceCalculator::setObstaclePose(std::size_t index, const Eigen::Isometry3d& pose)
+{
+  Impl::ObstacleSlot& slot = impl_->obstacles.at(index);
+  slot.obstacle.pose = pose;
+  slot.pose = pose;
+}
+
+std::size_t SelfDistanceCalculator::obstacleCount() const { return impl_->obstacles.size(); }
+
+const PrimitiveObstacle& SelfDistanceCalculator::obstacle(std::size_t index) const { return impl_->obstacles.at(index).obstacle; }
+
+void SelfDistanceCalculator::setObstacleCloud(std::shared_ptr<const ObstacleCloud> cloud) { impl_->cloud = std::move(cloud); }
+
+const std::shared_ptr<const ObstacleCloud>& SelfDistanceCalculator::obstacleCloud() const { return impl_->cloud; }
+
+const Zones& SelfDistanceCalculator::obstacleZones() const { return impl_->obstacle_config.zones; }
+
 
 void SelfDistanceCalculator::compute(const KinematicState& state, SelfDistanceResult& result) const
 {
@@ -351,7 +663,37 @@ void SelfDistanceCalculator::compute(const KinematicState& state, SelfDistanceRe
     impl.fill(best, best_pair, best_layer, state, result.minimum);
   else
     result.minimum = PairDistance();
-  result.zone = impl.zones.classify(result.minimum.distance);
+
+  impl.computeObstacles(state, result);
+  const Zone self_zone = impl.zones.classify(result.minimum.distance);
+  const Zone obstacle_zone = result.obstacle_minimum.isObstaclePair()
+                                 ? impl.obstacle_config.zones.classify(result.obstacle_minimum.distance)
+                                 : Zone::Free;
+  result.zone = std::max(self_zone, obstacle_zone);
+  result.zone_from_obstacle = &zonePair(result, impl.zones, impl.obstacle_config.zones) == &result.obstacle_minimum;
+}
+
+const PairDistance& zonePair(const SelfDistanceResult& result, const Zones& zones, const Zones& obstacle_zones)
+{
+  if (!result.obstacle_minimum.isObstaclePair())
+    return result.minimum;
+  const Zone self_zone = zones.classify(result.minimum.distance);
+  const Zone obstacle_zone = obstacle_zones.classify(result.obstacle_minimum.distance);
+  if (obstacle_zone != self_zone)
+    return obstacle_zone > self_zone ? result.obstacle_minimum : result.minimum;
+  return nearer(result.obstacle_minimum.distance, result.minimum.distance) ? result.obstacle_minimum : result.minimum;
+}
+
+const std::string& pairNameB(const KinematicModel& model, const SelfDistanceResult& result, const PairDistance& pair)
+{
+  static const std::string cloud = kCloudObstacleName;
+  static const std::string none;
+  if (pair.obstacle == kCloudObstacle)
+    return cloud;
+  if (pair.obstacle >= 0)
+    return static_cast<std::size_t>(pair.obstacle) < result.obstacle_names.size() ? result.obstacle_names[pair.obstacle]
+                                                                                  : none;
+  return pair.link_b >= 0 ? model.linkName(pair.link_b) : none;
 }
 
 void SelfDistanceCalculator::setZones(const Zones& zones)

@@ -71,6 +71,7 @@ private:
   std::string root_frame_;
   std::shared_ptr<SharedTfBuffer> tf_;  // the process's; before target_listener_, which reads it
   double tf_timeout_ = 0.05;
+  std::size_t max_obstacle_pairs_ = 0;  // segments x (obstacles.max_count + 1)
 
   ros::Publisher joint_center_pub_, task_intervals_pub_, emergency_stop_pub_, state_pub_, marker_pub_;
   std::vector<ros::Subscriber> subscribers_;
@@ -128,6 +129,8 @@ void CollisionAvoidanceNodelet::onInit()
     const MotionControlConfig motion = parseMotionControlConfig(robot.yaml["motion_control"], *model_, "motion_control");
     tf_timeout_ = motion.tf_timeout;
     params = parseCollisionAvoidanceParams(robot.yaml, *model_, robot_, motion);
+    const ObstacleConfig obstacles = parseObstacleConfig(robot.yaml, robot_.zones);
+    max_obstacle_pairs_ = robot_.capsules.segments.size() * (static_cast<std::size_t>(obstacles.max_count) + 1);
     readAvoidanceOverrides(pnh, params);
     pnh.param("lockstep", lockstep_, false);
     cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");
@@ -142,7 +145,7 @@ void CollisionAvoidanceNodelet::onInit()
   root_frame_ = model_->linkName(model_->rootLink());
   joint_map_ = makeJointStateMap(*model_, robot_.input_checks);
   state_ = model_->makeState();
-  result_.pairs.reserve(robot_.capsules.pairs.size());
+  result_.pairs.reserve(robot_.capsules.pairs.size() + max_obstacle_pairs_);
   out_ = avoidance_->makeOutput();
   targets_.assign(robot_.effectors.size(), EffectorTarget());
   q_ = robot_.rest_posture;
@@ -236,9 +239,16 @@ void CollisionAvoidanceNodelet::selfDistanceCallback(const SelfDistance::ConstPt
     }
     // From here the stamp is that of an accepted joint state: a refusal carries it (in lockstep
     // the motion control then holds at this very step instead of waiting for it).
-    if (!fromSelfDistanceMsg(*model_, *msg, robot_.capsules.pairs.size(), result_, error))
+    if (!fromSelfDistanceMsg(*model_, *msg, robot_.capsules.pairs.size(), max_obstacle_pairs_, result_, error))
     {
       refuse(error, msg->header.stamp);
+      return;
+    }
+    // Stale obstacle data, or an obstacle that cannot be placed: nothing is known of the world,
+    // so no motion (the motion control holds every DOF) until the data is fresh.
+    if (!msg->obstacle_hold.empty())
+    {
+      refuse("obstacle_hold: " + msg->obstacle_hold, msg->header.stamp);
       return;
     }
     // dt from the stamps of the joint states the distances were computed at; a repeated or

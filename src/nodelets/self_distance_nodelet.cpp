@@ -8,10 +8,12 @@
 #include <self_collision_avoidance/ros/conversions.h>
 #include <self_collision_avoidance/ros/cycle_queue.h>
 #include <self_collision_avoidance/ros/message_checks.h>
+#include <self_collision_avoidance/ros/obstacle_messages.h>
 #include <self_collision_avoidance/ros/publish_hook.h>
 #include <self_collision_avoidance/ros/robot_loader.h>
 #include <self_collision_avoidance/ros/self_distance_conversions.h>
 #include <self_collision_avoidance/ros/self_distance_markers.h>
+#include <self_collision_avoidance/ros/shared_tf.h>
 #include <self_collision_avoidance/ros/subscribed_timer.h>
 #include <self_collision_avoidance/ros/topic_names.h>
 #include <self_collision_avoidance/ros/wall_throttle.h>
@@ -44,6 +46,13 @@ private:
   bool checkConfiguration(CheckConfiguration::Request& request, CheckConfiguration::Response& response);
   void publishMarkers(const ros::Publisher& publisher);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void obstaclesCallback(const Obstacles::ConstPtr& msg);
+  void cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  // With mutex_ held, after the forward kinematics of the joint state at `stamp`: every obstacle
+  // posed in the root frame at that time; obstacle_hold_ says why not (stale data, no transform).
+  void placeObstacles(const ros::Time& stamp);
+  // T_root<-frame at `stamp`: a model link's from this cycle's forward kinematics, else tf's.
+  bool rootTransform(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& transform, std::string& error);
 
   // First: destroyed last, after every subscription on it is shut down.
   std::shared_ptr<CycleQueue> cycle_queue_;
@@ -51,10 +60,14 @@ private:
   RobotConfig config_;
   SelfDistanceDisplay params_;
   std::string root_frame_;
+  ObstacleConfig obstacle_config_;
+  std::shared_ptr<SharedTfBuffer> tf_;
 
   ros::Publisher distance_pub_;
   SubscribedTimer marker_timer_;  // sca/markers, while subscribed
   ros::Subscriber joint_state_sub_;
+  ros::Subscriber obstacles_sub_;
+  ros::Subscriber cloud_sub_;
   ros::ServiceServer check_service_;
   ros::Timer diagnostic_timer_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
@@ -80,6 +93,19 @@ private:
   double cycle_time_sum_ = 0.0;  // s
   double cycle_time_max_ = 0.0;  // s
   std::string last_refusal_;
+  // Obstacles: the latest set in its own frame, the stamps that judge staleness.
+  bool have_obstacles_ = false;
+  std::string obstacle_frame_;
+  ros::Time obstacle_stamp_;
+  std::vector<PrimitiveObstacle> obstacles_local_;
+  bool have_cloud_ = false;
+  ros::Time cloud_stamp_;
+  std::string obstacle_hold_;  // of the latest cycle
+  long obstacle_messages_ = 0;
+  long obstacle_errors_ = 0;
+  std::string last_obstacle_error_;
+  int cloud_voxels_ = 0;
+  int cloud_self_points_ = 0;
 };
 
 SelfDistanceNodelet::~SelfDistanceNodelet()
@@ -90,6 +116,8 @@ SelfDistanceNodelet::~SelfDistanceNodelet()
   diagnostic_timer_.stop();
   marker_timer_.shutdown();
   joint_state_sub_.shutdown();
+  obstacles_sub_.shutdown();
+  cloud_sub_.shutdown();
   check_service_.shutdown();
 }
 
@@ -109,7 +137,8 @@ void SelfDistanceNodelet::onInit()
     pnh.param("lockstep", lockstep_, false);
     cycle_queue_ = acquireCycleQueue(pnh, "cycle_thread");
     params_ = parseSelfDistanceDisplay(robot.yaml, marker_rate_override);
-    calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones);
+    obstacle_config_ = parseObstacleConfig(robot.yaml, config_.zones);
+    calculator_ = std::make_unique<SelfDistanceCalculator>(*model_, config_.capsules, config_.zones, obstacle_config_);
   }
   catch (const std::exception& e)
   {
@@ -138,6 +167,11 @@ void SelfDistanceNodelet::onInit()
   joint_state_sub_ = cycleHandle(nh, cycle_queue_)
                          .subscribe(names::kJointStates, 1, &SelfDistanceNodelet::jointStateCallback, this,
                                     ros::TransportHints().tcpNoDelay());
+  // Obstacles on the manager's threads (a cloud takes milliseconds to build): the cycle only
+  // places the latest set.
+  tf_ = SharedTfBuffer::acquire(nh);
+  obstacles_sub_ = nh.subscribe(names::kObstacles, 1, &SelfDistanceNodelet::obstaclesCallback, this);
+  cloud_sub_ = nh.subscribe(names::kObstacleCloud, 1, &SelfDistanceNodelet::cloudCallback, this);
   // Markers while subscribed, diagnostics at the updater's period; ros::Timer so that both
   // follow simulated time too.
   marker_timer_.advertise<visualization_msgs::MarkerArray>(
@@ -172,6 +206,7 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
     }
     const auto start = std::chrono::steady_clock::now();
     model_->forwardKinematics(q_, state_);
+    placeObstacles(msg->header.stamp);
     calculator_->compute(state_, result_);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++cycles_;
@@ -181,6 +216,7 @@ void SelfDistanceNodelet::jointStateCallback(const sensor_msgs::JointState::Cons
     result_stamp_ = msg->header.stamp;
 
     toSelfDistanceMsg(*model_, result_, *out);
+    out->obstacle_hold = obstacle_hold_;
     toJointStateMsg(*model_, q_, out->joint_state);
     out->header.stamp = msg->header.stamp;
     out->header.frame_id = root_frame_;
@@ -228,7 +264,11 @@ void SelfDistanceNodelet::publishMarkers(const ros::Publisher& publisher)
     if (!have_result_ || result_stamp_ == last_marker_time_)
       return;
     last_marker_time_ = result_stamp_;
-    markers_->build(result_, calculator_->zones(), result_stamp_, *markers);
+    std::vector<PrimitiveObstacle> obstacles;
+    for (std::size_t i = 0; i < calculator_->obstacleCount(); ++i)
+      obstacles.push_back(calculator_->obstacle(i));
+    markers_->build(result_, calculator_->zones(), calculator_->obstacleZones(), obstacles,
+                    calculator_->obstacleCloud().get(), result_stamp_, *markers);
   }
   publisher.publish(visualization_msgs::MarkerArrayConstPtr(markers));
 }
@@ -264,10 +304,162 @@ void SelfDistanceNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& 
   status.add("joint states refused", refused_);
   if (!last_refusal_.empty())
     status.add("last refusal", last_refusal_);
+  if (!obstacle_hold_.empty())
+    status.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "obstacle hold: %s", obstacle_hold_.c_str());
+  status.add("obstacle data", !have_obstacles_ && !have_cloud_ ? std::string("none received")
+                                                                : obstacle_hold_.empty() ? std::string("valid")
+                                                                                         : obstacle_hold_);
+  status.add("obstacles", calculator_->obstacleCount());
+  status.add("obstacles frame", obstacle_frame_);
+  status.add("obstacle messages", obstacle_messages_);
+  status.add("obstacle narrow-phase calls", result_.obstacle_evaluations);
+  status.add("obstacle minimum distance (m)", result_.obstacle_minimum.distance);
+  status.add("cloud voxels", cloud_voxels_);
+  status.add("cloud points on the robot (dropped)", cloud_self_points_);
+  status.add("obstacle errors", obstacle_errors_);
+  if (!last_obstacle_error_.empty())
+  {
+    status.add("last obstacle error", last_obstacle_error_);
+    status.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::WARN, "obstacle input refused: %s",
+                         last_obstacle_error_.c_str());
+  }
+  obstacle_errors_ = 0;
+  last_obstacle_error_.clear();
   cycles_ = 0;
   refused_ = 0;
   cycle_time_sum_ = 0.0;
   cycle_time_max_ = 0.0;
+}
+
+bool SelfDistanceNodelet::rootTransform(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d& transform,
+                                        std::string& error)
+{
+  const int link = model_->linkIndex(frame);
+  if (link >= 0)
+  {
+    // The root is fixed in the world (the walking DOFs are joints below it), so a link's pose at
+    // this joint state is the forward kinematics just computed, exact at the stamp.
+    transform = state_.link_poses[static_cast<std::size_t>(link)];
+    return true;
+  }
+  return lookupRootTransform(tf_->buffer(), root_frame_, frame, stamp, obstacle_config_.transform_tolerance, transform,
+                             error);
+}
+
+void SelfDistanceNodelet::placeObstacles(const ros::Time& stamp)
+{
+  obstacle_hold_.clear();
+  const auto stale = [&](const char* topic, const ros::Time& since, double timeout, const char* key) {
+    const double age = (stamp - since).toSec();
+    if (timeout > 0.0 && age > timeout)
+    {
+      obstacle_hold_ = std::string(topic) + ": stale, the latest is " + formatNumber(age) +
+                       " s older than the joint state, more than " + key + " " + formatNumber(timeout) + " s";
+      return true;
+    }
+    return false;
+  };
+  if (have_obstacles_ && !stale(names::kObstacles, obstacle_stamp_, obstacle_config_.timeout, "obstacles.timeout") &&
+      !obstacles_local_.empty())
+  {
+    Eigen::Isometry3d transform;
+    std::string error;
+    if (rootTransform(obstacle_frame_, stamp, transform, error))
+    {
+      for (std::size_t i = 0; i < obstacles_local_.size(); ++i)
+        calculator_->setObstaclePose(i, transform * obstacles_local_[i].pose);
+    }
+    else
+    {
+      obstacle_hold_ = std::string(names::kObstacles) + ": cannot be placed at the joint state: " + error;
+    }
+  }
+  if (obstacle_hold_.empty() && have_cloud_)
+    stale(names::kObstacleCloud, cloud_stamp_, obstacle_config_.cloud_timeout, "obstacles.cloud.timeout");
+  if (!obstacle_hold_.empty())
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s (the avoidance holds)", obstacle_hold_.c_str());
+}
+
+void SelfDistanceNodelet::obstaclesCallback(const Obstacles::ConstPtr& msg)
+{
+  std::vector<PrimitiveObstacle> obstacles;
+  std::vector<std::string> errors;
+  std::string error;
+  const bool read = readObstaclesMsg(*msg, obstacle_config_.max_count, obstacles, errors, error);
+  const std::string& frame = msg->header.frame_id;
+  if (read && frame != root_frame_ && model_->linkIndex(frame) < 0 && !tf_->buffer()._frameExists(frame))
+  {
+    error = "header.frame_id: '" + frame + "' is neither a link of the robot nor a tf frame";
+    obstacles.clear();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++obstacle_messages_;
+  const bool accepted = read && error.empty();
+  if (!accepted)
+  {
+    // Refused whole: the previous set stays (and keeps ageing towards obstacles.timeout).
+    ++obstacle_errors_;
+    last_obstacle_error_ = error;
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; the previous set is kept", names::kObstacles,
+                      error.c_str());
+    return;
+  }
+  for (const std::string& e : errors)
+  {
+    ++obstacle_errors_;
+    last_obstacle_error_ = e;
+    SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s: %s; that obstacle is left out, the rest kept",
+                      names::kObstacles, e.c_str());
+  }
+  calculator_->setObstacles(obstacles);  // root-frame poses are set at each joint state
+  obstacles_local_ = std::move(obstacles);
+  obstacle_frame_ = frame;
+  obstacle_stamp_ = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  have_obstacles_ = true;
+  // Until the next joint state places them: in the frame they came in, if it is the root's.
+  if (frame != root_frame_)
+    for (std::size_t i = 0; i < obstacles_local_.size(); ++i)
+    {
+      Eigen::Isometry3d transform;
+      std::string unused;
+      if (rootTransform(frame, ros::Time(0), transform, unused))
+        calculator_->setObstaclePose(i, transform * obstacles_local_[i].pose);
+    }
+}
+
+void SelfDistanceNodelet::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg)
+{
+  std::vector<Eigen::Vector3d> points;
+  std::string error;
+  const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  bool ok = readPointCloud(*msg, points, error);
+  KinematicState state;
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The posture for the self filter: the latest joint state's.
+    state = state_;
+    if (ok && msg->header.frame_id != root_frame_)
+      ok = rootTransform(msg->header.frame_id, stamp, transform, error);
+    if (!ok)
+    {
+      ++obstacle_errors_;
+      last_obstacle_error_ = std::string(names::kObstacleCloud) + ": " + error;
+      SCA_WALL_THROTTLE(NODELET_ERROR, kRepeatedLogPeriod, "%s refused: %s; the previous cloud is kept",
+                        names::kObstacleCloud, error.c_str());
+      return;
+    }
+  }
+  // Into the root frame, which is fixed in the world: the cloud stays where it was seen.
+  for (Eigen::Vector3d& point : points)
+    point = transform * point;
+  auto cloud = std::make_shared<const ObstacleCloud>(points, state, config_.capsules, obstacle_config_);
+  std::lock_guard<std::mutex> lock(mutex_);
+  cloud_voxels_ = static_cast<int>(cloud->voxels().size());
+  cloud_self_points_ = cloud->selfPoints();
+  calculator_->setObstacleCloud(cloud->voxels().empty() ? nullptr : cloud);
+  cloud_stamp_ = stamp;
+  have_cloud_ = true;
 }
 
 }  // namespace self_collision_avoidance

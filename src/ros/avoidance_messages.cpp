@@ -50,6 +50,8 @@ AvoidanceStatePtr toAvoidanceStateMsg(const KinematicModel& model, const Avoidan
     msg->link_a = model.linkName(out.link_a);
   if (out.link_b >= 0)
     msg->link_b = model.linkName(out.link_b);
+  else
+    msg->link_b = out.obstacle_b;  // a robot-obstacle pair: the obstacle's id
   msg->min_vector = toVector3Msg(out.min_vector);
   msg->delta_x = toVector3Msg(out.delta_x);
   msg->virtual_force = toVector3Msg(out.virtual_force);

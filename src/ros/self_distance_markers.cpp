@@ -5,6 +5,7 @@
 #include <self_collision_avoidance/ros/topic_names.h>
 
 #include <Eigen/Geometry>
+#include <tf2_eigen/tf2_eigen.h>
 
 #include <cstdio>
 #include <utility>
@@ -93,8 +94,15 @@ void SelfDistanceMarkers::addPrimitive(const std::string& ns, int& id, const std
 void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& zones, const ros::Time& stamp,
                                 visualization_msgs::MarkerArray& markers)
 {
+  build(result, zones, zones, {}, nullptr, stamp, markers);
+}
+
+void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& zones, const Zones& obstacle_zones,
+                                const std::vector<PrimitiveObstacle>& obstacles, const ObstacleCloud* cloud,
+                                const ros::Time& stamp, visualization_msgs::MarkerArray& markers)
+{
   markers.markers.clear();
-  segmentZones(capsules_, result, zones, segment_zones_);
+  segmentZones(capsules_, result, zones, obstacle_zones, segment_zones_);
 
   int coarse_id = 0;
   int fine_id = 0;
@@ -111,7 +119,8 @@ void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& z
   int distance_id = 0;
   for (const PairDistance& pair : result.pairs)
   {
-    const std_msgs::ColorRGBA color = zoneColor(zones.classify(pair.distance), 1.0f);
+    const std_msgs::ColorRGBA color =
+        zoneColor((pair.isObstaclePair() ? obstacle_zones : zones).classify(pair.distance), 1.0f);
     visualization_msgs::Marker arrow = baseMarker(kDistancesNamespace, distance_id++, root, visualization_msgs::Marker::ARROW);
     arrow.header.stamp = stamp;
     arrow.points.push_back(toPointMsg(pair.point_a));
@@ -140,6 +149,63 @@ void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& z
     markers.markers.push_back(gone);
   }
   previous_distance_markers_ = distance_id;
+
+  // Obstacles (root frame) by the zone of their nearest pair.
+  int obstacle_id = 0;
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+  {
+    const PrimitiveObstacle& obstacle = obstacles[i];
+    const Zone zone = i < segment_zones_.obstacle.size() ? segment_zones_.obstacle[i] : Zone::Free;
+    int type = visualization_msgs::Marker::SPHERE;
+    Eigen::Vector3d scale = Eigen::Vector3d::Constant(2.0 * obstacle.size.x());
+    if (obstacle.shape == ObstacleShape::Box)
+    {
+      type = visualization_msgs::Marker::CUBE;
+      scale = obstacle.size;
+    }
+    else if (obstacle.shape == ObstacleShape::Cylinder || obstacle.shape == ObstacleShape::Cone)
+    {
+      type = visualization_msgs::Marker::CYLINDER;  // rviz has no cone: its enclosing cylinder
+      scale = Eigen::Vector3d(2.0 * obstacle.size.x(), 2.0 * obstacle.size.x(), obstacle.size.y());
+    }
+    visualization_msgs::Marker m = baseMarker(kObstaclesNamespace, obstacle_id++, root, type);
+    m.header.stamp = stamp;
+    m.pose = tf2::toMsg(obstacle.pose);
+    m.scale.x = scale.x();
+    m.scale.y = scale.y();
+    m.scale.z = scale.z();
+    m.color = zoneColor(zone, style_.alpha);
+    m.text = obstacle.id;
+    markers.markers.push_back(m);
+  }
+  for (int id = obstacle_id; id < previous_obstacle_markers_; ++id)
+  {
+    visualization_msgs::Marker gone = baseMarker(kObstaclesNamespace, id, root, visualization_msgs::Marker::SPHERE);
+    gone.action = visualization_msgs::Marker::DELETE;
+    markers.markers.push_back(gone);
+  }
+  previous_obstacle_markers_ = obstacle_id;
+
+  const bool has_cloud = cloud != nullptr && !cloud->voxels().empty();
+  if (has_cloud)
+  {
+    visualization_msgs::Marker m = baseMarker(kCloudNamespace, 0, root, visualization_msgs::Marker::CUBE_LIST);
+    m.header.stamp = stamp;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = m.scale.z = cloud->resolution();
+    m.color = zoneColor(segment_zones_.cloud, style_.alpha);
+    m.points.reserve(cloud->voxels().size());
+    for (const Eigen::Vector3d& voxel : cloud->voxels())
+      m.points.push_back(toPointMsg(voxel));
+    markers.markers.push_back(m);
+  }
+  else if (previous_cloud_)
+  {
+    visualization_msgs::Marker gone = baseMarker(kCloudNamespace, 0, root, visualization_msgs::Marker::CUBE_LIST);
+    gone.action = visualization_msgs::Marker::DELETE;
+    markers.markers.push_back(gone);
+  }
+  previous_cloud_ = has_cloud;
 }
 
 }  // namespace self_collision_avoidance

@@ -112,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* bytes, size_t size)
   targets[0].active = true;
   targets[0].position = state.link_poses[static_cast<std::size_t>(h.robot.effectors[0].link_index)].translation();
   std::string error;
-  if (!fromSelfDistanceMsg(model, msg, h.robot.capsules.pairs.size(), result, error))
+  if (!fromSelfDistanceMsg(model, msg, h.robot.capsules.pairs.size(), h.robot.capsules.segments.size() * 129, result, error))
   {
     SCA_FUZZ_ASSERT(!error.empty(), "a refusal names the field");
     avoidance.refuseCycle(error.c_str(), out);

@@ -3,11 +3,13 @@
 /// primitive as a capsule (a cylinder and two spheres) or a sphere in its link frame, coloured by
 /// the zone of its nearest pair (namespaces "coarse" and "fine"), and for every pair inside the
 /// warning zone the closest-point vector as an arrow with its distance in mm (namespace
-/// "distances"). Message building only: the zones per segment come from the core
+/// "distances"); the external obstacles by their zone (namespace "obstacles", the point cloud's
+/// occupied voxels as one cube list in "obstacle_cloud"). Message building only: the zones per segment come from the core
 /// (segment_zones.h), the colours from zoneColor() (conversions.h).
 #pragma once
 
 #include <self_collision_avoidance/kinematics.h>
+#include <self_collision_avoidance/obstacles.h>
 #include <self_collision_avoidance/robot_config.h>
 #include <self_collision_avoidance/segment_zones.h>
 #include <self_collision_avoidance/self_distance.h>
@@ -48,6 +50,8 @@ public:
   static constexpr const char* kCoarseNamespace = "coarse";
   static constexpr const char* kFineNamespace = "fine";
   static constexpr const char* kDistancesNamespace = "distances";
+  static constexpr const char* kObstaclesNamespace = "obstacles";
+  static constexpr const char* kCloudNamespace = "obstacle_cloud";
 
   SelfDistanceMarkers(std::shared_ptr<const KinematicModel> model, const CapsuleModel& capsules,
                       const SelfDistanceMarkerStyle& style);
@@ -56,6 +60,11 @@ public:
   /// have no pair now are deleted (by id, so the markers of other publishers on the same topic
   /// stay). `stamp` stamps the distance markers (root frame).
   void build(const SelfDistanceResult& result, const Zones& zones, const ros::Time& stamp,
+             visualization_msgs::MarkerArray& markers);
+  /// The same with the obstacles (root frame poses) and the cloud (nullptr: none), coloured by
+  /// the zone of their nearest pair under `obstacle_zones`.
+  void build(const SelfDistanceResult& result, const Zones& zones, const Zones& obstacle_zones,
+             const std::vector<PrimitiveObstacle>& obstacles, const ObstacleCloud* cloud, const ros::Time& stamp,
              visualization_msgs::MarkerArray& markers);
 
 private:
@@ -67,6 +76,8 @@ private:
   SelfDistanceMarkerStyle style_;
   SegmentZones segment_zones_;
   int previous_distance_markers_ = 0;
+  int previous_obstacle_markers_ = 0;
+  bool previous_cloud_ = false;
 };
 
 }  // namespace self_collision_avoidance

@@ -1,0 +1,17 @@
+// The FCL side of ObstacleCloud (obstacles.h), shared by obstacles.cpp and self_distance.cpp only.
+#pragma once
+
+#include <self_collision_avoidance/obstacles.h>
+
+#include <fcl/geometry/octree/octree.h>
+
+#include <memory>
+
+namespace self_collision_avoidance
+{
+struct ObstacleCloud::Impl
+{
+  std::shared_ptr<fcl::OcTreed> tree;  // root frame
+  bool empty = true;                   // no occupied voxel: nothing to check
+};
+}  // namespace self_collision_avoidance
