@@ -4,6 +4,7 @@
 #include <self_collision_avoidance/obstacles.h>
 
 #include <fcl/geometry/octree/octree.h>
+#include <octomap/OcTree.h>
 
 #include <memory>
 
@@ -11,7 +12,8 @@ namespace self_collision_avoidance
 {
 struct ObstacleCloud::Impl
 {
-  std::shared_ptr<fcl::OcTreed> tree;  // root frame
+  std::shared_ptr<const octomap::OcTree> octomap;  // root frame
+  std::shared_ptr<fcl::OcTreed> tree;              // FCL's view of it
   bool empty = true;                   // no occupied voxel: nothing to check
 };
 }  // namespace self_collision_avoidance

@@ -151,7 +151,8 @@ ObstacleCloud::ObstacleCloud(const std::vector<Eigen::Vector3d>& points, const K
     if (tree->isNodeOccupied(*it))
       voxels_.emplace_back(it.getX(), it.getY(), it.getZ());
   impl_->empty = voxels_.empty();
-  impl_->tree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  impl_->octomap = tree;
+  impl_->tree = std::make_shared<fcl::OcTreed>(impl_->octomap);
 }
 
 ObstacleCloud::~ObstacleCloud() = default;

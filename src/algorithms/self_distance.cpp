@@ -33,6 +33,8 @@
 
 #include "obstacle_cloud_impl.h"
 
+#include <octomap/OcTree.h>
+
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cone.h>
@@ -297,27 +299,65 @@ struct SelfDistanceCalculator::Impl
     contactWithCentre(a, state, o.pose.translation(), 0.0, out);
   }
 
+  // The cloud: FCL's octree distance finds the distance; its witness points are not usable (FCL
+  // 0.7 reports them in a leaf's frame), so the voxels within that distance of the primitive,
+  // from octomap's box query, are measured again one by one by GJK (an axis-aligned box each),
+  // which gives the points in the root frame and the same distance.
   void evaluateCloud(int slot_a, const KinematicState& state, Candidate& out) const
   {
     const Slot& a = slots[slot_a];
+    const ObstacleCloud::Impl& c = cloud->impl();
     fcl::DistanceRequestd request;
-    request.enable_nearest_points = true;
     fcl::DistanceResultd result;
     const fcl::Transform3d identity = fcl::Transform3d::Identity();
     const fcl::CollisionGeometryd* shape = a.capsule ? static_cast<const fcl::CollisionGeometryd*>(a.capsule.get())
                                                      : static_cast<const fcl::CollisionGeometryd*>(a.sphere.get());
-    fcl::distance(shape, a.pose, cloud->impl().tree.get(), identity, request, result);
-    if (result.min_distance > kWitnessDirectionGap)
+    fcl::distance(shape, a.pose, c.tree.get(), identity, request, result);
+    const Eigen::Isometry3d& pose_a = state.link_poses[a.link];
+    const Eigen::Vector3d a0 = pose_a * a.primitive.a;
+    const Eigen::Vector3d a1 = pose_a * a.primitive.b;
+    // Every voxel that can be at the distance FCL found lies in the primitive's box grown by it
+    // and by a voxel's diagonal.
+    const double reach = std::max(result.min_distance, 0.0) + a.primitive.radius + 2.0 * c.octomap->getResolution() + 1e-6;
+    const Eigen::Vector3d lo = a0.cwiseMin(a1).array() - reach;
+    const Eigen::Vector3d hi = a0.cwiseMax(a1).array() + reach;
+    out.distance = std::numeric_limits<double>::infinity();
+    bool contact = false;
+    Eigen::Vector3d contact_centre = Eigen::Vector3d::Zero();
+    for (auto it = c.octomap->begin_leafs_bbx(octomap::point3d(lo.x(), lo.y(), lo.z()),
+                                                octomap::point3d(hi.x(), hi.y(), hi.z()));
+         it != c.octomap->end_leafs_bbx(); ++it)
     {
-      out.distance = result.min_distance;
-      out.point_a = result.nearest_points[0];
-      out.point_b = result.nearest_points[1];
-      out.has_normal = false;
+      if (!c.octomap->isNodeOccupied(*it))
+        continue;
+      const double size = it.getSize();
+      const fcl::Boxd box(size, size, size);
+      fcl::Transform3d box_pose = fcl::Transform3d::Identity();
+      box_pose.translation() = Eigen::Vector3d(it.getX(), it.getY(), it.getZ());
+      double distance = 0.0;
+      Eigen::Vector3d point_a, point_b;
+      if (!obstacleDistance(a, box, box_pose, distance, point_a, point_b))
+      {
+        contact = true;
+        contact_centre = box_pose.translation();
+        break;
+      }
+      if (distance < out.distance)
+      {
+        out.distance = distance;
+        out.point_a = point_a;
+        out.point_b = point_b;
+      }
+    }
+    if (contact || !std::isfinite(out.distance))
+    {
+      // In contact with a voxel (or, should the query find none, at FCL's distance): the normal
+      // towards that voxel's centre, the distance 0 (red) or FCL's.
+      contactWithCentre(a, state, contact ? contact_centre : Eigen::Vector3d(result.nearest_points[1]),
+                        contact ? 0.0 : result.min_distance, out);
       return;
     }
-    // In contact with a voxel: the normal towards the voxel FCL names (its witness point), the
-    // distance 0 (red).
-    contactWithCentre(a, state, result.nearest_points[1], 0.0, out);
+    out.has_normal = false;
   }
 
   // A lower bound on the distance of segment slot `slot_a` (posed) to a sphere of `radius` at

@@ -415,7 +415,8 @@ void SelfDistanceNodelet::obstaclesCallback(const Obstacles::ConstPtr& msg)
   obstacles_local_ = std::move(obstacles);
   obstacle_frame_ = frame;
   obstacle_stamp_ = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
-  have_obstacles_ = true;
+  // An empty message clears the set, and nothing is then expected (as before the first one).
+  have_obstacles_ = !msg->obstacles.empty();
   // Until the next joint state places them: in the frame they came in, if it is the root's.
   if (frame != root_frame_)
     for (std::size_t i = 0; i < obstacles_local_.size(); ++i)
@@ -459,7 +460,9 @@ void SelfDistanceNodelet::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr
   cloud_self_points_ = cloud->selfPoints();
   calculator_->setObstacleCloud(cloud->voxels().empty() ? nullptr : cloud);
   cloud_stamp_ = stamp;
-  have_cloud_ = true;
+  // A cloud of no points at all clears it, and nothing is then expected (as before the first);
+  // a camera that sees nothing in range still sends its points (out of range, or not finite).
+  have_cloud_ = !points.empty();
 }
 
 }  // namespace self_collision_avoidance

@@ -156,6 +156,14 @@ public:
     return target;
   }
 
+  // `relative` in the frame of link `frame` at the last joint state, in the root frame.
+  Eigen::Vector3d inFrame(const std::string& frame, const Eigen::Vector3d& relative)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    model_->forwardKinematics(q_, state_);
+    return state_.link_poses[model_->linkIndex(frame)] * relative;
+  }
+
   void clearTarget(int effector) { clear_pubs_[static_cast<std::size_t>(effector)].publish(std_msgs::Empty()); }
 
   // The largest joint speed (rad/s or m/s) over the last `window` s of joint states.

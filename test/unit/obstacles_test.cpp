@@ -321,6 +321,15 @@ TEST_F(ObstacleTest, CloudDistanceMatchesItsVoxelsAndDropsTheRobotsOwnPoints)
   }
   ASSERT_LT(oracle, obstacle_config.zones.warning_zone);
   EXPECT_NEAR(result.obstacle_minimum.distance, oracle, 1e-4);
+  // The witness points: A on the robot (the hand's side), B on a voxel, the normal from A to B
+  // (the force pushes A away from B).
+  const sca::PairDistance& pair = result.obstacle_minimum;
+  EXPECT_NEAR((pair.point_b - pair.point_a).norm(), pair.distance, 1e-4);
+  double nearest_voxel = std::numeric_limits<double>::infinity();
+  for (const Vector3d& centre : cloud.voxels())
+    nearest_voxel = std::min(nearest_voxel, (centre - pair.point_b).cwiseAbs().maxCoeff());
+  EXPECT_LE(nearest_voxel, 0.5 * cloud.resolution() + 1e-6) << "point_b is not on a voxel";
+  EXPECT_GT(pair.normal.dot(pair.point_b - linkPosition("r_wrist")), 0.0);
   // Without the self filter the forearm's own points would be at distance <= 0.
   EXPECT_GT(result.obstacle_minimum.distance, 0.0);
 }
