@@ -88,7 +88,8 @@ ObstacleConfig parseObstacleConfig(const YAML::Node& root, const Zones& robot_zo
 void validateObstacleConfig(const ObstacleConfig& config, const std::string& path);
 
 /// A point cloud as obstacle: its points, self-filtered and voxelised, in an octree (octomap,
-/// searched by FCL's octree distance), in the root frame (fixed in the world: the walking DOFs
+/// searched with its box query around each segment, within the obstacle warning zone: farther
+/// voxels are free and make no pair), in the root frame (fixed in the world: the walking DOFs
 /// are joints below it, so the cloud does not move with the robot).
 class ObstacleCloud
 {

@@ -3,7 +3,6 @@
 
 #include <self_collision_avoidance/obstacles.h>
 
-#include <fcl/geometry/octree/octree.h>
 #include <octomap/OcTree.h>
 
 #include <memory>
@@ -12,8 +11,7 @@ namespace self_collision_avoidance
 {
 struct ObstacleCloud::Impl
 {
-  std::shared_ptr<const octomap::OcTree> octomap;  // root frame
-  std::shared_ptr<fcl::OcTreed> tree;              // FCL's view of it
+  std::shared_ptr<const octomap::OcTree> octomap;  // root frame, every leaf at the resolution
   bool empty = true;                   // no occupied voxel: nothing to check
 };
 }  // namespace self_collision_avoidance

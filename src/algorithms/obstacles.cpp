@@ -144,7 +144,7 @@ ObstacleCloud::ObstacleCloud(const std::vector<Eigen::Vector3d>& points, const K
     }
     tree->updateNode(octomap::point3d(static_cast<float>(point.x()), static_cast<float>(point.y()),
                                       static_cast<float>(point.z())),
-                     true);
+                     true, /*lazy_eval=*/true);  // lazy: no pruning, so every leaf is one voxel
   }
   tree->updateInnerOccupancy();
   for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it)
@@ -152,7 +152,6 @@ ObstacleCloud::ObstacleCloud(const std::vector<Eigen::Vector3d>& points, const K
       voxels_.emplace_back(it.getX(), it.getY(), it.getZ());
   impl_->empty = voxels_.empty();
   impl_->octomap = tree;
-  impl_->tree = std::make_shared<fcl::OcTreed>(impl_->octomap);
 }
 
 ObstacleCloud::~ObstacleCloud() = default;

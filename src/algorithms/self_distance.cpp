@@ -22,18 +22,18 @@
 //   local frames (the tests check this against the closed form on rotated, translated shapes).
 // - Robot-obstacle pairs (the paper's outlook): FCL's own GJK (GJKSolver_indep, which takes the
 //   closed forms above for sphere and capsule pairs and sphere-box, sphere-cylinder) for boxes,
-//   cylinders and cones, with its witness points in the root frame too; and FCL's octree distance
-//   for the point cloud. In contact GJK gives -1 and no points: such a pair is reported at
-//   distance 0 (red), its normal from the segment's axis towards the obstacle's centre (sphere
-//   obstacles: the closed form, with the depth). Far obstacles are culled by their bounding
-//   sphere before any narrow phase.
+//   cylinders and cones, with its witness points in the root frame too. In contact GJK gives -1
+//   and no points: such a pair is reported at distance 0 (red), its normal from the segment's
+//   axis towards the obstacle's centre (sphere obstacles: the closed form, with the depth). Far
+//   obstacles are culled by their bounding sphere before any narrow phase.
+// - The point cloud: octomap's octree and its box query, the voxels as spheres in closed form
+//   (evaluateCloud). FCL's octree distance (fcl::OcTree) was measured too slow for the cycle
+//   with a 10 000-point cloud, and its witness points are not in the root frame.
 #include <self_collision_avoidance/self_distance.h>
 
 #include <self_collision_avoidance/segment_distance.h>
 
 #include "obstacle_cloud_impl.h"
-
-#include <octomap/OcTree.h>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -299,65 +299,51 @@ struct SelfDistanceCalculator::Impl
     contactWithCentre(a, state, o.pose.translation(), 0.0, out);
   }
 
-  // The cloud: FCL's octree distance finds the distance; its witness points are not usable (FCL
-  // 0.7 reports them in a leaf's frame), so the voxels within that distance of the primitive,
-  // from octomap's box query, are measured again one by one by GJK (an axis-aligned box each),
-  // which gives the points in the root frame and the same distance.
-  void evaluateCloud(int slot_a, const KinematicState& state, Candidate& out) const
+  // The cloud: its occupied voxels within `range` of the primitive, from octomap's box query, each
+  // as the sphere around its cube (radius half the cube's diagonal: never nearer than the cube,
+  // so on the safe side by at most 0.37 voxel edges), in closed form. Farther voxels are not
+  // searched: out.distance is inf when none is within range.
+  void evaluateCloud(int slot_a, const KinematicState& state, double range, Candidate& out) const
   {
     const Slot& a = slots[slot_a];
-    const ObstacleCloud::Impl& c = cloud->impl();
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    const fcl::Transform3d identity = fcl::Transform3d::Identity();
-    const fcl::CollisionGeometryd* shape = a.capsule ? static_cast<const fcl::CollisionGeometryd*>(a.capsule.get())
-                                                     : static_cast<const fcl::CollisionGeometryd*>(a.sphere.get());
-    fcl::distance(shape, a.pose, c.tree.get(), identity, request, result);
+    const octomap::OcTree& tree = *cloud->impl().octomap;
     const Eigen::Isometry3d& pose_a = state.link_poses[a.link];
     const Eigen::Vector3d a0 = pose_a * a.primitive.a;
     const Eigen::Vector3d a1 = pose_a * a.primitive.b;
-    // Every voxel that can be at the distance FCL found lies in the primitive's box grown by it
-    // and by a voxel's diagonal.
-    const double reach = std::max(result.min_distance, 0.0) + a.primitive.radius + 2.0 * c.octomap->getResolution() + 1e-6;
+    const double voxel_radius = 0.5 * std::sqrt(3.0) * tree.getResolution();
+    const double reach = a.primitive.radius + range + voxel_radius;
     const Eigen::Vector3d lo = a0.cwiseMin(a1).array() - reach;
     const Eigen::Vector3d hi = a0.cwiseMax(a1).array() + reach;
-    out.distance = std::numeric_limits<double>::infinity();
-    bool contact = false;
-    Eigen::Vector3d contact_centre = Eigen::Vector3d::Zero();
-    for (auto it = c.octomap->begin_leafs_bbx(octomap::point3d(lo.x(), lo.y(), lo.z()),
-                                                octomap::point3d(hi.x(), hi.y(), hi.z()));
-         it != c.octomap->end_leafs_bbx(); ++it)
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d best_centre = Eigen::Vector3d::Zero();
+    for (auto it = tree.begin_leafs_bbx(octomap::point3d(static_cast<float>(lo.x()), static_cast<float>(lo.y()),
+                                                         static_cast<float>(lo.z())),
+                                        octomap::point3d(static_cast<float>(hi.x()), static_cast<float>(hi.y()),
+                                                         static_cast<float>(hi.z())));
+         it != tree.end_leafs_bbx(); ++it)
     {
-      if (!c.octomap->isNodeOccupied(*it))
+      if (!tree.isNodeOccupied(*it))
         continue;
-      const double size = it.getSize();
-      const fcl::Boxd box(size, size, size);
-      fcl::Transform3d box_pose = fcl::Transform3d::Identity();
-      box_pose.translation() = Eigen::Vector3d(it.getX(), it.getY(), it.getZ());
-      double distance = 0.0;
-      Eigen::Vector3d point_a, point_b;
-      if (!obstacleDistance(a, box, box_pose, distance, point_a, point_b))
+      const Eigen::Vector3d centre(it.getX(), it.getY(), it.getZ());
+      const double d = closestPointsSegmentSegment(a0, a1, centre, centre).distance;
+      if (d < best)
       {
-        contact = true;
-        contact_centre = box_pose.translation();
-        break;
-      }
-      if (distance < out.distance)
-      {
-        out.distance = distance;
-        out.point_a = point_a;
-        out.point_b = point_b;
+        best = d;
+        best_centre = centre;
       }
     }
-    if (contact || !std::isfinite(out.distance))
+    if (!std::isfinite(best) || best - a.primitive.radius - voxel_radius > range)
     {
-      // In contact with a voxel (or, should the query find none, at FCL's distance): the normal
-      // towards that voxel's centre, the distance 0 (red) or FCL's.
-      contactWithCentre(a, state, contact ? contact_centre : Eigen::Vector3d(result.nearest_points[1]),
-                        contact ? 0.0 : result.min_distance, out);
+      out.distance = std::numeric_limits<double>::infinity();
+      out.has_normal = false;
       return;
     }
-    out.has_normal = false;
+    const SweptLineDistance d = sweptLineDistance(a0, a1, a.primitive.radius, best_centre, best_centre, voxel_radius);
+    out.distance = d.distance;
+    out.point_a = d.point_a;
+    out.point_b = d.point_b;
+    out.normal = d.normal;
+    out.has_normal = true;
   }
 
   // A lower bound on the distance of segment slot `slot_a` (posed) to a sphere of `radius` at
@@ -422,7 +408,7 @@ struct SelfDistanceCalculator::Impl
         const auto evaluate_slot = [&](int slot, Candidate& out) {
           ++result.obstacle_evaluations;
           if (o < 0)
-            evaluateCloud(slot, state, out);
+            evaluateCloud(slot, state, warning_zone, out);
           else
             evaluateObstacle(slot, obstacles[o], state, out);
         };

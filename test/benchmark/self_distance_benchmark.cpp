@@ -13,6 +13,12 @@
 //   BM_FclCapsulePairNarrowPhase         FCL's capsuleCapsuleDistance called directly (no dispatch)
 //   BM_ClosedFormCapsulePair             the core's closed form (segment_distance.h), same pair
 //
+//   BM_SelfDistanceObstacles/10, /100  FK + compute with 10 or 100 primitive obstacles (spheres, boxes,
+//                                        cylinders around the robot, a few inside the warning zone)
+//   BM_SelfDistanceCloud/10000           FK + compute with a 10 000-point cloud (a wall in front of
+//                                        the hands and a table under them, the hands near both)
+//   BM_ObstacleCloudBuild/10000          building that cloud's octree with the self filter (per
+//                                        cloud message, off the cycle)
 //   BM_SelfDistanceFitted/ROBOT_rest, _random  the BM_SelfDistance cycle on each fitted robot (biped7,
 //                                        the Unitree H1 and G1 fixtures) at rest and over random postures
 //
@@ -146,6 +152,141 @@ void BM_SelfDistanceCompute(benchmark::State& bench, const std::string& name)
 }
 BENCHMARK_CAPTURE(BM_SelfDistanceCompute, rest, std::string("rest"));
 BENCHMARK_CAPTURE(BM_SelfDistanceCompute, near, std::string("near"));
+
+// `count` primitive obstacles (a third each spheres, boxes, cylinders) at random in a box around
+// the upper body (fixed seed), and one sphere beside each wrist inside the warning zone.
+std::vector<PrimitiveObstacle> obstacles(int count, const KinematicState& state)
+{
+  const Humanoid& robot = humanoid();
+  std::mt19937 rng(25);
+  std::uniform_real_distribution<double> x(-0.6, 1.0), y(-0.8, 0.8), z(0.2, 1.6), size(0.03, 0.15);
+  std::vector<PrimitiveObstacle> out;
+  // None touches the robot (each placement checked, the next one drawn otherwise).
+  SelfDistanceCalculator check(robot.model, robot.config.capsules, robot.config.zones);
+  SelfDistanceResult result = check.makeResult();
+  for (const char* wrist : {"l_wrist", "r_wrist"})
+  {
+    PrimitiveObstacle o;
+    o.id = std::string("near_") + wrist;
+    o.size = Eigen::Vector3d(0.05, 0, 0);
+    for (double ahead = 0.1; ahead < 0.5; ahead += 0.01)
+    {
+      o.pose.translation() = state.link_poses[robot.model.linkIndex(wrist)].translation() + Eigen::Vector3d(ahead, 0, 0);
+      check.setObstacles({o});
+      check.compute(state, result);
+      if (result.obstacle_minimum.distance >= 0.02)
+        break;
+    }
+    out.push_back(o);
+  }
+  for (int i = static_cast<int>(out.size()); i < count;)
+  {
+    PrimitiveObstacle o;
+    o.id = "o" + std::to_string(i);
+    o.shape = i % 3 == 0 ? ObstacleShape::Sphere : i % 3 == 1 ? ObstacleShape::Box : ObstacleShape::Cylinder;
+    o.size = Eigen::Vector3d(size(rng), size(rng), size(rng));
+    o.pose.linear() = Eigen::AngleAxisd(size(rng) * 20.0, Eigen::Vector3d(size(rng), size(rng), 1.0).normalized())
+                          .toRotationMatrix();
+    o.pose.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+    check.setObstacles({o});
+    check.compute(state, result);
+    if (result.obstacle_minimum.distance < 0.02)
+      continue;
+    out.push_back(o);
+    ++i;
+  }
+  return out;
+}
+
+void setObstacleCounters(benchmark::State& bench, const SelfDistanceResult& result)
+{
+  setCounters(bench, result);
+  bench.counters["obstacle_calls"] = result.obstacle_evaluations;
+  bench.counters["obstacle_min_m"] = result.obstacle_minimum.distance;
+}
+
+void BM_SelfDistanceObstacles(benchmark::State& bench)
+{
+  const Humanoid& robot = humanoid();
+  SelfDistanceCalculator self_distance(robot.model, robot.config.capsules, robot.config.zones);
+  SelfDistanceResult result = self_distance.makeResult();
+  KinematicState state = robot.model.makeState();
+  const Eigen::VectorXd q = posture("rest");
+  robot.model.forwardKinematics(q, state);
+  self_distance.setObstacles(obstacles(static_cast<int>(bench.range(0)), state));
+  for (auto _ : bench)
+  {
+    robot.model.forwardKinematics(q, state);
+    self_distance.compute(state, result);
+    double distance = result.obstacle_minimum.distance;
+    benchmark::DoNotOptimize(distance);
+  }
+  setObstacleCounters(bench, result);
+}
+BENCHMARK(BM_SelfDistanceObstacles)->Arg(10)->Arg(100);
+
+// `count` points: a wall 0.15 m in front of the wrists (1.2 m square) and a table 0.1 m under
+// them reaching from 0.13 m in front of the wrists, sampled on grids.
+std::vector<Eigen::Vector3d> cloudPoints(int count, const KinematicState& state)
+{
+  const Humanoid& robot = humanoid();
+  const Eigen::Vector3d wrist = state.link_poses[robot.model.linkIndex("l_wrist")].translation();
+  const int per_surface = count / 2;
+  const int side = static_cast<int>(std::sqrt(static_cast<double>(per_surface)));
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+    {
+      const double u = -0.6 + 1.2 * i / (side - 1);
+      const double v = -0.6 + 1.2 * j / (side - 1);
+      points.emplace_back(wrist.x() + 0.15, u, wrist.z() + v);                    // the wall
+      points.emplace_back(wrist.x() + 0.38 + 0.25 * v / 0.6, u, wrist.z() - 0.1);  // the table
+    }
+  while (static_cast<int>(points.size()) < count)
+    points.push_back(points.back());
+  return points;
+}
+
+void BM_SelfDistanceCloud(benchmark::State& bench)
+{
+  const Humanoid& robot = humanoid();
+  ObstacleConfig config = parseObstacleConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/humanoid.yaml"),
+                                              robot.config.zones);
+  SelfDistanceCalculator self_distance(robot.model, robot.config.capsules, robot.config.zones, config);
+  SelfDistanceResult result = self_distance.makeResult();
+  KinematicState state = robot.model.makeState();
+  const Eigen::VectorXd q = posture("rest");
+  robot.model.forwardKinematics(q, state);
+  auto cloud = std::make_shared<const ObstacleCloud>(cloudPoints(static_cast<int>(bench.range(0)), state), state,
+                                                     robot.config.capsules, config);
+  self_distance.setObstacleCloud(cloud);
+  for (auto _ : bench)
+  {
+    robot.model.forwardKinematics(q, state);
+    self_distance.compute(state, result);
+    double distance = result.obstacle_minimum.distance;
+    benchmark::DoNotOptimize(distance);
+  }
+  setObstacleCounters(bench, result);
+  bench.counters["voxels"] = static_cast<double>(cloud->voxels().size());
+}
+BENCHMARK(BM_SelfDistanceCloud)->Arg(10000);
+
+void BM_ObstacleCloudBuild(benchmark::State& bench)
+{
+  const Humanoid& robot = humanoid();
+  ObstacleConfig config = parseObstacleConfig(loadYamlFile(std::string(SCA_SOURCE_DIR) + "/config/humanoid.yaml"),
+                                              robot.config.zones);
+  KinematicState state = robot.model.makeState();
+  robot.model.forwardKinematics(posture("rest"), state);
+  const std::vector<Eigen::Vector3d> points = cloudPoints(static_cast<int>(bench.range(0)), state);
+  for (auto _ : bench)
+  {
+    ObstacleCloud cloud(points, state, robot.config.capsules, config);
+    benchmark::DoNotOptimize(cloud.voxels().size());
+  }
+}
+BENCHMARK(BM_ObstacleCloudBuild)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 // An FCL object posed like the core poses it (capsule centred on the midpoint along local z).
 std::unique_ptr<fcl::CollisionObjectd> posedObject(const Primitive& p, const Eigen::Isometry3d& link_pose)

@@ -310,28 +310,40 @@ TEST_F(ObstacleTest, CloudDistanceMatchesItsVoxelsAndDropsTheRobotsOwnPoints)
   distance.compute(state, result);
   ASSERT_EQ(result.obstacle_minimum.obstacle, sca::kCloudObstacle);
   EXPECT_EQ(sca::pairNameB(model, result, result.obstacle_minimum), "cloud");
-  // Oracle: the nearest occupied voxel as a box, by fcl::distance.
+  // Oracle: every occupied voxel as the sphere around its cube, closed form, over every fine
+  // primitive.
+  const double voxel_radius = 0.5 * std::sqrt(3.0) * cloud.resolution();
   double oracle = std::numeric_limits<double>::infinity();
+  for (const Vector3d& centre : cloud.voxels())
+    oracle = std::min(oracle, sphereOracle(centre, voxel_radius));
+  ASSERT_LT(oracle, obstacle_config.zones.warning_zone);
+  EXPECT_NEAR(result.obstacle_minimum.distance, oracle, 1e-9);
+  // ... on the safe side of the voxels' cubes (fcl::distance), by less than the spheres' excess.
+  double cubes = std::numeric_limits<double>::infinity();
   const fcl::Boxd voxel(cloud.resolution(), cloud.resolution(), cloud.resolution());
   for (const Vector3d& centre : cloud.voxels())
   {
     fcl::Transform3d pose = fcl::Transform3d::Identity();
     pose.translation() = centre;
-    oracle = std::min(oracle, fclOracle(voxel, pose));
+    cubes = std::min(cubes, fclOracle(voxel, pose));
   }
-  ASSERT_LT(oracle, obstacle_config.zones.warning_zone);
-  EXPECT_NEAR(result.obstacle_minimum.distance, oracle, 1e-4);
-  // The witness points: A on the robot (the hand's side), B on a voxel, the normal from A to B
-  // (the force pushes A away from B).
+  EXPECT_LE(result.obstacle_minimum.distance, cubes + 1e-6);
+  EXPECT_GE(result.obstacle_minimum.distance, cubes - (voxel_radius - 0.5 * cloud.resolution()) - 1e-6);
+  // The witness points: A on the robot, B on a voxel's sphere, the normal from A to B (the force
+  // pushes A away from B).
   const sca::PairDistance& pair = result.obstacle_minimum;
-  EXPECT_NEAR((pair.point_b - pair.point_a).norm(), pair.distance, 1e-4);
+  EXPECT_NEAR((pair.point_b - pair.point_a).norm(), pair.distance, 1e-9);
   double nearest_voxel = std::numeric_limits<double>::infinity();
   for (const Vector3d& centre : cloud.voxels())
-    nearest_voxel = std::min(nearest_voxel, (centre - pair.point_b).cwiseAbs().maxCoeff());
-  EXPECT_LE(nearest_voxel, 0.5 * cloud.resolution() + 1e-6) << "point_b is not on a voxel";
+    nearest_voxel = std::min(nearest_voxel, (centre - pair.point_b).norm());
+  EXPECT_NEAR(nearest_voxel, voxel_radius, 1e-9) << "point_b is not on a voxel's sphere";
   EXPECT_GT(pair.normal.dot(pair.point_b - linkPosition("r_wrist")), 0.0);
-  // Without the self filter the forearm's own points would be at distance <= 0.
-  EXPECT_GT(result.obstacle_minimum.distance, 0.0);
+
+  // A cloud farther than the warning zone from every segment makes no pair.
+  distance.setObstacleCloud(std::make_shared<const sca::ObstacleCloud>(std::vector<Vector3d>{Vector3d(3.0, 0.0, 1.0)},
+                                                                      state, robot.capsules, obstacle_config));
+  distance.compute(state, result);
+  EXPECT_FALSE(result.obstacle_minimum.isObstaclePair());
 }
 
 TEST_F(ObstacleTest, TheForceActsOnTheRobotSegmentAloneAndTheRedZoneStops)
