@@ -20,7 +20,8 @@ CoreTargetDriver::CoreTargetDriver(const ExperimentRobot& robot, const Experimen
   loop_ = std::make_unique<ClosedLoop>(
       robot.sharedModel(), robot.config(),
       parseMotionControlConfig(robot.yaml()["motion_control"], robot.model(), "motion_control"), avoidance,
-      parseKinematicSimConfig(robot.yaml()["simulation"], "simulation"));
+      parseKinematicSimConfig(robot.yaml()["simulation"], "simulation"),
+      parseObstacleConfig(robot.yaml(), robot.config().zones));
   targets_.resize(robot.config().effectors.size());
   trace_every_ = std::max(1L, std::lround(config.trace_period / loop_->period()));
 }
@@ -29,6 +30,17 @@ void CoreTargetDriver::startCase(const ExperimentCase& c)
 {
   loop_->reset();
   trace_name_ = c.name;
+}
+
+void CoreTargetDriver::placeObstacles(const ExperimentCase& c)
+{
+  // The base where it stands, as goTo converts the target.
+  loop_->setObstacles(caseObstaclesInRoot(c, robot_, loop_->linkPose(robot_.baseLink())));
+}
+
+void CoreTargetDriver::endCase(const ExperimentCase&)
+{
+  loop_->setObstacles({});
 }
 
 TargetRunSample CoreTargetDriver::sample(int effector) const
@@ -41,6 +53,7 @@ TargetRunSample CoreTargetDriver::sample(int effector) const
   s.effector = loop_->state().link_poses[link].translation();
   s.base = robot_.basePosition(loop_->q());
   s.min_distance = a.min_distance;
+  s.obstacle_distance = loop_->distances().obstacle_minimum.distance;
   s.zone = a.zone;
   s.emergency_stop = a.emergency_stop;
   s.avoidance_active = avoidanceActive(a.virtual_force.norm(), a.delta_q_norm);

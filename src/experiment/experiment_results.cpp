@@ -13,6 +13,13 @@ namespace self_collision_avoidance
 {
 namespace
 {
+std::string formatMillimetres(double metres)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f", 1000.0 * metres);
+  return text;
+}
+
 // The row of one class: count, mean settle time, largest error, smallest distance.
 void printClass(TargetOutcome o, const std::vector<const ExperimentResult*>& list)
 {
@@ -71,9 +78,12 @@ void printExperimentResult(const ExperimentResult& r, const std::string& effecto
 {
   const ExperimentCase& c = r.c;
   std::printf("[%3d/%d] %-22s %-9s target (%6.3f %6.3f %6.3f) %-12s error %7.1f mm  min distance %6.1f mm  "
-              "settled %5.2f s%s%s%s%s%s\n",
+              "settled %5.2f s%s%s%s%s%s%s\n",
               index, count, c.name.c_str(), effector_name.c_str(), c.target.x(), c.target.y(), c.target.z(),
               targetOutcomeName(r.outcome), 1000.0 * r.error, 1000.0 * r.min_distance, r.settle_time,
+              std::isfinite(r.min_obstacle_distance)
+                  ? ("  obstacle " + formatMillimetres(r.min_obstacle_distance) + " mm").c_str()
+                  : "",
               r.walked > walk_distance ? "  walked" : "", r.red_zone ? "  RED ZONE" : "",
               r.limits.empty() ? "" : ("  at limit: " + r.limits).c_str(),
               r.yellow_entries > 1 ? ("  yellow entries: " + std::to_string(r.yellow_entries)).c_str() : "",
@@ -114,13 +124,13 @@ void writeExperimentCsv(const std::string& path, const std::vector<ExperimentRes
   std::ofstream out(path);
   out << "label,name,effector_index,target_x,target_y,target_z,outcome,reason,error_m,min_distance_m,settle_time_s,"
          "walked_m,red_zone,as_expected,dofs_at_limit,nearest_reachable_m,reachable,yellow_entries,"
-         "settled_joint_speed\n";
+         "settled_joint_speed,min_obstacle_distance_m\n";
   for (const ExperimentResult& r : results)
     out << label << ',' << r.c.name << ',' << r.c.effector << ',' << r.c.target.x() << ',' << r.c.target.y() << ','
         << r.c.target.z() << ',' << targetOutcomeName(r.outcome) << ",\"" << r.reason << "\"," << r.error << ','
         << r.min_distance << ',' << r.settle_time << ',' << r.walked << ',' << (r.red_zone ? 1 : 0) << ','
         << (r.as_expected ? 1 : 0) << ',' << r.limits << ',' << r.nearest_reachable << ',' << (r.reachable ? 1 : 0)
-        << ',' << r.yellow_entries << ',' << r.settled_joint_speed << '\n';
+        << ',' << r.yellow_entries << ',' << r.settled_joint_speed << ',' << r.min_obstacle_distance << '\n';
 }
 
 }  // namespace self_collision_avoidance

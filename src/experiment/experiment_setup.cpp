@@ -94,6 +94,12 @@ Eigen::Vector3d ExperimentRobot::toRoot(const Eigen::Isometry3d& base_pose, cons
   return base_pose * (base_at_rest_.inverse() * base_target);
 }
 
+Eigen::Isometry3d ExperimentRobot::toRoot(const Eigen::Isometry3d& base_pose,
+                                          const Eigen::Isometry3d& base_frame_pose) const
+{
+  return base_pose * (base_at_rest_.inverse() * base_frame_pose);
+}
+
 int ExperimentRobot::effectorIndex(const std::string& name, const std::string& path) const
 {
   for (std::size_t i = 0; i < config_.effectors.size(); ++i)

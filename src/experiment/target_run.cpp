@@ -76,6 +76,7 @@ void TargetRun::add(const TargetRunSample& s)
     return;
   }
   min_distance_ = std::min(min_distance_, s.min_distance);
+  min_obstacle_distance_ = std::min(min_obstacle_distance_, s.obstacle_distance);
   red_zone_entered_ = red_zone_entered_ || s.zone == Zone::Red;
   const bool in_yellow = s.zone == Zone::Yellow || s.zone == Zone::Red;
   yellow_entries_ += in_yellow && !in_yellow_ ? 1 : 0;

@@ -10,12 +10,20 @@ namespace self_collision_avoidance
 ClosedLoop::ClosedLoop(std::shared_ptr<const KinematicModel> model, const RobotConfig& robot,
                        const MotionControlConfig& control, const CollisionAvoidanceParams& avoidance,
                        const KinematicSimConfig& simulation)
+  // The other obstacle entries their defaults (the aggregate's first member is the zones).
+  : ClosedLoop(std::move(model), robot, control, avoidance, simulation, ObstacleConfig{avoidance.obstacle_zones})
+{
+}
+
+ClosedLoop::ClosedLoop(std::shared_ptr<const KinematicModel> model, const RobotConfig& robot,
+                       const MotionControlConfig& control, const CollisionAvoidanceParams& avoidance,
+                       const KinematicSimConfig& simulation, const ObstacleConfig& obstacles)
   : model_(std::move(model))
   , robot_(robot)
   , control_(control)
   , avoidance_params_(avoidance)
   , sim_config_(simulation)
-  , distance_(*model_, robot_.capsules, robot_.zones)
+  , distance_(*model_, robot_.capsules, robot_.zones, obstacles)
   , state_(model_->makeState())
   , pose_state_(model_->makeState())
   , distances_(distance_.makeResult())
@@ -34,6 +42,11 @@ void ClosedLoop::reset()
   input_.dt = dt_;
   time_ = 0.0;
   sim_->step(time_);  // starts the simulator's clock
+}
+
+void ClosedLoop::setObstacles(const std::vector<PrimitiveObstacle>& obstacles)
+{
+  distance_.setObstacles(obstacles);
 }
 
 void ClosedLoop::step(const std::vector<EffectorTarget>& targets)

@@ -7,8 +7,12 @@ through what it prints and writes, as a user reads them:
 - the scripted cases (config/demo_cases.yaml) behave as each expects: the Fig. 6 crossing
   reached without walking, the Fig. 5(b) and Fig. 7 targets inside the body held back and walked
   to, the target beyond reach walked to; exit status 0, no red-zone entry;
+- the external obstacle case (obstacle_on_path: a sphere on the Fig. 6 crossing's straight
+  path) is reached with the hand kept out of the sphere's red zone (the CSV's
+  min_obstacle_distance_m), the cases without obstacles report none;
 - with --no-avoidance the same cases show what the avoidance does: the Fig. 6 crossing passes
-  deeper into the yellow zone and the Fig. 5(b) target is reached through it, standing;
+  deeper into the yellow zone, the Fig. 5(b) target is reached through it, standing, and the
+  hand goes through the sphere;
 - seeded random targets give the one-line summary (counts that add up, a CSV row per
   target), and the box they come from makes the humanoid both reach and walk;
 - --time-limit replaces config/experiment.yaml's: with 1 s the Fig. 5(b) target, which settles
@@ -19,6 +23,7 @@ through what it prints and writes, as a user reads them:
   without --cores.
 """
 import csv
+import math
 import os
 import re
 import subprocess
@@ -34,6 +39,7 @@ CASES = os.path.join(SOURCE, "config", "demo_cases.yaml")
 SUMMARY = re.compile(r"targets: (\d+) reached: (\d+) walked: (\d+) interval: (\d+) out_of_reach: (\d+) "
                      r"failed: (\d+) red_zone_entries: (\d+) min_distance_mm: (-?[\d.]+)$")
 RANDOM_TARGETS = 20
+ROBOT = os.path.join(SOURCE, "config", "humanoid.yaml")
 
 
 def one_case_file(name):
@@ -95,6 +101,24 @@ class CoreExperimentTest(unittest.TestCase):
         self.assertLess(float(rows[crossing]["min_distance_m"]), float(on_rows[crossing]["min_distance_m"]))
         self.assertEqual(on_rows[inside]["outcome"], "walked")
         self.assertEqual(rows[inside]["outcome"], "reached", output)
+
+    def test_obstacle_case_goes_around_the_sphere(self):
+        with open(ROBOT) as f:
+            robot = yaml.safe_load(f)
+        red = (robot.get("obstacles", {}).get("zones") or robot["zones"])["red"]
+        with open(CASES) as f:
+            with_obstacles = {c["name"] for c in yaml.safe_load(f)["cases"] if c.get("obstacles")}
+        self.assertIn("obstacle_on_path", with_obstacles)
+        on, off = self.on[2], self.off[2]
+        for name, row in on.items():
+            if name in with_obstacles:
+                self.assertIn(row["outcome"], self.expect[name], name)
+                self.assertGreater(float(row["min_obstacle_distance_m"]), red, name)
+            else:
+                self.assertEqual(float(row["min_obstacle_distance_m"]), math.inf, name)
+        # Without the avoidance the hand takes the straight path, through the sphere.
+        self.assertLess(float(off["obstacle_on_path"]["min_obstacle_distance_m"]), 0.0)
+        self.assertEqual(off["obstacle_on_path"]["red_zone"], "1")
 
     def test_random_targets_summary(self):
         status, fields, rows, output = run("--cores", "--n", str(RANDOM_TARGETS), "--seed", "1")

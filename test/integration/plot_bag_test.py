@@ -6,8 +6,12 @@ a PNG. Checks: the tool exits 0 and prints the PNG, which is a real image (not b
 has the three panels of Fig. 6 (distance of the closest pairs with the zone thresholds, virtual
 force, hand position against the task-interval bounds), each with data read from the bag; the
 figure of Fig. 7 has the hand's distance to its target and the base's walk (none: the crossing
-is reached without walking).
-The bag and the PNG stay in ROS_HOME/test_artifacts/plot_bag (path printed)."""
+is reached without walking); a bag without obstacles gives no obstacles.png.
+Robot-obstacle pairs (external obstacles): on a bag written by the test (self_distance with
+and without an obstacle pair), plot_bag --config writes obstacles.png, whose panel has the
+obstacle distance where the obstacle was out and the obstacle zones of the robot YAML
+(obstacles.zones), even without an effector target in the bag.
+The bags and the PNGs stay in ROS_HOME/test_artifacts/plot_bag (path printed)."""
 import glob
 import importlib.machinery
 import importlib.util
@@ -19,8 +23,11 @@ import sys
 import time
 import unittest
 
+import rosbag
 import rospy
 import rostest
+import yaml
+from self_collision_avoidance.msg import SelfDistance
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline_test_helpers as helpers  # noqa: E402
@@ -78,6 +85,7 @@ class PlotBagTest(unittest.TestCase):
         pngs = [line.strip() for line in run.stdout.splitlines() if line.strip().endswith(".png")]
         self.assertIn(os.path.join(out, f"{left}_fig6.png"), pngs, run.stdout)
         self.assertIn(os.path.join(out, f"{left}_fig7.png"), pngs, run.stdout)
+        self.assertNotIn(os.path.join(out, "obstacles.png"), pngs, "a bag without obstacles")
         for png in pngs:
             print(f"[ plot_bag ] PNG {png}")
             from PIL import Image
@@ -123,6 +131,51 @@ class PlotBagTest(unittest.TestCase):
         walked = finite(walk_panel.get_lines()[0].get_ydata())
         self.assertGreaterEqual(len(walked), MIN_SAMPLES, "no base position from tf")
         self.assertLess(max(walked), 0.02, "the Fig. 6 crossing walked")
+
+    def test_plot_of_the_obstacle_distance(self):
+        out = os.path.join(helpers.artifact_dir("plot_bag"), "obstacles")
+        shutil.rmtree(out, ignore_errors=True)
+        os.makedirs(out)
+        bag_path = os.path.join(out, "obstacles.bag")
+        # 2 s at 100 Hz: no obstacle, then the hand approaching a sphere, then none again.
+        samples, with_obstacle = 200, range(50, 150)
+        with rosbag.Bag(bag_path, "w") as bag:
+            for k in range(samples):
+                msg = SelfDistance()
+                msg.header.stamp = rospy.Time.from_sec(10.0 + 0.01 * k)
+                msg.header.frame_id = "odom"
+                msg.min_distance = 0.08
+                msg.min_link_a, msg.min_link_b = "l_hand", "l_thigh"
+                msg.obstacle_minimum.distance = math.inf
+                if k in with_obstacle:
+                    msg.obstacle_minimum.link_a, msg.obstacle_minimum.link_b = "l_hand", "ball"
+                    msg.obstacle_minimum.obstacle = True
+                    msg.obstacle_minimum.distance = 0.12 - 0.001 * (k - with_obstacle[0])
+                bag.write("/self_distance", msg, msg.header.stamp)
+        config = helpers.package_path("config", "humanoid.yaml")
+        run = subprocess.run([helpers.package_path("scripts", "plot_bag"), bag_path, "--out", out, "--config", config],
+                             capture_output=True, text=True, timeout=120)
+        self.assertEqual(run.returncode, 0, run.stdout + run.stderr)
+        self.assertIn(os.path.join(out, "obstacles.png"), run.stdout.split())
+        plot_bag = load_plot_bag()
+        data, _, _ = plot_bag.read_bag(bag_path, "")
+        with open(config) as f:
+            robot = yaml.safe_load(f)
+        z = robot.get("obstacles", {}).get("zones") or robot["zones"]
+        zones = (z["warning"], z["yellow"], z["red"])
+        fig = plot_bag.make_obstacle_figure(data, zones, "test")
+        lines = {line.get_label(): line for line in fig.axes[0].get_lines()}
+        ball = [line for label, line in lines.items() if label.startswith("ball")]
+        self.assertEqual(len(ball), 1, list(lines))
+        self.assertEqual(len(finite(ball[0].get_ydata())), len(with_obstacle))
+        self.assertAlmostEqual(min(finite(ball[0].get_ydata())), 1000 * (0.12 - 0.001 * (len(with_obstacle) - 1)))
+        for name, value in zip(("warning", "yellow", "red"), zones):
+            self.assertIn(f"obstacle {name} zone", lines)
+            self.assertAlmostEqual(lines[f"obstacle {name} zone"].get_ydata()[0], 1000 * value)
+        spans = plot_bag.obstacle_spans(data)
+        self.assertEqual(len(spans), 1, spans)
+        self.assertAlmostEqual(spans[0][0], 10.0 + 0.01 * with_obstacle[0], places=6)
+        self.assertAlmostEqual(spans[0][1], 10.0 + 0.01 * with_obstacle[-1], places=6)
 
 
 if __name__ == "__main__":

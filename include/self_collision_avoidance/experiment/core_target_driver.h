@@ -2,7 +2,8 @@
 /// The experiment's core mode (sca_experiment --cores): the cases on the nodelets' cores in closed
 /// loop in this process (closed_loop.h), without the pipeline and its latency; the same targets,
 /// samples and judgement, one sample per control period. Every case starts from the rest posture
-/// (the pipeline returns the arm to rest between targets). ROS-free.
+/// (the pipeline returns the arm to rest between targets); the case's obstacles are set into the
+/// cores' self distance for the case, as the pipeline driver publishes them. ROS-free.
 #pragma once
 
 #include <self_collision_avoidance/collision_avoidance.h>
@@ -28,9 +29,12 @@ public:
                    ExperimentTrace* trace);
 
   void startCase(const ExperimentCase& c) override;
+  /// Sets the case's obstacles into the cores' self distance.
+  void placeObstacles(const ExperimentCase& c) override;
   bool goTo(int effector, const Eigen::Vector3d& base_target, TargetRun* scored) override;
   std::vector<int> finalLimits() const override { return final_limits_; }
-  void endCase(const ExperimentCase&) override {}  ///< the next case starts from rest (startCase)
+  /// Removes the case's obstacles; the next case starts from rest (startCase).
+  void endCase(const ExperimentCase&) override;
 
 private:
   // The sample of the control period just computed.

@@ -6,6 +6,7 @@
 #include <self_collision_avoidance/experiment/experiment_cases.h>
 #include <self_collision_avoidance/experiment/target_run.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct ExperimentResult
   bool reachable;            ///< reached or walked, or the search reaches it (within reach_tolerance)
   int yellow_entries;        ///< how often the robot entered the yellow zone during the run
   double settled_joint_speed;  ///< rad/s or m/s, the fastest joint while observed after settling
+  /// m, the nearest the robot came to the case's external obstacles (inf: the case has none).
+  double min_obstacle_distance = std::numeric_limits<double>::infinity();
 };
 
 /// The line of case `index` of `count`: the target, its outcome and measures; "walked" when the

@@ -24,6 +24,10 @@ public:
 
   /// Before the case's first motion.
   virtual void startCase(const ExperimentCase& c) = 0;
+  /// After the via point, before the target is sent: the case's obstacles (none: nothing to
+  /// do) posed in the root frame with the base where it stands then, as the target is; they
+  /// stay until endCase removes them.
+  virtual void placeObstacles(const ExperimentCase& c) = 0;
   /// Sends the effector to `base_target` (base frame) and feeds the run toward it until it
   /// finishes: `scored`, which becomes a run toward the root-frame target, or, null, a run of its
   /// own. True if the target was reached or walked to.
@@ -35,7 +39,8 @@ public:
 };
 
 /// Runs case `index` of `count` through `driver`: the via point first (not scored), then the
-/// target, judged against the case's expectations; prints its line (printExperimentResult).
+/// case's obstacles, then the target, judged against the case's expectations; prints its line
+/// (printExperimentResult).
 ExperimentResult runExperimentCase(TargetDriver& driver, ExperimentRobot& robot, const ExperimentConfig& config,
                                    const ExperimentCase& c, int index, int count);
 

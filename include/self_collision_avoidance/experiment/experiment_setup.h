@@ -63,6 +63,8 @@ public:
   Eigen::Vector3d basePosition(const Eigen::VectorXd& q) const;
   /// The root-frame point of a base-frame target, with the base at `base_pose` (root frame).
   Eigen::Vector3d toRoot(const Eigen::Isometry3d& base_pose, const Eigen::Vector3d& base_target) const;
+  /// The same for a base-frame pose (an obstacle of a case).
+  Eigen::Isometry3d toRoot(const Eigen::Isometry3d& base_pose, const Eigen::Isometry3d& base_frame_pose) const;
   /// The index into RobotConfig::effectors of `name`; throws ConfigError naming `path`.
   int effectorIndex(const std::string& name, const std::string& path) const;
   /// The names of `dofs`, separated by '+' (a CSV field).

@@ -84,6 +84,8 @@ struct TargetRunSample
   bool avoidance_active;        ///< a virtual force acted this cycle (yellow zone)
   bool interval_active;         ///< the effector's task interval is non-zero
   double joint_speed = 0.0;     ///< rad/s or m/s, the fastest DOF but the walking DOFs
+  /// m, of the nearest robot-obstacle pair (external obstacles); inf without obstacles.
+  double obstacle_distance = std::numeric_limits<double>::infinity();
 };
 
 /// The two avoidance flags of a sample, from what the avoidance reports (AvoidanceOutput or
@@ -126,6 +128,8 @@ public:
   const Eigen::Vector3d& target() const { return target_; }  ///< root frame
   double error() const { return error_; }               ///< m, final distance to the target
   double minDistance() const { return min_distance_; }  ///< m, over the run
+  /// m, the nearest any robot segment came to an external obstacle over the run (inf: none).
+  double minObstacleDistance() const { return min_obstacle_distance_; }
   bool redZoneEntered() const { return red_zone_entered_; }
   double settleTime() const { return settle_time_; }    ///< s from the first sample (NaN if not settled)
   double walkedDistance() const { return walked_distance_; }  ///< m, planar, start to end
@@ -156,6 +160,7 @@ private:
   std::string reason_;
   double error_ = std::numeric_limits<double>::quiet_NaN();
   double min_distance_ = std::numeric_limits<double>::infinity();
+  double min_obstacle_distance_ = std::numeric_limits<double>::infinity();
   bool red_zone_entered_ = false;
   double settle_time_ = std::numeric_limits<double>::quiet_NaN();
   double walked_distance_ = 0.0;

@@ -28,12 +28,23 @@ class ClosedLoop
 public:
   /// The period is the motion control's (1 / control.control_rate). Throws what the cores throw
   /// for configurations that do not fit the model.
+  /// The self distance's obstacle entries are their defaults, the zones avoidance.obstacle_zones.
   ClosedLoop(std::shared_ptr<const KinematicModel> model, const RobotConfig& robot,
              const MotionControlConfig& control, const CollisionAvoidanceParams& avoidance,
              const KinematicSimConfig& simulation);
+  /// With the robot YAML's `obstacles:` section (parseObstacleConfig), as the self distance
+  /// nodelet has it.
+  ClosedLoop(std::shared_ptr<const KinematicModel> model, const RobotConfig& robot,
+             const MotionControlConfig& control, const CollisionAvoidanceParams& avoidance,
+             const KinematicSimConfig& simulation, const ObstacleConfig& obstacles);
 
   /// Back to the start: the rest posture, no target, fresh controller, avoidance and simulator.
+  /// The obstacles stay.
   void reset();
+
+  /// Replaces the external obstacles (root frame; SelfDistanceCalculator::setObstacles, whose
+  /// errors it throws): the self distance of the next step() measures against them.
+  void setObstacles(const std::vector<PrimitiveObstacle>& obstacles);
 
   /// One control period with these targets (one per effector, root frame). Throws
   /// std::runtime_error if the simulator refuses the command (it never should).

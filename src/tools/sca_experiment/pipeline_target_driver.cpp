@@ -4,7 +4,11 @@
 #include <self_collision_avoidance/ros/wall_throttle.h>
 #include <self_collision_avoidance/simulation/kinematic_sim.h>
 
+#include <self_collision_avoidance/Obstacles.h>
+
 #include <geometry_msgs/PointStamped.h>
+#include <shape_msgs/SolidPrimitive.h>
+#include <tf2_eigen/tf2_eigen.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
 
@@ -24,8 +28,16 @@ constexpr std::uint32_t kQueue = 1000;  // messages per subscription (a few wall
 
 PipelineTargetDriver::PipelineTargetDriver(ros::NodeHandle& nh, const ExperimentRobot& robot,
                                            const ExperimentConfig& config)
-  : robot_(robot), config_(config), model_(robot.model()), names_(model_), state_(model_.makeState())
+  : robot_(robot)
+  , config_(config)
+  , model_(robot.model())
+  , names_(model_)
+  , state_(model_.makeState())
+  , nh_(nh)
+  , obstacle_distance_(std::numeric_limits<double>::infinity())
 {
+  // Latched: the self distance nodelet gets the set also if it subscribes after it went out.
+  obstacles_pub_ = nh.advertise<Obstacles>(names::kObstacles, 1, true);
   period_ = 1.0 / parseKinematicSimConfig(robot.yaml()["simulation"], "simulation").rate;
   for (const Effector& e : robot.config().effectors)
   {
@@ -69,6 +81,7 @@ void PipelineTargetDriver::subscribe(ros::NodeHandle& nh)
 PipelineTargetDriver::~PipelineTargetDriver()
 {
   joint_sub_.shutdown();
+  distance_sub_.shutdown();
   state_sub_.shutdown();
   interval_sub_.shutdown();
   stop_sub_.shutdown();
@@ -138,8 +151,117 @@ bool PipelineTargetDriver::goTo(int effector, const Eigen::Vector3d& base_target
   return reachedTarget(run.outcome());
 }
 
+void PipelineTargetDriver::placeObstacles(const ExperimentCase& c)
+{
+  if (c.obstacles.empty())
+    return;
+  Eigen::Isometry3d base_pose;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    base_pose = last_base_pose_;
+  }
+  publishObstacles(caseObstaclesInRoot(c, robot_, base_pose));
+}
+
+namespace
+{
+Obstacles obstaclesMessage(const std::vector<PrimitiveObstacle>& obstacles, const std::string& frame)
+{
+  Obstacles msg;
+  // Stamp zero, as the targets: the set holds until replaced (obstacles.timeout 0), and this
+  // process's clock may lag the simulated time.
+  msg.header.stamp = ros::Time(0);
+  msg.header.frame_id = frame;
+  for (const PrimitiveObstacle& o : obstacles)
+  {
+    Obstacle m;
+    m.id = o.id;
+    // SolidPrimitive's order: SPHERE radius; BOX x y z; CYLINDER and CONE height, radius.
+    switch (o.shape)
+    {
+      case ObstacleShape::Sphere:
+        m.shape.type = shape_msgs::SolidPrimitive::SPHERE;
+        m.shape.dimensions = {o.size.x()};
+        break;
+      case ObstacleShape::Box:
+        m.shape.type = shape_msgs::SolidPrimitive::BOX;
+        m.shape.dimensions = {o.size.x(), o.size.y(), o.size.z()};
+        break;
+      case ObstacleShape::Cylinder:
+      case ObstacleShape::Cone:
+        m.shape.type = o.shape == ObstacleShape::Cylinder ? shape_msgs::SolidPrimitive::CYLINDER
+                                                          : shape_msgs::SolidPrimitive::CONE;
+        m.shape.dimensions = {o.size.y(), o.size.x()};
+        break;
+    }
+    m.pose = tf2::toMsg(o.pose);
+    msg.obstacles.push_back(m);
+  }
+  return msg;
+}
+}  // namespace
+
+void PipelineTargetDriver::publishObstacles(const std::vector<PrimitiveObstacle>& obstacles)
+{
+  const Obstacles msg = obstaclesMessage(obstacles, model_.linkName(model_.rootLink()));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    obstacle_ids_.clear();
+    for (const PrimitiveObstacle& o : obstacles)
+      obstacle_ids_.insert(o.id);
+    obstacles_seen_ = false;
+  }
+  if (!distance_sub_)
+    distance_sub_ = nh_.subscribe<SelfDistance>(
+        names::kSelfDistance, 1,
+        boost::function<void(const SelfDistanceConstPtr&)>([this](const SelfDistanceConstPtr& m) { onSelfDistance(m); }),
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  obstacles_pub_.publish(msg);
+  obstacles_out_ = !obstacles.empty();
+  const ros::WallTime start = ros::WallTime::now();
+  ros::WallTime published = start;
+  for (;;)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (obstacles_seen_)
+        break;
+    }
+    const ros::WallTime now = ros::WallTime::now();
+    if (!ros::ok() || (now - start).toSec() > config_.stall_timeout)
+      throw std::runtime_error("the self distance did not report the " +
+                               std::string(obstacles.empty() ? "cleared obstacles" : "case's obstacles") + " within " +
+                               std::to_string(config_.stall_timeout) + " s (wall clock)");
+    if ((now - published).toSec() > config_.republish_period)
+    {
+      obstacles_pub_.publish(msg);  // as the targets: a message may be lost
+      published = now;
+    }
+    ros::WallDuration(0.001).sleep();
+  }
+  if (obstacles.empty())
+  {
+    distance_sub_.shutdown();
+    std::lock_guard<std::mutex> lock(mutex_);
+    obstacle_distance_ = std::numeric_limits<double>::infinity();
+  }
+}
+
+void PipelineTargetDriver::onSelfDistance(const SelfDistanceConstPtr& m)
+{
+  const SegmentPairDistance& nearest = m->obstacle_minimum;
+  const bool has_obstacle = nearest.obstacle && !nearest.link_b.empty();
+  std::lock_guard<std::mutex> lock(mutex_);
+  obstacle_distance_ = has_obstacle ? nearest.distance : std::numeric_limits<double>::infinity();
+  if (obstacle_ids_.empty() ? !has_obstacle : has_obstacle && obstacle_ids_.count(nearest.link_b) > 0)
+    obstacles_seen_ = true;
+}
+
 void PipelineTargetDriver::endCase(const ExperimentCase& c)
 {
+  // The obstacles first: the arm's way back to rest is the robot's own again.
+  if (obstacles_out_)
+    publishObstacles({});
   armGate(c.effector, false, Eigen::Vector3d::Zero());
   clear_pubs_[c.effector].publish(std_msgs::Empty());
   settle(c.effector, config_.rest_time_limit);
@@ -247,6 +369,7 @@ TargetRunSample PipelineTargetDriver::sample(const ros::Time& stamp) const
   s.min_distance = avoidance ? avoidance->min_distance : std::numeric_limits<double>::infinity();
   s.zone = avoidance ? static_cast<Zone>(avoidance->zone) : Zone::Free;
   s.emergency_stop = emergency_stop_ || (avoidance && avoidance->emergency_stop);
+  s.obstacle_distance = obstacle_distance_;
   s.avoidance_active =
       avoidance && avoidanceActive(std::hypot(avoidance->virtual_force.x, avoidance->virtual_force.y,
                                               avoidance->virtual_force.z),
