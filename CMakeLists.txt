@@ -118,7 +118,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY launch config urdf rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Of scripts/, only the user tools (rosrun): the rest builds, tests and measures a checkout.
-install(PROGRAMS scripts/plot_bag scripts/random_targets scripts/check_model
+install(PROGRAMS scripts/plot_bag scripts/publish_obstacles scripts/random_targets scripts/check_model
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The manager's launch prefix, where manager.launch finds it: $(find PKG)/scripts.
 install(PROGRAMS scripts/realtime_exec DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)

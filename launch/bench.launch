@@ -18,6 +18,7 @@
   <arg name="cycle_thread" default="true" doc="as bringup.launch"/>
   <arg name="probe_cycle_thread" default="$(arg cycle_thread)" doc="the probe's subscriptions on the cycle queue (launch/include/latency_probe.launch)"/>
   <arg name="stage_topics" default="false" doc="the probe also measures joint_states and self_distance (more load)"/>
+  <arg name="obstacles" default="0" doc="this many external obstacles around the robot (scripts/publish_obstacles; 0: none)"/>
 
   <include file="$(find self_collision_avoidance)/launch/bringup.launch">
     <arg name="robot" value="$(arg robot)"/>
@@ -30,6 +31,8 @@
     <arg name="cycle_on_joint_state" value="$(arg cycle_on_joint_state)"/>
     <arg name="cycle_thread" value="$(arg cycle_thread)"/>
   </include>
+  <node if="$(eval int(arg('obstacles')) > 0)" pkg="self_collision_avoidance" type="publish_obstacles"
+        name="publish_obstacles" args="--count $(arg obstacles)" output="log"/>
   <include file="$(find self_collision_avoidance)/launch/include/latency_probe.launch">
     <arg name="stage_topics" value="$(arg stage_topics)"/>
     <arg name="cycle_thread" value="$(arg probe_cycle_thread)"/>

@@ -92,7 +92,8 @@ def main(out):
              ("normal_scheduling", "**run 1 at normal scheduling, pinned**"),
              ("unpinned", "**normal scheduling, not pinned**"),
              ("timer", "**normal scheduling, not pinned, on the timer**"),
-             ("standalone", "**separate processes (TCPROS)**"))
+             ("standalone", "**separate processes (TCPROS)**"),
+             ("obstacles", "**run 1 with 10 external obstacles**"))
     reports = {}
     for mode, _ in modes:
         p = os.path.join(out, "report_%s.yaml" % mode)

@@ -147,6 +147,8 @@ struct SelfDistanceCalculator::Impl
   std::vector<ObstacleSlot> obstacles;
   std::vector<std::string> obstacle_names;
   std::shared_ptr<const ObstacleCloud> cloud;
+  std::vector<Eigen::Vector3d> segment_centres;  // per-cycle scratch of computeObstacles
+  std::vector<double> segment_radii;
   fcl::detail::GJKSolver_indep<double> gjk;
   int link_count = 0;
   std::vector<Slot> slots;
@@ -399,6 +401,16 @@ struct SelfDistanceCalculator::Impl
     Candidate fine_best;
     const int obstacle_count = static_cast<int>(obstacles.size());
     const int segment_count = static_cast<int>(segments.size());
+    // The sphere around each coarse primitive, this cycle.
+    for (int s = 0; s < segment_count; ++s)
+    {
+      const Slot& slot = slots[segments[s].coarse];
+      const Eigen::Isometry3d& pose = state.link_poses[slot.link];
+      const Eigen::Vector3d a = pose * slot.primitive.a;
+      const Eigen::Vector3d b = pose * slot.primitive.b;
+      segment_centres[s] = 0.5 * (a + b);
+      segment_radii[s] = 0.5 * (b - a).norm() + slot.primitive.radius;
+    }
     for (int o = (has_cloud ? -1 : 0); o < obstacle_count; ++o)
     {
       const int obstacle_index = o < 0 ? kCloudObstacle : o;
@@ -415,8 +427,14 @@ struct SelfDistanceCalculator::Impl
         if (o >= 0)
         {
           // Cull: no narrow phase for a segment whose bound is beyond both the warning zone and
-          // the nearest pair so far (its distance could change neither).
-          const double bound = lowerBound(segment.coarse, state, obstacles[o].pose.translation(), obstacles[o].bound_radius);
+          // the nearest pair so far (its distance could change neither); the spheres around the
+          // two first, then the segment's axis.
+          const Eigen::Vector3d& centre = obstacles[o].pose.translation();
+          const double limit = std::max(warning_zone, best.distance);
+          const double sphere_bound = (centre - segment_centres[s]).norm() - segment_radii[s] - obstacles[o].bound_radius;
+          if (sphere_bound >= limit)
+            continue;
+          const double bound = lowerBound(segment.coarse, state, centre, obstacles[o].bound_radius);
           if (bound >= warning_zone && !nearer(bound, best.distance))
             continue;
         }
@@ -534,6 +552,8 @@ SelfDistanceCalculator::SelfDistanceCalculator(const KinematicModel& model, cons
   }
   impl_->pairs = capsules.pairs;
   impl_->fine_posed_cycle.assign(segment_count, 0);
+  impl_->segment_centres.assign(segment_count, Eigen::Vector3d::Zero());
+  impl_->segment_radii.assign(segment_count, 0.0);
 }
 
 SelfDistanceCalculator::~SelfDistanceCalculator() = default;

@@ -12,6 +12,7 @@ get_filename_component(SCA_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
 find_package(Eigen3 REQUIRED)
 find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(urdfdom_headers REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -31,8 +32,8 @@ add_library(sca_fuzz_core STATIC ${SCA_CORE_SOURCES} ${SCA_ROOT}/src/ros/message
 target_include_directories(sca_fuzz_core PUBLIC ${SCA_ROOT}/include ${SCA_MSG_INCLUDE_DIR})
 # Debian's ROS 1 headers (sensor_msgs, geometry_msgs, ros/time.h) live in /usr/include.
 target_include_directories(sca_fuzz_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS}
-  ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
-target_link_libraries(sca_fuzz_core PUBLIC fcl ${urdfdom_LIBRARIES} yaml-cpp rostime cpp_common roscpp_serialization)
+  ${urdfdom_headers_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR} ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(sca_fuzz_core PUBLIC fcl ${OCTOMAP_LIBRARIES} ${urdfdom_LIBRARIES} yaml-cpp rostime cpp_common roscpp_serialization)
 target_compile_definitions(sca_fuzz_core PUBLIC SCA_SOURCE_DIR="${SCA_ROOT}")
 
 file(GLOB SCA_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
