@@ -254,4 +254,4 @@ obstacles:
   timeout: 0.0               # s; 0: a set holds until replaced
   transform_tolerance: 0.1   # s
   max_count: 128
-  cloud: {resolution: 0.02, timeout: 0.5, self_filter_padding: 0.03, max_range: 5.0}
+  cloud: {resolution: 0.02, timeout: 0.5, self_filter_padding: 0.02, max_range: 5.0}

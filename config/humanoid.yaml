@@ -352,5 +352,5 @@ obstacles:
   cloud:
     resolution: 0.02         # m, voxel edge
     timeout: 0.5             # s; a cloud older than this at a joint state: the avoidance holds
-    self_filter_padding: 0.03  # m around each coarse primitive: the robot's own points
+    self_filter_padding: 0.02  # m around each fine primitive: the robot's own points
     max_range: 5.0           # m from the root frame's origin

@@ -10,6 +10,7 @@ float64 min_distance             # m: of the pair that sets `zone` (minimum or o
 uint8 zone                       # the worse of the self zone and the obstacle zone
 string min_link_a                # the pair that sets `zone`
 string min_link_b                # (a link, or an obstacle's id)
+bool min_obstacle                # the pair that sets `zone` is obstacle_minimum (else minimum)
 geometry_msgs/Vector3 min_vector # p: from the closest point on A to the one on B (m)
 SegmentPairDistance minimum      # the nearest self pair in full, over all checked pairs
 SegmentPairDistance obstacle_minimum  # the nearest robot-obstacle pair; empty names, distance inf: none

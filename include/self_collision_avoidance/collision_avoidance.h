@@ -339,6 +339,12 @@ private:
   bool stopped_ = false;
   bool recovery_ = false;
   double recovery_reference_ = 0.0;  // distance at the reset that started the recovery
+  // The pair that set the zone last cycle (links, obstacle id), and the one the recovery started
+  // with: only that pair is judged by recovery_reference_, any other entering the red zone stops.
+  int last_link_a_ = -1, last_link_b_ = -1;
+  std::string last_obstacle_;
+  int recovery_link_a_ = -1, recovery_link_b_ = -1;
+  std::string recovery_obstacle_;
   double last_min_distance_ = 0.0;
   Zone last_zone_ = Zone::Free;
   Zones last_zones_{0.100, 0.050, 0.003};  // of the pair last_min_distance_ is of

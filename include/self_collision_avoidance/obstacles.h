@@ -76,9 +76,10 @@ struct ObstacleConfig
   /// Point cloud (`obstacles.cloud`).
   double cloud_resolution = 0.02;  ///< m, the octree's voxel edge
   double cloud_timeout = 0.5;      ///< s, as timeout, for obstacle_cloud (0: never stale)
-  /// m. A point within a segment's coarse primitive grown by this much is the robot itself
-  /// (its own arm seen by its head camera) and is dropped.
-  double cloud_self_filter_padding = 0.03;
+  /// m. A point within a segment's fine primitive grown by this much is the robot itself (its
+  /// own arm seen by its head camera) and is dropped; above the sensor's noise, and the nearest
+  /// a cloud obstacle can come to the robot.
+  double cloud_self_filter_padding = 0.02;
   double cloud_max_range = 5.0;  ///< m from the root frame's origin; farther points are dropped
 };
 
@@ -95,7 +96,7 @@ class ObstacleCloud
 {
 public:
   /// Builds the octree from `points` (root frame) at the posture `state`: points that are not
-  /// finite, farther than cloud_max_range, or on the robot (within a coarse primitive grown by
+  /// finite, farther than cloud_max_range, or on the robot (within a fine primitive grown by
   /// cloud_self_filter_padding) are dropped.
   ObstacleCloud(const std::vector<Eigen::Vector3d>& points, const KinematicState& state, const CapsuleModel& capsules,
                 const ObstacleConfig& config);
@@ -120,7 +121,7 @@ private:
   std::vector<Eigen::Vector3d> voxels_;
 };
 
-/// True when `point` (root frame) lies within a coarse primitive of `capsules` at `state`, grown
+/// True when `point` (root frame) lies within a fine primitive of `capsules` at `state`, grown
 /// by `padding`.
 bool onRobot(const Eigen::Vector3d& point, const KinematicState& state, const CapsuleModel& capsules, double padding);
 

@@ -83,6 +83,7 @@ CollisionAvoidance::CollisionAvoidance(const KinematicModel& model, const RobotC
   center_ = params_.rest_posture.cwiseMax(lower_).cwiseMin(upper_);
   intervals_.assign(effectors_.size(), TaskInterval());
   stop_reason_.reserve(kReasonCapacity);
+  last_obstacle_.reserve(kReasonCapacity);  // step() assigns it: no allocation there
 }
 
 void CollisionAvoidance::computeInverseCompliance()
@@ -268,6 +269,9 @@ void CollisionAvoidance::step(const KinematicState& state, const SelfDistanceRes
   last_min_distance_ = d;
   last_zone_ = out.zone;
   last_zones_ = zones;
+  last_link_a_ = pair.link_a;
+  last_link_b_ = pair.link_b;
+  last_obstacle_.assign(out.obstacle_b);
 
   latchRedZoneStop(pair, distances, zones);
   out.emergency_stop = stopped_;
@@ -328,7 +332,12 @@ void CollisionAvoidance::latchRedZoneStop(const PairDistance& minimum, const Sel
     return;
   const double d = minimum.distance;
   bool red = zones.classify(d) == Zone::Red;
-  if (recovery_)  // pushing out after a reset inside the red zone: only a worsening stops
+  // Pushing out after a reset inside the red zone: only a worsening of that pair stops; any other
+  // pair entering the red zone stops at once.
+  const bool same_pair = minimum.link_a == recovery_link_a_ && minimum.link_b == recovery_link_b_ &&
+                         (minimum.isObstaclePair() ? pairNameB(model_, distances, minimum) == recovery_obstacle_
+                                                   : recovery_obstacle_.empty());
+  if (recovery_ && same_pair)
     red = red && d < std::min(zones.red_zone, recovery_reference_ - params_.recovery_tolerance);
   if (!red)
     return;
@@ -569,6 +578,9 @@ bool CollisionAvoidance::resetEmergencyStop(bool force, const std::string& reaso
   stopped_ = false;
   recovery_ = last_min_distance_ < zones.yellow_zone;
   recovery_reference_ = last_min_distance_;
+  recovery_link_a_ = last_link_a_;
+  recovery_link_b_ = last_link_b_;
+  recovery_obstacle_ = last_obstacle_;
   const std::string was = stop_reason_;
   stop_reason_.clear();
   message = std::string(force ? "forced reset" : "reset") + " of [" + was + "] (" + why + ")" +

@@ -113,14 +113,20 @@ ObstacleConfig parseObstacleConfig(const YAML::Node& root, const Zones& robot_zo
 
 bool onRobot(const Eigen::Vector3d& point, const KinematicState& state, const CapsuleModel& capsules, double padding)
 {
+  // A point is a zero-length swept line: its distance to a primitive's core segment.
+  const auto within = [&](const Eigen::Isometry3d& pose, const Primitive& p) {
+    return closestPointsSegmentSegment(pose * p.a, pose * p.b, point, point).distance <= p.radius + padding;
+  };
   for (const Segment& segment : capsules.segments)
   {
     const Eigen::Isometry3d& pose = state.link_poses[static_cast<std::size_t>(segment.link_index)];
-    const Primitive& p = segment.coarse;
-    // A point is a zero-length swept line: its distance to the primitive's core segment.
-    const SegmentClosestPoints closest = closestPointsSegmentSegment(pose * p.a, pose * p.b, point, point);
-    if (closest.distance <= p.radius + padding)
-      return true;
+    // The coarse primitive encloses the fine ones: outside it, outside them. The fine model
+    // decides, so that the coarse primitive's slack (a torso's) does not hide obstacles.
+    if (!within(pose, segment.coarse))
+      continue;
+    for (const Primitive& p : segment.fine)
+      if (within(pose, p))
+        return true;
   }
   return false;
 }

@@ -462,6 +462,11 @@ struct SelfDistanceCalculator::Impl
             fine_best.primitive_a = i;
           }
         }
+        // The cloud is searched within the warning zone only: a segment whose coarse primitive
+        // has a voxel inside it while none of its fine primitives does is farther than the
+        // warning zone, and makes no pair.
+        if (!std::isfinite(fine_best.distance) && o < 0)
+          continue;
         result.pairs.emplace_back();
         fillObstacle(fine_best, s, obstacle_index, Layer::Fine, state, result.pairs.back());
         if (nearer(fine_best.distance, best.distance))

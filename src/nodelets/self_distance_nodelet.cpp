@@ -371,7 +371,8 @@ void SelfDistanceNodelet::placeObstacles(const ros::Time& stamp)
     }
     else
     {
-      obstacle_hold_ = std::string(names::kObstacles) + ": cannot be placed at the joint state: " + error;
+      obstacle_hold_ = std::string(names::kObstacles) + ": header.frame_id '" + obstacle_frame_ +
+                       "' cannot be placed at the joint state: " + error;
     }
   }
   if (obstacle_hold_.empty() && have_cloud_)
@@ -387,11 +388,8 @@ void SelfDistanceNodelet::obstaclesCallback(const Obstacles::ConstPtr& msg)
   std::string error;
   const bool read = readObstaclesMsg(*msg, obstacle_config_.max_count, obstacles, errors, error);
   const std::string& frame = msg->header.frame_id;
-  if (read && frame != root_frame_ && model_->linkIndex(frame) < 0 && !tf_->buffer()._frameExists(frame))
-  {
-    error = "header.frame_id: '" + frame + "' is neither a link of the robot nor a tf frame";
-    obstacles.clear();
-  }
+  // A frame tf does not know (yet) is not refused: a latched scene may come before its frame;
+  // placeObstacles holds, naming header.frame_id, until the frame can be placed.
   std::lock_guard<std::mutex> lock(mutex_);
   ++obstacle_messages_;
   const bool accepted = read && error.empty();
@@ -417,15 +415,12 @@ void SelfDistanceNodelet::obstaclesCallback(const Obstacles::ConstPtr& msg)
   obstacle_stamp_ = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
   // An empty message clears the set, and nothing is then expected (as before the first one).
   have_obstacles_ = !msg->obstacles.empty();
-  // Until the next joint state places them: in the frame they came in, if it is the root's.
-  if (frame != root_frame_)
+  // Until the next joint state places them (for the markers and check_configuration).
+  Eigen::Isometry3d transform;
+  std::string unused;
+  if (frame != root_frame_ && rootTransform(frame, ros::Time(0), transform, unused))
     for (std::size_t i = 0; i < obstacles_local_.size(); ++i)
-    {
-      Eigen::Isometry3d transform;
-      std::string unused;
-      if (rootTransform(frame, ros::Time(0), transform, unused))
-        calculator_->setObstaclePose(i, transform * obstacles_local_[i].pose);
-    }
+      calculator_->setObstaclePose(i, transform * obstacles_local_[i].pose);
 }
 
 void SelfDistanceNodelet::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& msg)
@@ -438,10 +433,19 @@ void SelfDistanceNodelet::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    // The posture for the self filter: the latest joint state's.
+    // The posture for the self filter: the latest joint state's; none yet, no cloud (it would
+    // filter against a posture that is not the robot's).
+    if (ok && !have_result_)
+    {
+      ok = false;
+      error = "no joint state computed yet (the self filter needs the posture)";
+    }
     state = state_;
+    // tf at the cloud's stamp, also for a camera on a link of the robot (robot_state_publisher's
+    // transforms): the posture when the points were taken, not the latest.
     if (ok && msg->header.frame_id != root_frame_)
-      ok = rootTransform(msg->header.frame_id, stamp, transform, error);
+      ok = lookupRootTransform(tf_->buffer(), root_frame_, msg->header.frame_id, stamp,
+                               obstacle_config_.transform_tolerance, transform, error);
     if (!ok)
     {
       ++obstacle_errors_;

@@ -204,13 +204,13 @@ bool lookupRootTransform(const tf2_ros::Buffer& buffer, const std::string& root,
     }
     const geometry_msgs::TransformStamped latest = buffer.lookupTransform(root, frame, ros::Time(0));
     // Static transforms have stamp 0: they hold at every time.
-    if (latest.header.stamp.isZero() || (stamp - latest.header.stamp).toSec() <= tolerance)
+    if (latest.header.stamp.isZero() || std::abs((stamp - latest.header.stamp).toSec()) <= tolerance)
     {
       transform = tf2::transformToEigen(latest);
       return true;
     }
     error = "tf: the latest transform from '" + frame + "' to '" + root + "' is " +
-            formatNumber((stamp - latest.header.stamp).toSec()) + " s older than the joint state, more than " +
+            formatNumber(std::abs((stamp - latest.header.stamp).toSec())) + " s from the stamp, more than " +
             "obstacles.transform_tolerance " + formatNumber(tolerance) + " s";
   }
   catch (const tf2::TransformException& e)

@@ -35,6 +35,7 @@ void toSelfDistanceMsg(const KinematicModel& model, const SelfDistanceResult& re
   toSegmentPairDistanceMsg(model, result, result.obstacle_minimum, msg.obstacle_minimum);
   const PairDistance& zone_pair = result.zone_from_obstacle ? result.obstacle_minimum : result.minimum;
   const SegmentPairDistance& zone_msg = result.zone_from_obstacle ? msg.obstacle_minimum : msg.minimum;
+  msg.min_obstacle = result.zone_from_obstacle;
   msg.min_distance = zone_pair.distance;
   msg.min_link_a = zone_msg.link_a;
   msg.min_link_b = zone_msg.link_b;
@@ -177,8 +178,12 @@ bool fromSelfDistanceMsg(const KinematicModel& model, const SelfDistance& msg, s
   // obstacle_minimum (a NaN in either is the core's to refuse, so only numbers that differ are
   // refused here).
   const bool has_obstacle = result.obstacle_minimum.isObstaclePair();
-  result.zone_from_obstacle = has_obstacle && msg.min_link_b == msg.obstacle_minimum.link_b &&
-                              msg.min_link_a == msg.obstacle_minimum.link_a;
+  if (msg.min_obstacle && !has_obstacle)
+  {
+    error = "min_obstacle: true, but obstacle_minimum names no pair";
+    return false;
+  }
+  result.zone_from_obstacle = msg.min_obstacle;
   PairDistance& zone_pair = result.zone_from_obstacle ? result.obstacle_minimum : result.minimum;
   if (msg.min_distance != zone_pair.distance && !(std::isnan(msg.min_distance) || std::isnan(zone_pair.distance)))
   {

@@ -8,7 +8,8 @@
 //   zone and the stop latches.
 // - A point-cloud box on the path, seen from a camera frame, with the robot's own forearm in the
 //   cloud: the box is avoided, the forearm's points do not push.
-// - Bad obstacle messages: the rest of the set is kept; stale data holds the motion.
+// - Bad obstacle messages: the rest of the set is kept; stale data and a frame that cannot be
+//   placed hold the motion.
 #include "avoidance_harness.h"
 
 #include <self_collision_avoidance/Obstacles.h>
@@ -357,42 +358,43 @@ TEST(ObstacleTest, APointCloudBoxIsAvoidedAndTheOwnArmIsIgnored)
   static_broadcaster.sendTransform(camera);
   ros::WallDuration(0.5).sleep();
 
-  // The box on the path (as the ball), and points along the left forearm as it is now.
-  std::vector<Eigen::Vector3d> points;
+  // The box on the path, and points along the left forearm where it is at each frame (the
+  // camera sees the arm as it moves).
+  std::vector<Eigen::Vector3d> box;
   const Eigen::Isometry3d camera_from_root = root_from_camera.inverse();
-  addBox(camera_from_root, h.inFrame(kFeet, kBoxOnPath), kBoxSize, points);
-  const Eigen::Vector3d wrist = h.wrist(f.left);
-  const Eigen::Vector3d elbow = [&] {
-    const Eigen::VectorXd q = h.q();
+  addBox(camera_from_root, h.inFrame(kFeet, kBoxOnPath), kBoxSize, box);
+  const auto frame = [&] {
+    std::vector<Eigen::Vector3d> points = box;
     KinematicState state = h.model().makeState();
-    h.model().forwardKinematics(q, state);
-    return state.link_poses[h.model().linkIndex("l_forearm")].translation();
-  }();
-  const std::size_t box_points = points.size();
-  for (double s = 0.0; s <= 1.0; s += 0.02)
-    points.push_back(camera_from_root * (elbow + s * (wrist - elbow)));
-  sensor_msgs::PointCloud2 cloud;
-  cloud.header.frame_id = "camera";
-  sensor_msgs::PointCloud2Modifier modifier(cloud);
-  modifier.setPointCloud2FieldsByString(1, "xyz");
-  modifier.resize(points.size());
-  sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
-  for (const Eigen::Vector3d& p : points)
-  {
-    *x = static_cast<float>(p.x());
-    *y = static_cast<float>(p.y());
-    *z = static_cast<float>(p.z());
-    ++x;
-    ++y;
-    ++z;
-  }
+    h.model().forwardKinematics(h.q(), state);
+    const Eigen::Vector3d wrist = state.link_poses[h.model().linkIndex("l_wrist")].translation();
+    const Eigen::Vector3d elbow = state.link_poses[h.model().linkIndex("l_forearm")].translation();
+    for (double s = 0.0; s <= 1.0; s += 0.02)
+      points.push_back(camera_from_root * (elbow + s * (wrist - elbow)));
+    sensor_msgs::PointCloud2 cloud;
+    cloud.header.frame_id = "camera";
+    cloud.header.stamp = ros::Time::now();
+    sensor_msgs::PointCloud2Modifier modifier(cloud);
+    modifier.setPointCloud2FieldsByString(1, "xyz");
+    modifier.resize(points.size());
+    sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
+    for (const Eigen::Vector3d& p : points)
+    {
+      *x = static_cast<float>(p.x());
+      *y = static_cast<float>(p.y());
+      *z = static_cast<float>(p.z());
+      ++x;
+      ++y;
+      ++z;
+    }
+    return cloud;
+  };
   // Published at 10 Hz (a depth camera; the shipped cloud timeout is 0.5 s).
   std::atomic<bool> streaming{true};
   std::thread camera_thread([&] {
     while (streaming && ros::ok())
     {
-      cloud.header.stamp = ros::Time::now();
-      f.watch.cloudPublisher().publish(cloud);
+      f.watch.cloudPublisher().publish(frame());
       ros::WallDuration(0.1).sleep();
     }
   });
@@ -403,7 +405,7 @@ TEST(ObstacleTest, APointCloudBoxIsAvoidedAndTheOwnArmIsIgnored)
   // At the start the forearm's own points are in the cloud, yet nothing pushes the arm: the
   // nearest cloud voxel is the box's, outside the yellow zone.
   const double at_start = f.watch.last().obstacle_minimum.distance;
-  EXPECT_GE(at_start, zones.yellow_zone) << (box_points) << " box points";
+  EXPECT_GE(at_start, zones.yellow_zone) << box.size() << " box points";
   EXPECT_LT(h.jointSpeed(0.3), 1e-3) << "the own arm in the cloud moved it";
 
   f.watch.reset();
@@ -447,12 +449,17 @@ TEST(ObstacleTest, BadObstaclesAreLeftOutAndTheRestKept)
   f.watch.publisher().publish(setIn(f.root, {negative, nan, unknown, box}));
   ASSERT_TRUE(h.waitFor([&] { return f.watch.last().obstacle_minimum.link_b == "box"; }, 5.0))
       << "the valid box was not kept: " << f.watch.last().obstacle_minimum.link_b;
-  // An unknown frame: refused whole, the box stays.
-  f.watch.publisher().publish(setIn("no_such_frame", {sphere("ghost", far, 0.1)}));
-  ros::WallDuration(0.5).sleep();
-  EXPECT_EQ(f.watch.last().obstacle_minimum.link_b, "box");
   EXPECT_TRUE(f.watch.last().obstacle_hold.empty()) << f.watch.last().obstacle_hold;
+  // A frame nobody knows: no motion until it can be placed (a latched set may come before its
+  // frame), the hold naming the field.
+  f.watch.publisher().publish(setIn("no_such_frame", {sphere("ghost", far, 0.1)}));
+  ASSERT_TRUE(h.waitFor([&] { return !f.watch.last().obstacle_hold.empty(); }, 5.0));
+  EXPECT_NE(f.watch.last().obstacle_hold.find("header.frame_id 'no_such_frame'"), std::string::npos)
+      << f.watch.last().obstacle_hold;
+  EXPECT_TRUE(h.waitFor([&] { return h.lastState().reason.find("obstacle_hold") != std::string::npos; }, 2.0))
+      << h.lastState().reason;
   clearObstacles(f);
+  EXPECT_TRUE(h.waitFor([&] { return f.watch.last().obstacle_hold.empty(); }, 5.0));
   EXPECT_TRUE(h.waitFor([&] { return !f.watch.last().obstacle_minimum.obstacle; }, 5.0));
 }
 

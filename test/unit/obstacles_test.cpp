@@ -339,6 +339,38 @@ TEST_F(ObstacleTest, CloudDistanceMatchesItsVoxelsAndDropsTheRobotsOwnPoints)
   EXPECT_NEAR(nearest_voxel, voxel_radius, 1e-9) << "point_b is not on a voxel's sphere";
   EXPECT_GT(pair.normal.dot(pair.point_b - linkPosition("r_wrist")), 0.0);
 
+  // A voxel inside the warning zone of the torso's coarse primitive but farther from each of its
+  // fine primitives: no pair (and none that is not finite).
+  const int torso = robot.capsules.segmentIndex("torso");
+  ASSERT_GE(torso, 0);
+  {
+    const sca::Segment& segment = robot.capsules.segments[static_cast<std::size_t>(torso)];
+    const Eigen::Isometry3d& pose = state.link_poses[static_cast<std::size_t>(segment.link_index)];
+    // Random points around the torso, until one lies in that gap (the voxel's sphere included).
+    std::vector<Vector3d> gap;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> offset(-0.5, 0.5);
+    const double voxel_radius = 0.5 * std::sqrt(3.0) * obstacle_config.cloud_resolution;
+    const Vector3d centre = pose * (0.5 * (segment.coarse.a + segment.coarse.b));
+    for (int i = 0; i < 200000 && gap.empty(); ++i)
+    {
+      const Vector3d p = centre + Vector3d(offset(rng), offset(rng), offset(rng));
+      const double coarse = sca::sweptLineDistance(pose * segment.coarse.a, pose * segment.coarse.b,
+                                                   segment.coarse.radius, p, p, voxel_radius).distance;
+      if (coarse > 0.0 && coarse < obstacle_config.zones.warning_zone - 0.02 &&
+          sphereOracle(p, voxel_radius) > obstacle_config.zones.warning_zone + 0.02)
+        gap.push_back(p);
+    }
+    ASSERT_FALSE(gap.empty()) << "no point between the torso's coarse and fine models";
+    {
+      distance.setObstacleCloud(std::make_shared<const sca::ObstacleCloud>(gap, state, robot.capsules, obstacle_config));
+      distance.compute(state, result);
+      for (const sca::PairDistance& p : result.pairs)
+        EXPECT_TRUE(std::isfinite(p.distance) && p.normal.allFinite()) << "a pair that is not finite";
+      EXPECT_FALSE(result.obstacle_minimum.isObstaclePair());
+    }
+  }
+
   // A cloud farther than the warning zone from every segment makes no pair.
   distance.setObstacleCloud(std::make_shared<const sca::ObstacleCloud>(std::vector<Vector3d>{Vector3d(3.0, 0.0, 1.0)},
                                                                       state, robot.capsules, obstacle_config));
