@@ -421,6 +421,51 @@ TEST_F(ObstacleTest, TheForceActsOnTheRobotSegmentAloneAndTheRedZoneStops)
   EXPECT_NE(avoidance.stopReason().find("ball"), std::string::npos) << avoidance.stopReason();
 }
 
+TEST_F(ObstacleTest, TheRecoveryForgivesOnlyThePairItStartedWith)
+{
+  const sca::CollisionAvoidanceParams params = sca::parseCollisionAvoidanceParams(yaml, model, robot);
+  sca::CollisionAvoidance avoidance(model, robot, params);
+  sca::AvoidanceOutput out = avoidance.makeOutput();
+  std::vector<sca::EffectorTarget> targets(robot.effectors.size());
+  const Vector3d hand = linkPosition("l_wrist");
+  // A ball 1 cm deep in the left hand: the stop latches; a forced reset starts the recovery.
+  sca::PrimitiveObstacle ball = sphereAt("ball", hand + Vector3d(0, 0.3, 0), 0.04);
+  for (int i = 0; i < 200; ++i)
+  {
+    distance.setObstacles({ball});
+    distance.compute(state, result);
+    if (result.obstacle_minimum.distance < -0.01)
+      break;
+    ball.pose.translation().y() -= 0.002;
+  }
+  ASSERT_LT(result.obstacle_minimum.distance, -0.01);
+  avoidance.step(state, result, targets, 0.001, out);
+  ASSERT_TRUE(out.emergency_stop);
+  std::string message;
+  ASSERT_TRUE(avoidance.resetEmergencyStop(true, "test", message)) << message;
+  avoidance.step(state, result, targets, 0.001, out);
+  EXPECT_FALSE(out.emergency_stop) << "the pair the recovery started with, no worse: no stop";
+  EXPECT_EQ(out.mode, sca::AvoidanceMode::Recovery);
+  // The ball leaves to the yellow zone; another obstacle is 5 mm deep in the right hand: less
+  // deep than the ball was, but another pair, so the stop latches at once.
+  const Vector3d right = linkPosition("r_wrist");
+  sca::PrimitiveObstacle other = sphereAt("other", right - Vector3d(0, 0.3, 0), 0.04);
+  ball.pose.translation().y() += 0.03;
+  for (int i = 0; i < 200; ++i)
+  {
+    distance.setObstacles({ball, other});
+    distance.compute(state, result);
+    if (result.obstacle_minimum.distance < -0.005 && sca::pairNameB(model, result, result.obstacle_minimum) == "other")
+      break;
+    other.pose.translation().y() += 0.002;
+  }
+  ASSERT_EQ(sca::pairNameB(model, result, result.obstacle_minimum), "other");
+  ASSERT_GT(result.obstacle_minimum.distance, -0.01);
+  avoidance.step(state, result, targets, 0.001, out);
+  EXPECT_TRUE(out.emergency_stop);
+  EXPECT_NE(avoidance.stopReason().find("other"), std::string::npos) << avoidance.stopReason();
+}
+
 TEST_F(ObstacleTest, BadSizesAreRefusedNamingTheField)
 {
   sca::PrimitiveObstacle box;
