@@ -248,10 +248,13 @@ self_distance:
   arrow_diameter: 0.004
   text_height: 0.025
 
-# External obstacles (topics obstacles and obstacle_cloud, docs/obstacles.md).
 obstacles:
   zones: {warning: 0.100, yellow: 0.050, red: 0.003}
-  timeout: 0.0               # s; 0: a set holds until replaced
-  transform_tolerance: 0.1   # s
+  timeout: 0.0
+  transform_tolerance: 0.1
   max_count: 128
-  cloud: {resolution: 0.02, timeout: 0.5, self_filter_padding: 0.02, max_range: 5.0}
+  cloud:
+    resolution: 0.02
+    timeout: 0.5
+    self_filter_padding: 0.02
+    max_range: 5.0

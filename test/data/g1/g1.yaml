@@ -408,3 +408,14 @@ self_distance:
   marker_alpha: 0.5
   arrow_diameter: 0.004
   text_height: 0.025
+
+obstacles:
+  zones: {warning: 0.100, yellow: 0.050, red: 0.003}
+  timeout: 0.0
+  transform_tolerance: 0.1
+  max_count: 128
+  cloud:
+    resolution: 0.02
+    timeout: 0.5
+    self_filter_padding: 0.02
+    max_range: 5.0
