@@ -45,6 +45,20 @@ visualization_msgs::Marker baseMarker(const std::string& ns, int id, const std::
   m.pose.orientation.w = 1.0;
   return m;
 }
+
+// DELETE markers for the ids [from, to) of `ns` that an earlier call published and this one did
+// not; returns `from`, the count to remember for the next call.
+int deleteStale(const std::string& ns, int type, int from, int to, const std::string& frame,
+                visualization_msgs::MarkerArray& markers)
+{
+  for (int id = from; id < to; ++id)
+  {
+    visualization_msgs::Marker gone = baseMarker(ns, id, frame, type);
+    gone.action = visualization_msgs::Marker::DELETE;
+    markers.markers.push_back(gone);
+  }
+  return from;
+}
 }  // namespace
 
 SelfDistanceMarkers::SelfDistanceMarkers(std::shared_ptr<const KinematicModel> model, const CapsuleModel& capsules,
@@ -142,13 +156,8 @@ void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& z
     text.text = label;
     markers.markers.push_back(text);
   }
-  for (int id = distance_id; id < previous_distance_markers_; ++id)
-  {
-    visualization_msgs::Marker gone = baseMarker(kDistancesNamespace, id, root, visualization_msgs::Marker::ARROW);
-    gone.action = visualization_msgs::Marker::DELETE;
-    markers.markers.push_back(gone);
-  }
-  previous_distance_markers_ = distance_id;
+  previous_distance_markers_ = deleteStale(kDistancesNamespace, visualization_msgs::Marker::ARROW, distance_id,
+                                           previous_distance_markers_, root, markers);
 
   // Obstacles (root frame) by the zone of their nearest pair.
   int obstacle_id = 0;
@@ -178,13 +187,8 @@ void SelfDistanceMarkers::build(const SelfDistanceResult& result, const Zones& z
     m.text = obstacle.id;
     markers.markers.push_back(m);
   }
-  for (int id = obstacle_id; id < previous_obstacle_markers_; ++id)
-  {
-    visualization_msgs::Marker gone = baseMarker(kObstaclesNamespace, id, root, visualization_msgs::Marker::SPHERE);
-    gone.action = visualization_msgs::Marker::DELETE;
-    markers.markers.push_back(gone);
-  }
-  previous_obstacle_markers_ = obstacle_id;
+  previous_obstacle_markers_ = deleteStale(kObstaclesNamespace, visualization_msgs::Marker::SPHERE, obstacle_id,
+                                           previous_obstacle_markers_, root, markers);
 
   const bool has_cloud = cloud != nullptr && !cloud->voxels().empty();
   if (has_cloud)

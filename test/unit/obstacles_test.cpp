@@ -103,6 +103,21 @@ protected:
     return best;
   }
 
+  // Moves `ball` by `step` per try, at most `tries` times, until the nearest robot-obstacle pair
+  // of `calculator` is nearer than `until`; `out` is the result at the ball's last pose.
+  void approach(sca::SelfDistanceCalculator& calculator, sca::SelfDistanceResult& out, sca::PrimitiveObstacle& ball,
+                const Vector3d& step, int tries, double until) const
+  {
+    for (int i = 0; i < tries; ++i)
+    {
+      calculator.setObstacles({ball});
+      calculator.compute(state, out);
+      if (out.obstacle_minimum.distance < until)
+        break;
+      ball.pose.translation() += step;
+    }
+  }
+
   sca::PrimitiveObstacle sphereAt(const std::string& id, const Vector3d& centre, double radius) const
   {
     sca::PrimitiveObstacle o;
@@ -264,15 +279,8 @@ TEST_F(ObstacleTest, ObstacleZonesJudgeObstaclePairs)
   sca::SelfDistanceResult wide_result = wide_distance.makeResult();
   const Vector3d hand = linkPosition("l_wrist");
   // Straight out to the side of the hand, away from the body.
-  Vector3d centre = hand + Vector3d(0, 0.3, 0);
-  for (int i = 0; i < 60; ++i)
-  {
-    wide_distance.setObstacles({sphereAt("ball", centre, 0.04)});
-    wide_distance.compute(state, wide_result);
-    if (wide_result.obstacle_minimum.distance < 0.08)
-      break;
-    centre.y() -= 0.005;
-  }
+  sca::PrimitiveObstacle ball = sphereAt("ball", hand + Vector3d(0, 0.3, 0), 0.04);
+  approach(wide_distance, wide_result, ball, Vector3d(0, -0.005, 0), 60, 0.08);
   const double d = wide_result.obstacle_minimum.distance;
   ASSERT_GT(d, robot.zones.yellow_zone);
   ASSERT_LT(d, 0.10);
@@ -386,15 +394,8 @@ TEST_F(ObstacleTest, TheForceActsOnTheRobotSegmentAloneAndTheRedZoneStops)
   std::vector<sca::EffectorTarget> targets(robot.effectors.size());
   // A sphere 0.03 m outside the left hand (inside the yellow zone, outside the red).
   const Vector3d hand = linkPosition("l_wrist");
-  Vector3d centre = hand + Vector3d(0, 0.3, 0);
-  for (int i = 0; i < 100; ++i)
-  {
-    distance.setObstacles({sphereAt("ball", centre, 0.04)});
-    distance.compute(state, result);
-    if (result.obstacle_minimum.distance < 0.03)
-      break;
-    centre.y() -= 0.003;
-  }
+  sca::PrimitiveObstacle ball = sphereAt("ball", hand + Vector3d(0, 0.3, 0), 0.04);
+  approach(distance, result, ball, Vector3d(0, -0.003, 0), 100, 0.03);
   const sca::PairDistance pair = result.obstacle_minimum;
   ASSERT_LT(pair.distance, params.obstacle_zones.yellow_zone);
   ASSERT_GT(pair.distance, params.obstacle_zones.red_zone);
@@ -430,14 +431,7 @@ TEST_F(ObstacleTest, TheRecoveryForgivesOnlyThePairItStartedWith)
   const Vector3d hand = linkPosition("l_wrist");
   // A ball 1 cm deep in the left hand: the stop latches; a forced reset starts the recovery.
   sca::PrimitiveObstacle ball = sphereAt("ball", hand + Vector3d(0, 0.3, 0), 0.04);
-  for (int i = 0; i < 200; ++i)
-  {
-    distance.setObstacles({ball});
-    distance.compute(state, result);
-    if (result.obstacle_minimum.distance < -0.01)
-      break;
-    ball.pose.translation().y() -= 0.002;
-  }
+  approach(distance, result, ball, Vector3d(0, -0.002, 0), 200, -0.01);
   ASSERT_LT(result.obstacle_minimum.distance, -0.01);
   avoidance.step(state, result, targets, 0.001, out);
   ASSERT_TRUE(out.emergency_stop);
