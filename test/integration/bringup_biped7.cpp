@@ -141,9 +141,5 @@ TEST(BringupBiped7, FreeTargetIsReached)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bringup_biped7_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
+  return self_collision_avoidance::test::runPipelineTests(argc, argv, "bringup_biped7_test");
 }

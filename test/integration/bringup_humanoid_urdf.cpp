@@ -82,10 +82,14 @@ AvoidanceHarness& harness()
   return h;
 }
 
+// The listener's callbacks run on the global queue, in the spinner's threads, which main() stops
+// before it returns: a listener thread of its own would still copy transforms into freed memory
+// while the process exits.
 tf2_ros::Buffer& tfBuffer()
 {
   static tf2_ros::Buffer& buffer = *new tf2_ros::Buffer();
-  static tf2_ros::TransformListener& listener = *new tf2_ros::TransformListener(buffer);
+  static tf2_ros::TransformListener& listener =
+      *new tf2_ros::TransformListener(buffer, ros::NodeHandle(), /*spin_thread=*/false);
   (void)listener;
   return buffer;
 }
@@ -270,5 +274,8 @@ int main(int argc, char** argv)
   ros::AsyncSpinner spinner(2);
   spinner.start();
   self_collision_avoidance::test::tfBuffer();
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
 }

@@ -306,5 +306,8 @@ int main(int argc, char** argv)
   ros::init(argc, argv, "cycle_source_test");
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
 }

@@ -101,5 +101,8 @@ int main(int argc, char** argv)
   ros::init(argc, argv, "latency_probe_test");
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
 }
